@@ -1,0 +1,62 @@
+# latctl — top-level Makefile: the map of the project. `make help` lists the targets.
+#
+# Each part owns one fragment in mk/ that appends to these lists:
+#   BINS        programs built by `make` (all)
+#   TESTS       phony targets run by `make test`, in the order the fragments are included
+#   BENCHES     phony targets run by `make bench`
+#   HELP_LINES  "target — what it does" lines for `make help`
+
+SHELL := /bin/bash
+.DEFAULT_GOAL := all
+
+BUILD   := build
+BIN     := $(BUILD)/bin
+OBJ     := $(BUILD)/obj
+GEN     := $(BUILD)/gen
+VENV    := .venv
+PY      := $(VENV)/bin/python
+DEPS_STAMP := $(BUILD)/.deps-ok
+
+CC      ?= cc
+CXX     ?= c++
+WARN    := -Wall -Wextra -Werror -pedantic -Wconversion -Wsign-conversion -Wdouble-promotion \
+           -Wswitch-enum -Wfloat-equal -Wcast-align -Wshadow -Wstrict-prototypes
+CFLAGS  := -std=c11 -O2 -g $(WARN) -D_DEFAULT_SOURCE
+CXXFLAGS := -std=c++17 -O2 -g -Wall -Wextra -Werror -pedantic
+LDLIBS  := -lm
+
+BINS :=
+TESTS :=
+BENCHES :=
+HELP_LINES :=
+
+include $(sort $(wildcard mk/*.mk))
+
+.PHONY: all test bench deps help clean
+all: $(BINS)
+
+## deps: install Debian packages and the pinned Python venv (once; re-run when the lists change)
+deps: $(DEPS_STAMP)
+$(DEPS_STAMP): host_tools/deps.sh host_tools/debian-packages.txt host_tools/python/requirements.txt host_tools/python/pyproject.toml
+	bash host_tools/deps.sh
+	@mkdir -p $(BUILD) && touch $@
+
+test: $(DEPS_STAMP)
+	$(MAKE) all
+	@set -e; for t in $(TESTS); do echo "== $$t"; $(MAKE) --no-print-directory $$t; done
+	@echo "== all test suites passed"
+
+bench: $(DEPS_STAMP) all
+	@set -e; for t in $(BENCHES); do $(MAKE) --no-print-directory $$t; done
+
+help:
+	@echo "latctl make targets:"
+	@echo "  all    build every program into $(BIN)/"
+	@echo "  deps   install Debian packages and the pinned Python venv ($(VENV))"
+	@echo "  test   build, then run every test suite: $(TESTS)"
+	@echo "  bench  run the benchmarks: $(BENCHES)"
+	@echo "  clean  remove $(BUILD)/"
+	@printf '  %s\n' $(HELP_LINES)
+
+clean:
+	rm -rf $(BUILD)
