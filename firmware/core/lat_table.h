@@ -18,6 +18,13 @@
  *   68      4     v_min, 72 4 v_max (float32, m/s)
  *   76      128   8 segments {float32 v0, float32 dv, uint32 n_points, uint32 first_row};
  *                 unused segments are all zero. Segment i+1 starts where segment i ends.
+ *                 Exactly (lat_table_open rejects anything else with LAT_TABLE_ERR_LAYOUT):
+ *                 rows are contiguous and not shared: first_row[0] = 0, first_row[i+1] =
+ *                 first_row[i] + n_points[i], Σ n_points = n_rows (so a boundary speed is stored
+ *                 twice, as the last row of segment i and the first of i+1); speeds are
+ *                 contiguous: v0[i+1] = v0[i] + dv[i]·(n_points[i] − 1), dv > 0, v_min = v0[0],
+ *                 v_max = the last segment's end (float32 slack 1e-5 relative); reserved = 0;
+ *                 method ∈ {0, 1}; every gain finite.
  *   204     16·n  rows: k1..k4 float32, row j = K at its grid speed
  *   end−4   4     CRC-32 (IEEE 802.3, as zlib.crc32) of every byte before it
  */
@@ -72,7 +79,9 @@ typedef enum {
 /**
  * Validate `len` bytes at `bytes` and fill `out` with a view into them (no copy: `bytes` must
  * outlive `out`). `bytes` must be 4-byte aligned. Cost O(len) (the CRC). On any error `out` is
- * left unusable (n_rows = 0) and the status names the first check that failed.
+ * left unusable (n_rows = 0) and the status names the first check that failed, in this order:
+ * SIZE (NULL or len < 208), MAGIC, VERSION, SIZE (total_bytes ≠ len), CRC, LAYOUT (including a
+ * misaligned `bytes`). The rows are read in place as float32, so the host must be little-endian.
  */
 lat_table_status_t lat_table_open(lat_table_t *out, const void *bytes, size_t len);
 
@@ -81,7 +90,9 @@ const char *lat_table_status_name(lat_table_status_t status);
 
 /**
  * K at speed vx: O(1) (at most n_segments compares, one division), linear interpolation between
- * grid speeds, clamped to [v_min, v_max] at the ends. `t` must come from lat_table_open.
+ * grid speeds, clamped to [v_min, v_max] at the ends (a NaN vx reads the v_min gains). `t` must
+ * come from a successful lat_table_open. At a segment boundary both segments give the same
+ * speed; the upper segment's first row is used.
  */
 void lat_table_gain_at(const lat_table_t *t, float vx_m_s, float k_out[LAT_N_STATES]);
 
