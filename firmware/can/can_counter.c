@@ -1,0 +1,103 @@
+/* can_counter.c — 4-bit COUNTER checking with a leaky-bucket error score (see can_counter.h). */
+#include "can_counter.h"
+
+void can_counter_rx_reset(can_counter_rx_t *rx)
+{
+    *rx = (can_counter_rx_t){0};
+}
+
+void can_counter_rx_resync(can_counter_rx_t *rx)
+{
+    rx->have_last = false;
+}
+
+static can_counter_result_t classify(const can_counter_rx_t *rx, uint8_t counter)
+{
+    if (counter >= CAN_COUNTER_MODULUS) {
+        return CAN_COUNTER_INVALID;
+    }
+    if (!rx->have_last) {
+        return CAN_COUNTER_FIRST;
+    }
+    if (counter == can_counter_next(rx->last)) {
+        return CAN_COUNTER_OK;
+    }
+    return counter == rx->last ? CAN_COUNTER_REPEAT : CAN_COUNTER_SKIP;
+}
+
+can_counter_result_t can_counter_rx_check(can_counter_rx_t *rx, uint8_t counter)
+{
+    const can_counter_result_t result = classify(rx, counter);
+    switch (result) {
+    case CAN_COUNTER_FIRST:
+        break;
+    case CAN_COUNTER_OK:
+        if (rx->error_score > 0u) {
+            rx->error_score--;
+        }
+        if (rx->error_score == 0u) {
+            rx->faulted = false;
+        }
+        break;
+    case CAN_COUNTER_REPEAT:
+    case CAN_COUNTER_SKIP:
+    case CAN_COUNTER_INVALID:
+        if (rx->error_score < CAN_COUNTER_FAULT_SCORE) {
+            rx->error_score++;
+        }
+        if (rx->error_score >= CAN_COUNTER_FAULT_SCORE) {
+            rx->faulted = true;
+        }
+        if (rx->errors_total < UINT32_MAX) {
+            rx->errors_total++;
+        }
+        break;
+    }
+    /* An invalid value cannot be a reference for the next frame. */
+    if (result != CAN_COUNTER_INVALID) {
+        rx->last = counter;
+        rx->have_last = true;
+    }
+    return result;
+}
+
+bool can_counter_rx_faulted(const can_counter_rx_t *rx)
+{
+    return rx->faulted;
+}
+
+bool can_counter_result_usable(can_counter_result_t result)
+{
+    switch (result) {
+    case CAN_COUNTER_FIRST:
+    case CAN_COUNTER_OK:
+    case CAN_COUNTER_SKIP:
+        return true;
+    case CAN_COUNTER_REPEAT:
+    case CAN_COUNTER_INVALID:
+        return false;
+    }
+    return false;
+}
+
+const char *can_counter_result_name(can_counter_result_t result)
+{
+    switch (result) {
+    case CAN_COUNTER_FIRST:
+        return "FIRST";
+    case CAN_COUNTER_OK:
+        return "OK";
+    case CAN_COUNTER_REPEAT:
+        return "REPEAT";
+    case CAN_COUNTER_SKIP:
+        return "SKIP";
+    case CAN_COUNTER_INVALID:
+        return "INVALID";
+    }
+    return "?";
+}
+
+uint8_t can_counter_next(uint8_t counter)
+{
+    return (uint8_t)((counter + 1u) % CAN_COUNTER_MODULUS);
+}

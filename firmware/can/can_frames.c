@@ -1,0 +1,240 @@
+/*
+ * can_frames.c — typed decode of the input frames and encode of the output frames, on the
+ * generated codec (see can_frames.h). Bit layout and scaling come only from build/gen/latctl.h;
+ * ranges come from its *_is_in_range functions (receive) and latctl_limits.h (send).
+ */
+#include "can_frames.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "latctl.h"
+#include "latctl_limits.h"
+
+const uint32_t can_steering_cmd_frame_id = LATCTL_STEERING_CMD_FRAME_ID;
+const uint32_t can_latctl_status_frame_id = LATCTL_LATCTL_STATUS_FRAME_ID;
+
+static can_frame_status_t out_of_range(can_input_frame_t *out, const char *signal)
+{
+    out->bad_signal = signal;
+    return CAN_FRAME_OUT_OF_RANGE;
+}
+
+/* The DBC's POSE_XY resolution is 1 mm, so metres * 1000 is an integer: rounding only undoes
+ * the binary representation of the factor 0.001. */
+static int32_t metres_to_mm(double metres)
+{
+    return (int32_t)lround(metres * 1000.0);
+}
+
+static can_frame_status_t decode_vehicle_speed(const uint8_t *data, can_input_frame_t *out)
+{
+    struct latctl_vehicle_speed_t m;
+    if (latctl_vehicle_speed_unpack(&m, data, CAN_FRAME_DLC) != 0) {
+        return CAN_FRAME_BAD_DLC;
+    }
+    out->counter = m.counter;
+    out->u.vehicle_speed.vx_m_s = (float)latctl_vehicle_speed_vx_decode(m.vx);
+    out->u.vehicle_speed.vy_m_s = (float)latctl_vehicle_speed_vy_decode(m.vy);
+    if (!latctl_vehicle_speed_vx_is_in_range(m.vx)) {
+        return out_of_range(out, LATCTL_VEHICLE_SPEED_VX_NAME);
+    }
+    if (!latctl_vehicle_speed_vy_is_in_range(m.vy)) {
+        return out_of_range(out, LATCTL_VEHICLE_SPEED_VY_NAME);
+    }
+    return CAN_FRAME_OK;
+}
+
+static can_frame_status_t decode_yaw_rate(const uint8_t *data, can_input_frame_t *out)
+{
+    struct latctl_yaw_rate_t m;
+    if (latctl_yaw_rate_unpack(&m, data, CAN_FRAME_DLC) != 0) {
+        return CAN_FRAME_BAD_DLC;
+    }
+    out->counter = m.counter;
+    out->u.yaw_rate.yaw_rate_rad_s = (float)latctl_yaw_rate_yaw_rate_decode(m.yaw_rate);
+    if (!latctl_yaw_rate_yaw_rate_is_in_range(m.yaw_rate)) {
+        return out_of_range(out, LATCTL_YAW_RATE_YAW_RATE_NAME);
+    }
+    return CAN_FRAME_OK;
+}
+
+static can_frame_status_t decode_pose_xy(const uint8_t *data, can_input_frame_t *out)
+{
+    struct latctl_pose_xy_t m;
+    if (latctl_pose_xy_unpack(&m, data, CAN_FRAME_DLC) != 0) {
+        return CAN_FRAME_BAD_DLC;
+    }
+    out->counter = m.counter;
+    out->u.pose_xy.x_mm = metres_to_mm(latctl_pose_xy_x_decode(m.x));
+    out->u.pose_xy.y_mm = metres_to_mm(latctl_pose_xy_y_decode(m.y));
+    if (!latctl_pose_xy_x_is_in_range(m.x)) {
+        return out_of_range(out, LATCTL_POSE_XY_X_NAME);
+    }
+    if (!latctl_pose_xy_y_is_in_range(m.y)) {
+        return out_of_range(out, LATCTL_POSE_XY_Y_NAME);
+    }
+    return CAN_FRAME_OK;
+}
+
+static can_frame_status_t decode_pose_heading(const uint8_t *data, can_input_frame_t *out)
+{
+    struct latctl_pose_heading_t m;
+    if (latctl_pose_heading_unpack(&m, data, CAN_FRAME_DLC) != 0) {
+        return CAN_FRAME_BAD_DLC;
+    }
+    out->counter = m.counter;
+    out->u.pose_heading.heading_rad = (float)latctl_pose_heading_heading_decode(m.heading);
+    if (!latctl_pose_heading_heading_is_in_range(m.heading)) {
+        return out_of_range(out, LATCTL_POSE_HEADING_HEADING_NAME);
+    }
+    return CAN_FRAME_OK;
+}
+
+/* One row per input message, indexed by can_input_kind_t. */
+static const struct {
+    uint32_t id;
+    size_t length;
+    const char *name;
+    can_frame_status_t (*decode)(const uint8_t *data, can_input_frame_t *out);
+} inputs[CAN_INPUT_KINDS] = {
+    [CAN_INPUT_VEHICLE_SPEED] = {LATCTL_VEHICLE_SPEED_FRAME_ID, LATCTL_VEHICLE_SPEED_LENGTH,
+                                 LATCTL_VEHICLE_SPEED_NAME, decode_vehicle_speed},
+    [CAN_INPUT_YAW_RATE] = {LATCTL_YAW_RATE_FRAME_ID, LATCTL_YAW_RATE_LENGTH,
+                            LATCTL_YAW_RATE_NAME, decode_yaw_rate},
+    [CAN_INPUT_POSE_XY] = {LATCTL_POSE_XY_FRAME_ID, LATCTL_POSE_XY_LENGTH, LATCTL_POSE_XY_NAME,
+                           decode_pose_xy},
+    [CAN_INPUT_POSE_HEADING] = {LATCTL_POSE_HEADING_FRAME_ID, LATCTL_POSE_HEADING_LENGTH,
+                                LATCTL_POSE_HEADING_NAME, decode_pose_heading},
+};
+
+can_frame_status_t can_frame_decode_input(uint32_t can_id, const uint8_t *data, size_t len,
+                                          can_input_frame_t *out)
+{
+    memset(out, 0, sizeof *out);
+    size_t kind = 0;
+    while (kind < CAN_INPUT_KINDS && inputs[kind].id != can_id) {
+        kind++;
+    }
+    if (kind == CAN_INPUT_KINDS) {
+        return CAN_FRAME_UNKNOWN_ID;
+    }
+    out->kind = (can_input_kind_t)kind;
+    if (len != inputs[kind].length || len != CAN_FRAME_DLC || data == NULL) {
+        return CAN_FRAME_BAD_DLC;
+    }
+    if (!can_checksum_matches(can_id, data)) {
+        return CAN_FRAME_BAD_CHECKSUM;
+    }
+    return inputs[kind].decode(data, out);
+}
+
+uint32_t can_input_frame_id(can_input_kind_t kind)
+{
+    return (unsigned)kind < CAN_INPUT_KINDS ? inputs[kind].id : 0u;
+}
+
+const char *can_input_name(can_input_kind_t kind)
+{
+    return (unsigned)kind < CAN_INPUT_KINDS ? inputs[kind].name : "?";
+}
+
+const char *can_frame_status_name(can_frame_status_t status)
+{
+    switch (status) {
+    case CAN_FRAME_OK:
+        return "OK";
+    case CAN_FRAME_UNKNOWN_ID:
+        return "UNKNOWN_ID";
+    case CAN_FRAME_BAD_DLC:
+        return "BAD_DLC";
+    case CAN_FRAME_BAD_CHECKSUM:
+        return "BAD_CHECKSUM";
+    case CAN_FRAME_OUT_OF_RANGE:
+        return "OUT_OF_RANGE";
+    }
+    return "?";
+}
+
+/*
+ * The generated *_encode functions truncate toward zero; moving the value half a step away
+ * from the raw zero first makes them round to nearest. The step and zero are read off the
+ * generated decode (raw 1 and raw 0), so no factor is restated here.
+ */
+static double to_nearest_step(double value, double phys_of_raw0, double phys_of_raw1)
+{
+    return value + copysign(0.5 * (phys_of_raw1 - phys_of_raw0), value - phys_of_raw0);
+}
+
+/* Clamp to [lo, hi]; NaN becomes 0 (a status field must always carry a number). */
+static double saturate(double value, double lo, double hi)
+{
+    if (isnan(value)) {
+        return 0.0;
+    }
+    return value < lo ? lo : (value > hi ? hi : value);
+}
+
+can_frame_status_t can_frame_encode_steering_cmd(const can_steering_cmd_t *cmd, uint8_t counter,
+                                                 uint8_t out[CAN_FRAME_DLC])
+{
+    const double angle = (double)cmd->steer_angle_rad;
+    if (!isfinite(angle) || !latctl_steering_cmd_steer_angle_is_in_phys_range(angle)) {
+        return CAN_FRAME_OUT_OF_RANGE;
+    }
+    struct latctl_steering_cmd_t m;
+    (void)latctl_steering_cmd_init(&m);
+    m.steer_angle = latctl_steering_cmd_steer_angle_encode(to_nearest_step(
+        angle, latctl_steering_cmd_steer_angle_decode(0), latctl_steering_cmd_steer_angle_decode(1)));
+    m.active = cmd->active ? LATCTL_STEERING_CMD_ACTIVE_ACTIVE_CHOICE
+                           : LATCTL_STEERING_CMD_ACTIVE_INACTIVE_CHOICE;
+    m.counter = (uint8_t)(counter & 0x0Fu);
+    m.checksum = 0u;
+    uint8_t frame[CAN_FRAME_DLC];
+    if (latctl_steering_cmd_pack(frame, &m, sizeof frame) != (int)sizeof frame) {
+        return CAN_FRAME_OUT_OF_RANGE;
+    }
+    /* Pack again with the CRC of the first pass: the checksum goes wherever the DBC puts it. */
+    m.checksum = can_checksum_compute(can_steering_cmd_frame_id, frame);
+    if (latctl_steering_cmd_pack(frame, &m, sizeof frame) != (int)sizeof frame) {
+        return CAN_FRAME_OUT_OF_RANGE;
+    }
+    memcpy(out, frame, sizeof frame);
+    return CAN_FRAME_OK;
+}
+
+can_frame_status_t can_frame_encode_latctl_status(const can_latctl_status_t *status,
+                                                  uint8_t counter, uint8_t out[CAN_FRAME_DLC])
+{
+    const unsigned state = (unsigned)status->state;
+    if (state > 0xFFu || !latctl_latctl_status_state_is_in_range((uint8_t)state)) {
+        return CAN_FRAME_OUT_OF_RANGE;
+    }
+    const double lat_error = saturate((double)status->lat_error_m, LATCTL_LATCTL_STATUS_LAT_ERROR_MIN,
+                                      LATCTL_LATCTL_STATUS_LAT_ERROR_MAX);
+    const double heading_error =
+        saturate((double)status->heading_error_rad, LATCTL_LATCTL_STATUS_HEADING_ERROR_MIN,
+                 LATCTL_LATCTL_STATUS_HEADING_ERROR_MAX);
+    struct latctl_latctl_status_t m;
+    (void)latctl_latctl_status_init(&m);
+    m.state = (uint8_t)state;
+    m.faults = status->faults;
+    m.lat_error = latctl_latctl_status_lat_error_encode(
+        to_nearest_step(lat_error, latctl_latctl_status_lat_error_decode(0),
+                        latctl_latctl_status_lat_error_decode(1)));
+    m.heading_error = latctl_latctl_status_heading_error_encode(
+        to_nearest_step(heading_error, latctl_latctl_status_heading_error_decode(0),
+                        latctl_latctl_status_heading_error_decode(1)));
+    m.counter = (uint8_t)(counter & 0x0Fu);
+    m.checksum = 0u;
+    uint8_t frame[CAN_FRAME_DLC];
+    if (latctl_latctl_status_pack(frame, &m, sizeof frame) != (int)sizeof frame) {
+        return CAN_FRAME_OUT_OF_RANGE;
+    }
+    m.checksum = can_checksum_compute(can_latctl_status_frame_id, frame);
+    if (latctl_latctl_status_pack(frame, &m, sizeof frame) != (int)sizeof frame) {
+        return CAN_FRAME_OUT_OF_RANGE;
+    }
+    memcpy(out, frame, sizeof frame);
+    return CAN_FRAME_OK;
+}

@@ -1,0 +1,103 @@
+# mk/30-can.mk — the CAN layer (firmware/can/ on the codec cantools generates from dbc/latctl.dbc)
+# and the trajectory shared-memory reader/writer (firmware/shm/).
+#   CAN_LIB + CAN_INC: link $(CAN_LIB) -lm, compile with $(CAN_INC) (can_frames.h, can_counter.h,
+#                      crc8_j1850.h, and the generated latctl.h)
+#   SHM_LIB + SHM_INC: link $(SHM_LIB) (plain C11 + POSIX shm), compile with $(SHM_INC)
+# Tests: test-unit-can (cmocka: CRC, counter, frames, shm validation + seqlock stress) and
+# test-unit-can-asan (the same under ASan+UBSan); tests/python/test_dbc_codec.py and test_crc.py
+# drive $(CAN_CODEC_CLI) and run in the shared test-python target.
+
+CAN_DBC := dbc/latctl.dbc
+CAN_GEN_SRC := $(GEN)/latctl.c
+CAN_GEN_HDRS := $(GEN)/latctl.h $(GEN)/latctl_limits.h
+CAN_INC := -Ifirmware/can -I$(GEN)
+CAN_SRC := $(sort $(wildcard firmware/can/*.c))
+CAN_HDRS := $(wildcard firmware/can/*.h) $(CAN_GEN_HDRS)
+CAN_OBJ := $(patsubst firmware/can/%.c,$(OBJ)/can/%.o,$(CAN_SRC)) $(OBJ)/can/gen/latctl.o
+CAN_LIB := $(BUILD)/lib/liblatcan.a
+
+SHM_INC := -Ifirmware/shm
+SHM_SRC := $(sort $(wildcard firmware/shm/*.c))
+SHM_HDRS := $(wildcard firmware/shm/*.h) firmware/core/lat_types.h
+SHM_OBJ := $(patsubst firmware/shm/%.c,$(OBJ)/shm/%.o,$(SHM_SRC))
+SHM_LIB := $(BUILD)/lib/liblattrajshm.a
+
+# The codec is generated, never committed: cantools names everything latctl_* (--database-name).
+$(GEN)/latctl.c $(GEN)/latctl.h &: $(CAN_DBC) $(DEPS_STAMP)
+	@mkdir -p $(GEN)
+	$(VENV)/bin/python -m cantools generate_c_source --database-name latctl -o $(GEN) $(CAN_DBC)
+
+$(GEN)/latctl_limits.h: $(CAN_DBC) firmware/can/dbc_limits_gen.py $(DEPS_STAMP)
+	@mkdir -p $(GEN)
+	$(VENV)/bin/python firmware/can/dbc_limits_gen.py $(CAN_DBC) $@
+
+$(OBJ)/can/gen/latctl.o: $(CAN_GEN_SRC) $(GEN)/latctl.h
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -I$(GEN) -c $< -o $@
+
+$(OBJ)/can/%.o: firmware/can/%.c $(CAN_HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(CAN_INC) -c $< -o $@
+
+$(CAN_LIB): $(CAN_OBJ)
+	@mkdir -p $(@D)
+	rm -f $@
+	$(AR) rcs $@ $^
+
+$(OBJ)/shm/%.o: firmware/shm/%.c $(SHM_HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(SHM_INC) -c $< -o $@
+
+$(SHM_LIB): $(SHM_OBJ)
+	@mkdir -p $(@D)
+	rm -f $@
+	$(AR) rcs $@ $^
+
+# ---- tests ----------------------------------------------------------------------------------
+# codec_cli: frames in and out as hex on stdin/stdout, so the Python tests can check the C
+# layer against cantools (see tests/unit/can/codec_cli.c).
+CAN_CODEC_CLI := $(BUILD)/tests/codec_cli
+$(CAN_CODEC_CLI): tests/unit/can/codec_cli.c $(CAN_LIB) $(CAN_HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(CAN_INC) $< $(CAN_LIB) $(LDLIBS) -o $@
+
+CAN_TEST_NAMES := test_crc8 test_can_counter test_can_frames
+SHM_TEST_NAMES := test_traj_shm_check test_traj_shm_stress
+CAN_TEST_LIBS := -lcmocka -pthread $(LDLIBS)
+
+# One build per flavour: plain, and ASan+UBSan with no recovery (every report fails the test).
+CAN_ASAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+CAN_TEST_DIR := $(BUILD)/tests/can
+CAN_ASAN_DIR := $(BUILD)/tests/can-asan
+
+CAN_TEST_BINS := $(addprefix $(CAN_TEST_DIR)/,$(CAN_TEST_NAMES) $(SHM_TEST_NAMES))
+CAN_ASAN_BINS := $(addprefix $(CAN_ASAN_DIR)/,$(CAN_TEST_NAMES) $(SHM_TEST_NAMES))
+
+# Tests link the sources directly (not the libraries) so that the ASan flavour instruments them.
+CAN_TEST_SRC := $(CAN_SRC) $(CAN_GEN_SRC)
+
+$(CAN_TEST_DIR)/test_%: tests/unit/can/test_%.c $(CAN_TEST_SRC) $(CAN_HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(CAN_INC) $< $(CAN_TEST_SRC) $(CAN_TEST_LIBS) -o $@
+$(CAN_ASAN_DIR)/test_%: tests/unit/can/test_%.c $(CAN_TEST_SRC) $(CAN_HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(CAN_ASAN_FLAGS) $(CAN_INC) $< $(CAN_TEST_SRC) $(CAN_TEST_LIBS) -o $@
+
+$(CAN_TEST_DIR)/test_traj_shm_%: tests/unit/shm/test_traj_shm_%.c $(SHM_SRC) $(SHM_HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(SHM_INC) $< $(SHM_SRC) $(CAN_TEST_LIBS) -o $@
+$(CAN_ASAN_DIR)/test_traj_shm_%: tests/unit/shm/test_traj_shm_%.c $(SHM_SRC) $(SHM_HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(CAN_ASAN_FLAGS) $(SHM_INC) $< $(SHM_SRC) $(CAN_TEST_LIBS) -o $@
+
+.PHONY: test-unit-can test-unit-can-asan
+test-unit-can: $(CAN_TEST_BINS)
+	@set -e; for t in $^; do echo "-- $$t"; $$t; done
+
+test-unit-can-asan: $(CAN_ASAN_BINS)
+	@set -e; for t in $^; do echo "-- $$t"; ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 $$t; done
+
+BINS += $(CAN_LIB) $(SHM_LIB) $(CAN_CODEC_CLI)
+TESTS += test-unit-can test-unit-can-asan
+HELP_LINES += $(CAN_LIB):CAN-frames-on-the-generated-codec $(SHM_LIB):trajectory-shm-reader+writer \
+              test-unit-can:cmocka-CRC,counter,frames,shm-tests test-unit-can-asan:the-same-under-ASan+UBSan
