@@ -1,0 +1,51 @@
+/*
+ * traj_shm_seqlock.h — (internal to firmware/shm) atomic access to traj_shm_header_t.seq.
+ *
+ * The layout in traj_shm.h is a plain struct shared between processes, so `seq` is not
+ * declared _Atomic; these helpers access it through a lock-free 64-bit atomic of the same size
+ * and alignment (checked below), which is what makes cross-process use sound: a lock-free
+ * atomic works on any mapping of the same memory. Pairing (C11 fences, as in Boehm's seqlock):
+ *   writer: seq = s + 1 (relaxed); release fence; write data; seq = s + 2 (release)
+ *   reader: s1 = seq (acquire); copy data; acquire fence; s2 = seq (relaxed); ok if s1 == s2, even
+ */
+#ifndef TRAJ_SHM_SEQLOCK_H
+#define TRAJ_SHM_SEQLOCK_H
+
+#include <stdatomic.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "traj_shm.h"
+
+_Static_assert(ATOMIC_LLONG_LOCK_FREE == 2, "the shm seqlock needs a lock-free 64-bit atomic");
+_Static_assert(sizeof(atomic_uint_least64_t) == sizeof(uint64_t), "atomic seq has the plain size");
+_Static_assert(offsetof(traj_shm_header_t, seq) % _Alignof(atomic_uint_least64_t) == 0,
+               "seq is aligned for an atomic");
+
+static inline atomic_uint_least64_t *traj_shm_seq_atomic(const traj_shm_header_t *header)
+{
+    /* Read-only mappings are only ever loaded through this pointer, never stored. */
+    return (atomic_uint_least64_t *)(uintptr_t)&header->seq;
+}
+
+static inline uint64_t traj_shm_seq_load(const traj_shm_header_t *header, memory_order order)
+{
+    return (uint64_t)atomic_load_explicit(traj_shm_seq_atomic(header), order);
+}
+
+/** Writer: make seq odd (an update is under way). Returns the even value it started from. */
+static inline uint64_t traj_shm_write_begin(traj_shm_header_t *header)
+{
+    const uint64_t s = traj_shm_seq_load(header, memory_order_relaxed);
+    atomic_store_explicit(traj_shm_seq_atomic(header), s + 1u, memory_order_relaxed);
+    atomic_thread_fence(memory_order_release);
+    return s;
+}
+
+/** Writer: publish the update begun at `s` (seq = s + 2, release). */
+static inline void traj_shm_write_end(traj_shm_header_t *header, uint64_t s)
+{
+    atomic_store_explicit(traj_shm_seq_atomic(header), s + 2u, memory_order_release);
+}
+
+#endif /* TRAJ_SHM_SEQLOCK_H */
