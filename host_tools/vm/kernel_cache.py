@@ -1,0 +1,255 @@
+"""Kernel and initramfs cache for the vcan VM (stdlib only: runs before the venv exists).
+
+The host kernel has no CAN, so vcan-run boots Debian's own 6.1 kernel under qemu. This module
+fetches that kernel's package with apt (never installs it), keeps its vmlinuz and the few
+modules the VM needs, and writes a gzip'd newc initramfs holding busybox-static, those modules
+and the stage-1 init (init.sh next to this file).
+
+Cache layout (under the cache root, by default `.cache/vcan-vm/` at the repository root):
+    <kernel-release>/vmlinuz               the kernel image
+    <kernel-release>/modules/<name>.ko     the needed modules (dependency closure)
+    <kernel-release>/initramfs-<key>.gz    initramfs; <key> hashes every input of the build
+The initramfs is rebuilt when its key changes (new init.sh, builder, busybox or module set).
+"""
+
+import fcntl
+import gzip
+import hashlib
+import io
+import lzma
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+INIT_SCRIPT = HERE / "init.sh"
+BUSYBOX = Path("/bin/busybox")
+META_PACKAGE = "linux-image-amd64"
+PACKAGE_RE = re.compile(r"^linux-image-(6\.1\.0-\d+-amd64)$")
+
+# Modules always loaded, in an order that satisfies their dependencies: virtio transport,
+# the 9p root filesystem, the virtio-serial ports for the command's streams, then CAN.
+BASE_MODULES = (
+    "virtio_ring", "virtio", "virtio_pci_modern_dev", "virtio_pci_legacy_dev", "virtio_pci",
+    "virtio_console", "netfs", "fscache", "9pnet", "9pnet_virtio", "9p",
+    "can", "can-raw", "can-bcm", "can-dev", "vcan",
+)
+# Loaded only for --mtdram (mtdchar is part of mtd.ko in this kernel).
+MTD_MODULES = ("mtd", "mtdram")
+
+
+class CacheError(Exception):
+    """The kernel or initramfs could not be prepared; the message says why."""
+
+
+def default_cache_root() -> Path:
+    env = os.environ.get("VCAN_RUN_CACHE")
+    if env:
+        return Path(env)
+    return HERE.parent.parent / ".cache" / "vcan-vm"
+
+
+def _norm(name: str) -> str:
+    return name.replace("-", "_")
+
+
+def newest_kernel_package() -> str:
+    """Name of the kernel package Debian's linux-image-amd64 currently depends on."""
+    try:
+        out = subprocess.run(["apt-cache", "depends", META_PACKAGE], check=True,
+                             capture_output=True, text=True).stdout
+    except (OSError, subprocess.CalledProcessError) as exc:
+        raise CacheError(f"apt-cache depends {META_PACKAGE} failed: {exc}") from exc
+    for line in out.splitlines():
+        words = line.split()
+        if len(words) == 2 and words[0] == "Depends:" and PACKAGE_RE.match(words[1]):
+            return words[1]
+    raise CacheError(f"no linux-image-6.1.0-*-amd64 dependency in 'apt-cache depends {META_PACKAGE}'")
+
+
+def _modinfo_depends(ko: bytes) -> list:
+    """Names in the `depends=` field of a module's .modinfo section."""
+    m = re.search(rb"(?:^|\0)depends=([^\0]*)\0", ko)
+    if not m or not m.group(1):
+        return []
+    return [d for d in m.group(1).decode().split(",") if d]
+
+
+def _read_module(path: Path) -> bytes:
+    data = path.read_bytes()
+    return lzma.decompress(data) if path.name.endswith(".ko.xz") else data
+
+
+def _extract_kernel(package: str, dest: Path) -> None:
+    """Download `package`, keep its vmlinuz and the closure of the needed modules in dest."""
+    release = PACKAGE_RE.match(package).group(1)
+    with tempfile.TemporaryDirectory(prefix="vcan-vm-kernel-", dir=dest.parent) as tmp:
+        tmp = Path(tmp)
+        try:
+            subprocess.run(["apt-get", "download", "-q", "-o", "APT::Sandbox::User=root", package],
+                           cwd=tmp, check=True, stdout=subprocess.DEVNULL)
+        except (OSError, subprocess.CalledProcessError) as exc:
+            raise CacheError(f"apt-get download {package} failed: {exc}") from exc
+        debs = list(tmp.glob("*.deb"))
+        if len(debs) != 1:
+            raise CacheError(f"apt-get download {package} left {len(debs)} .deb files")
+        tree = tmp / "tree"
+        subprocess.run(["dpkg-deb", "-x", str(debs[0]), str(tree)], check=True)
+        by_name = {}
+        for ko in (tree / "lib" / "modules" / release / "kernel").rglob("*.ko*"):
+            by_name[_norm(ko.name.split(".ko")[0])] = ko
+        staging = tmp / "out"
+        (staging / "modules").mkdir(parents=True)
+        todo = [_norm(m) for m in BASE_MODULES + MTD_MODULES]
+        seen = set()
+        while todo:
+            name = todo.pop()
+            if name in seen:
+                continue
+            seen.add(name)
+            if name not in by_name:
+                raise CacheError(f"module {name} not found in {package}")
+            data = _read_module(by_name[name])
+            (staging / "modules" / f"{name}.ko").write_bytes(data)
+            todo.extend(_norm(d) for d in _modinfo_depends(data))
+        shutil.copy2(tree / "boot" / f"vmlinuz-{release}", staging / "vmlinuz")
+        (staging / "package").write_text(package + "\n")
+        if dest.exists():
+            shutil.rmtree(dest)
+        staging.rename(dest)
+
+
+def load_order(modules_dir: Path, wanted) -> list:
+    """Module names of `wanted` and their dependencies, each after what it depends on."""
+    order, done = [], set()
+
+    def visit(name, chain):
+        if name in done:
+            return
+        if name in chain:
+            raise CacheError(f"module dependency cycle through {name}")
+        path = modules_dir / f"{name}.ko"
+        if not path.exists():
+            raise CacheError(f"module {name} missing from {modules_dir}")
+        for dep in _modinfo_depends(path.read_bytes()):
+            visit(_norm(dep), chain | {name})
+        done.add(name)
+        order.append(name)
+
+    for name in wanted:
+        visit(_norm(name), frozenset())
+    return order
+
+
+class _Cpio:
+    """Writer of the newc cpio format the kernel unpacks as its initramfs."""
+
+    def __init__(self):
+        self.buf = io.BytesIO()
+        self.ino = 1
+
+    def _entry(self, name: str, mode: int, data: bytes = b"", rdev=(0, 0)):
+        raw = name.encode() + b"\0"
+        fields = (self.ino, mode, 0, 0, 1, 0, len(data), 0, 0, rdev[0], rdev[1], len(raw), 0)
+        self.ino += 1
+        self.buf.write(b"070701" + b"".join(b"%08X" % f for f in fields) + raw)
+        self.buf.write(b"\0" * (-(110 + len(raw)) % 4))
+        self.buf.write(data + b"\0" * (-len(data) % 4))
+
+    def dir(self, name):
+        self._entry(name, 0o040755)
+
+    def file(self, name, data, mode=0o644):
+        self._entry(name, 0o100000 | mode, data)
+
+    def symlink(self, name, target):
+        self._entry(name, 0o120777, target.encode())
+
+    def chardev(self, name, major, minor):
+        self._entry(name, 0o020600, rdev=(major, minor))
+
+    def finish(self) -> bytes:
+        self._entry("TRAILER!!!", 0)
+        return self.buf.getvalue()
+
+
+def _initramfs_key(kdir: Path) -> str:
+    h = hashlib.sha256()
+    for path in [Path(__file__).resolve(), INIT_SCRIPT, BUSYBOX, kdir / "package"]:
+        h.update(path.name.encode() + b"\0" + path.read_bytes())
+    for ko in sorted((kdir / "modules").iterdir()):
+        h.update(ko.name.encode() + b"\0" + ko.read_bytes())
+    return h.hexdigest()[:16]
+
+
+def _write_initramfs(kdir: Path, target: Path) -> None:
+    cpio = _Cpio()
+    for d in ("bin", "dev", "proc", "sys", "newroot", "modules"):
+        cpio.dir(d)
+    cpio.chardev("dev/console", 5, 1)
+    cpio.chardev("dev/null", 1, 3)
+    cpio.file("bin/busybox", BUSYBOX.read_bytes(), 0o755)
+    cpio.symlink("bin/sh", "busybox")
+    cpio.file("init", INIT_SCRIPT.read_bytes(), 0o755)
+    base = load_order(kdir / "modules", BASE_MODULES)
+    mtd = [m for m in load_order(kdir / "modules", MTD_MODULES) if m not in base]
+    cpio.file("modules/base.order", ("\n".join(base) + "\n").encode())
+    cpio.file("modules/mtd.order", ("\n".join(mtd) + "\n").encode())
+    for ko in sorted((kdir / "modules").iterdir()):
+        cpio.file(f"modules/{ko.name}", ko.read_bytes())
+    tmp = target.with_suffix(".tmp")
+    tmp.write_bytes(gzip.compress(cpio.finish(), compresslevel=6, mtime=0))
+    tmp.rename(target)
+
+
+def prepare(cache_root: Path = None, log=sys.stderr):
+    """Return (vmlinuz, initramfs) paths, downloading/building whatever is missing or stale.
+
+    Safe to call from several processes at once (a lock file serialises the builders). Prints
+    one progress line to `log` when it has to build something.
+    """
+    root = Path(cache_root) if cache_root else default_cache_root()
+    root.mkdir(parents=True, exist_ok=True)
+    with open(root / ".lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        started = time.monotonic()
+        built = False
+        try:
+            package = newest_kernel_package()
+        except CacheError:
+            cached = sorted(root.glob("6.1.0-*-amd64/package"))
+            if not cached:
+                raise
+            package = cached[-1].read_text().strip()
+        kdir = root / PACKAGE_RE.match(package).group(1)
+        if not (kdir / "package").exists():
+            print(f"vcan-run: first use: fetching {package} and building the VM initramfs "
+                  f"into {root} ...", file=log, flush=True)
+            built = True
+            _extract_kernel(package, kdir)
+        initramfs = kdir / f"initramfs-{_initramfs_key(kdir)}.gz"
+        if not initramfs.exists():
+            if not built:
+                print(f"vcan-run: inputs changed: rebuilding {initramfs.name}", file=log, flush=True)
+                built = True
+            for old in kdir.glob("initramfs-*.gz"):
+                old.unlink()
+            _write_initramfs(kdir, initramfs)
+        if built:
+            print(f"vcan-run: VM cache ready in {time.monotonic() - started:.1f} s", file=log,
+                  flush=True)
+        return kdir / "vmlinuz", initramfs
+
+
+if __name__ == "__main__":
+    try:
+        kernel, initrd = prepare()
+    except CacheError as exc:
+        sys.exit(f"vcan-vm cache: {exc}")
+    print(kernel)
+    print(initrd)
