@@ -172,8 +172,9 @@ def limit(delta: float, last: float, max_steer: float, max_rate: float,
 
 
 def cycle(ctx: Context, vf: VehicleFile, gain_fn: GainFn, traj: Trajectory, st: State,
-          dt: float) -> Result:
-    """One control cycle: predict → nearest → errors → K(vx) → feedforward → output → limits."""
+          dt: float, use_feedforward: bool = True) -> Result:
+    """One control cycle: predict → nearest → errors → K(vx) → feedforward → output → limits.
+    use_feedforward=False drops δ_f (to show what it is for; the core always applies it)."""
     res = Result(delta=ctx.last_delta)
     if not all(math.isfinite(v) for v in (st.phi, st.vx, st.vy, st.yaw_rate)):
         res.flags = FLAG_BAD_INPUT
@@ -193,7 +194,7 @@ def cycle(ctx: Context, vf: VehicleFile, gain_fn: GainFn, traj: Trajectory, st: 
         flags |= FLAG_CURV_GUARD
     res.k_r = float(traj.points[i, 3])
     res.k = np.asarray(gain_fn(st.vx), dtype=float)
-    res.delta_ff = feedforward(vf, st.vx, res.k_r, res.k)
+    res.delta_ff = feedforward(vf, st.vx, res.k_r, res.k) if use_feedforward else 0.0
     res.delta_unlimited = res.delta_ff - float(res.k @ res.e)
     if not (math.isfinite(dt) and dt > 0) or not np.all(np.isfinite(res.e)):
         flags |= FLAG_BAD_INPUT

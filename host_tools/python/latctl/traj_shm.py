@@ -104,6 +104,8 @@ class _Mapping:
         finally:
             os.close(fd)
         self.size = size
+        # seq is one aligned 8-byte word: each load and store of it is a single access
+        self._words = memoryview(self.mm)[:HEADER_BYTES].cast("Q")
         if fresh:
             _IDENT.pack_into(self.mm, 0, MAGIC, VERSION, HEADER_BYTES,
                              (size - HEADER_BYTES) // POINT_BYTES, 0)
@@ -116,8 +118,6 @@ class _Mapping:
             self.close()
             raise TrajShmError(f"{self.path}: capacity {cap} does not fit in {size} bytes")
         self.capacity = cap
-        # seq is one aligned 8-byte word: each load and store of it is a single access
-        self._words = memoryview(self.mm)[:HEADER_BYTES].cast("Q")
 
     def load_seq(self) -> int:
         return int(self._words[_OFF_SEQ // 8])
