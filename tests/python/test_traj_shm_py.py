@@ -67,6 +67,21 @@ def test_errors_are_reported(shm_name):
         traj_shm.shm_path("/a/b")
 
 
+def test_writer_grows_and_reader_follows(shm_name):
+    with traj_shm.TrajShmWriter(shm_name, capacity=4) as w:
+        w.publish(paths.straight(1.5, 0.5).as_array())
+    with traj_shm.TrajShmReader(shm_name) as r:
+        assert r.snapshot().count == 4 and r.capacity == 4
+        with traj_shm.TrajShmWriter(shm_name, capacity=10) as w:
+            assert w.capacity == 10
+            w.publish(paths.straight(3.5, 0.5).as_array())
+        s = r.snapshot()
+        assert (s.count, r.capacity, s.seq) == (8, 10, 6)  # publish, grow, publish
+        np.testing.assert_allclose(s.points[:, 0], np.arange(8) * 0.5)
+    with traj_shm.TrajShmWriter(shm_name, capacity=6) as w:
+        assert w.capacity == 10  # never shrunk
+
+
 def test_touch_refreshes_time_and_keeps_points(shm_name):
     mp = paths.circle(20.0).as_array()
     with traj_shm.TrajShmWriter(shm_name) as w, traj_shm.TrajShmReader(shm_name) as r:

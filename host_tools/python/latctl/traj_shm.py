@@ -134,8 +134,37 @@ class TrajShmWriter:
     """Creates (if needed) and updates the object. One writer at a time."""
 
     def __init__(self, name: str = DEFAULT_NAME, capacity: int | None = None) -> None:
+        """Open `name`, creating it with room for `capacity` points (default DEFAULT_CAPACITY)
+        or growing an existing, smaller one (never shrinking it: a reader mapping past the end
+        of a shrunk object would fault). Refuses an object that is not a v1 trajectory."""
+        self._name = name
         self._m = _Mapping(name, writable=True, capacity=capacity)
+        if capacity is not None and capacity > self._m.capacity:
+            self._grow(capacity)
         self.capacity = self._m.capacity
+
+    def _grow(self, capacity: int) -> None:
+        fd = os.open(self._m.path, os.O_RDWR)
+        try:
+            os.ftruncate(fd, HEADER_BYTES + POINT_BYTES * capacity)  # larger before announced
+        finally:
+            os.close(fd)
+        self._m.close()
+        self._m = _Mapping(self._name, writable=True)
+        # a capacity change is an update like any other: readers see it whole, then remap
+        busy = self._begin()
+        struct.pack_into("<I", self._m.mm, 8, capacity)
+        self._m.store_seq(busy + 1)
+        self._m.capacity = capacity
+
+    def _begin(self) -> int:
+        """Make seq odd (readers back off) and return it. seq only grows, so a reader never
+        sees an old value again; an odd seq left by a writer that died mid-update is stepped
+        over, not reused."""
+        seq = self._m.load_seq()
+        busy = seq + 1 if seq % 2 == 0 else seq + 2
+        self._m.store_seq(busy)
+        return busy
 
     def publish_local(self, origin_x_mm: int, origin_y_mm: int, points: np.ndarray,
                       publish_time_ns: int | None = None) -> int:
@@ -147,11 +176,7 @@ class TrajShmWriter:
             raise TrajShmError(f"need (N≤{self.capacity}, 4) points, got {pts.shape}")
         t = time.clock_gettime_ns(time.CLOCK_MONOTONIC) if publish_time_ns is None \
             else publish_time_ns
-        seq = self._m.load_seq()
-        # odd: readers back off. seq only grows, so a reader never sees an old value again; an
-        # odd seq left by a writer that died mid-update is stepped over, not reused
-        busy = seq + 1 if seq % 2 == 0 else seq + 2
-        self._m.store_seq(busy)
+        busy = self._begin()
         _BODY.pack_into(self._m.mm, _OFF_BODY, n, 0, t, origin_x_mm, origin_y_mm)
         self._m.mm[HEADER_BYTES:HEADER_BYTES + POINT_BYTES * n] = pts.tobytes()
         self._m.store_seq(busy + 1)  # even: stable
@@ -185,6 +210,7 @@ class TrajShmReader:
     """Maps the object read-only and takes consistent snapshots of it."""
 
     def __init__(self, name: str = DEFAULT_NAME) -> None:
+        self._name = name
         self._m = _Mapping(name, writable=False)
         self.capacity = self._m.capacity
 
@@ -193,10 +219,16 @@ class TrajShmReader:
 
     def try_snapshot(self) -> Snapshot | None:
         """One attempt: a consistent copy, or None if a write was in progress or overlapped."""
-        mm = self._m.mm
         s1 = self._m.load_seq()
         if s1 % 2:
             return None
+        if struct.unpack_from("<I", self._m.mm, 8)[0] > self.capacity:
+            # the writer grew the object: map its new size, the caller retries
+            self._m.close()
+            self._m = _Mapping(self._name, writable=False)
+            self.capacity = self._m.capacity
+            return None
+        mm = self._m.mm
         count, _, t, ox, oy = _BODY.unpack_from(mm, _OFF_BODY)
         n = min(count, self.capacity)
         raw = mm[HEADER_BYTES:HEADER_BYTES + POINT_BYTES * n]
