@@ -179,13 +179,21 @@ can_frame_status_t can_frame_encode_steering_cmd(const can_steering_cmd_t *cmd, 
                                                  uint8_t out[CAN_FRAME_DLC])
 {
     const double angle = (double)cmd->steer_angle_rad;
-    if (!isfinite(angle) || !latctl_steering_cmd_steer_angle_is_in_phys_range(angle)) {
+    const double raw0 = latctl_steering_cmd_steer_angle_decode(0);
+    const double raw1 = latctl_steering_cmd_steer_angle_decode(1);
+    const double step = raw1 - raw0;
+    /* Within one step of the range the encoder cannot overflow its raw type; whether the
+     * rounded raw value is in range decides (so 0.8f, a hair above 0.8, is sent as 0.8). */
+    if (!isfinite(angle) || angle < LATCTL_STEERING_CMD_STEER_ANGLE_MIN - step ||
+        angle > LATCTL_STEERING_CMD_STEER_ANGLE_MAX + step) {
         return CAN_FRAME_OUT_OF_RANGE;
     }
     struct latctl_steering_cmd_t m;
     (void)latctl_steering_cmd_init(&m);
-    m.steer_angle = latctl_steering_cmd_steer_angle_encode(to_nearest_step(
-        angle, latctl_steering_cmd_steer_angle_decode(0), latctl_steering_cmd_steer_angle_decode(1)));
+    m.steer_angle = latctl_steering_cmd_steer_angle_encode(to_nearest_step(angle, raw0, raw1));
+    if (!latctl_steering_cmd_steer_angle_is_in_range(m.steer_angle)) {
+        return CAN_FRAME_OUT_OF_RANGE;
+    }
     m.active = cmd->active ? LATCTL_STEERING_CMD_ACTIVE_ACTIVE_CHOICE
                            : LATCTL_STEERING_CMD_ACTIVE_INACTIVE_CHOICE;
     m.counter = (uint8_t)(counter & 0x0Fu);

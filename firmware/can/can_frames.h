@@ -97,7 +97,7 @@ extern const uint32_t can_steering_cmd_frame_id;
 extern const uint32_t can_latctl_status_frame_id;
 
 typedef struct {
-    float steer_angle_rad; /**< front-wheel δ, positive = left, must be finite and in -0.8..0.8 */
+    float steer_angle_rad; /**< front-wheel δ, positive = left, finite, -0.8..0.8 */
     bool active;           /**< true = apply the angle */
 } can_steering_cmd_t;
 
@@ -118,7 +118,8 @@ typedef struct {
 
 /**
  * Fill `out` (8 bytes) with STEERING_CMD: the angle rounded to the nearest 1e-4 rad, ACTIVE,
- * COUNTER = counter & 15, CHECKSUM. A non-finite or out-of-range angle is never saturated
+ * COUNTER = counter & 15, CHECKSUM. An angle is in range when it rounds into -0.8..0.8 (so the
+ * float 0.8f is). A non-finite or out-of-range angle is never saturated
  * (a command is sent as asked or not at all): returns CAN_FRAME_OUT_OF_RANGE and leaves `out`
  * unchanged; the caller then sends ACTIVE = 0 with an angle it knows to be valid.
  */

@@ -85,7 +85,12 @@ static uint32_t mapped_capacity(const traj_shm_reader_t *r)
 static bool copy_consistent(const traj_shm_reader_t *r, traj_shm_header_t *hdr,
                             lat_traj_point_t *points, uint32_t points_cap)
 {
-    const uint64_t s1 = traj_shm_seq_load(r->header, memory_order_acquire);
+    /* Wait out a write in progress with cheap loads, then copy at once: the gap between two
+     * back-to-back writes is the reader's only chance, so it must not be spent retrying. */
+    uint64_t s1 = traj_shm_seq_load(r->header, memory_order_acquire);
+    for (unsigned spin = 0; (s1 & 1u) != 0u && spin < TRAJ_SHM_SPIN_LOADS; ++spin) {
+        s1 = traj_shm_seq_load(r->header, memory_order_acquire);
+    }
     if ((s1 & 1u) != 0u) {
         return false;
     }

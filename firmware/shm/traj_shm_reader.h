@@ -18,8 +18,11 @@
 #include "traj_shm.h"
 #include "traj_shm_check.h"
 
-/** How many times a snapshot retries while the writer is mid-update before it says BUSY. */
-#define TRAJ_SHM_SNAPSHOT_TRIES 16u
+/** How many copies a snapshot tries while the writer keeps updating before it says BUSY. */
+#define TRAJ_SHM_SNAPSHOT_TRIES 8u
+
+/** Before each copy, how many seq loads the reader spends waiting for a write to finish. */
+#define TRAJ_SHM_SPIN_LOADS 4096u
 
 typedef struct {
     int fd;                          /**< -1 when closed */

@@ -1,0 +1,253 @@
+/*
+ * test_can_frames.c — the statuses and SI values of can_frames.h. Input frames are built with
+ * the cantools-generated packer (the DBC's layout, not this layer's code) and sealed with the
+ * checksum rule; bit-level agreement with cantools itself is tests/python/test_dbc_codec.py.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "can_frames.h"
+#include "latctl.h"
+
+static void seal(uint32_t id, uint8_t frame[CAN_FRAME_DLC])
+{
+    frame[CAN_CHECKSUM_BYTE] = can_checksum_compute(id, frame);
+}
+
+static void speed_frame(int16_t vx_raw, int16_t vy_raw, uint8_t counter, uint8_t frame[CAN_FRAME_DLC])
+{
+    const struct latctl_vehicle_speed_t m = {.vx = vx_raw, .vy = vy_raw, .counter = counter};
+    assert_int_equal(latctl_vehicle_speed_pack(frame, &m, CAN_FRAME_DLC), CAN_FRAME_DLC);
+    seal(LATCTL_VEHICLE_SPEED_FRAME_ID, frame);
+}
+
+static void decodes_speed_in_si(void **state)
+{
+    (void)state;
+    uint8_t f[CAN_FRAME_DLC];
+    speed_frame(1234, -2000, 7, f);
+    can_input_frame_t out;
+    assert_int_equal(can_frame_decode_input(LATCTL_VEHICLE_SPEED_FRAME_ID, f, sizeof f, &out),
+                     CAN_FRAME_OK);
+    assert_int_equal(out.kind, CAN_INPUT_VEHICLE_SPEED);
+    assert_int_equal(out.counter, 7);
+    assert_null(out.bad_signal);
+    assert_float_equal(out.u.vehicle_speed.vx_m_s, 12.34, 1e-6);
+    assert_float_equal(out.u.vehicle_speed.vy_m_s, -20.0, 1e-6);
+}
+
+static void decodes_pose_to_exact_millimetres(void **state)
+{
+    (void)state;
+    const int32_t xs[] = {-33554432, -1, 0, 1, 123456789 % 33554431, 33554431};
+    for (size_t i = 0; i < sizeof xs / sizeof xs[0]; ++i) {
+        uint8_t f[CAN_FRAME_DLC];
+        const struct latctl_pose_xy_t m = {.x = xs[i], .y = -xs[i] / 2, .counter = 3};
+        assert_int_equal(latctl_pose_xy_pack(f, &m, sizeof f), CAN_FRAME_DLC);
+        seal(LATCTL_POSE_XY_FRAME_ID, f);
+        can_input_frame_t out;
+        assert_int_equal(can_frame_decode_input(LATCTL_POSE_XY_FRAME_ID, f, sizeof f, &out),
+                         CAN_FRAME_OK);
+        assert_int_equal(out.u.pose_xy.x_mm, xs[i]);
+        assert_int_equal(out.u.pose_xy.y_mm, -xs[i] / 2);
+    }
+}
+
+static void unknown_ids_are_refused(void **state)
+{
+    (void)state;
+    uint8_t f[CAN_FRAME_DLC];
+    speed_frame(0, 0, 0, f);
+    can_input_frame_t out;
+    const uint32_t ids[] = {0x0FFu, 0x104u, LATCTL_STEERING_CMD_FRAME_ID,
+                            LATCTL_VEHICLE_SPEED_FRAME_ID | 0x80000000u /* CAN_EFF_FLAG */};
+    for (size_t i = 0; i < sizeof ids / sizeof ids[0]; ++i) {
+        assert_int_equal(can_frame_decode_input(ids[i], f, sizeof f, &out), CAN_FRAME_UNKNOWN_ID);
+    }
+}
+
+static void wrong_length_is_bad_dlc(void **state)
+{
+    (void)state;
+    uint8_t f[CAN_FRAME_DLC + 1] = {0};
+    speed_frame(0, 0, 0, f);
+    can_input_frame_t out;
+    for (size_t len = 0; len <= CAN_FRAME_DLC + 1; ++len) {
+        const can_frame_status_t st = can_frame_decode_input(LATCTL_YAW_RATE_FRAME_ID, f, len, &out);
+        assert_int_equal(st, len == CAN_FRAME_DLC ? CAN_FRAME_BAD_CHECKSUM : CAN_FRAME_BAD_DLC);
+    }
+    assert_int_equal(can_frame_decode_input(LATCTL_YAW_RATE_FRAME_ID, NULL, 0, &out),
+                     CAN_FRAME_BAD_DLC);
+}
+
+static void every_single_bit_flip_is_a_bad_checksum(void **state)
+{
+    (void)state;
+    uint8_t f[CAN_FRAME_DLC];
+    speed_frame(1500, 30, 9, f);
+    for (unsigned bit = 0; bit < 8u * CAN_FRAME_DLC; ++bit) {
+        uint8_t g[CAN_FRAME_DLC];
+        memcpy(g, f, sizeof g);
+        g[bit / 8u] = (uint8_t)(g[bit / 8u] ^ (1u << (bit % 8u)));
+        can_input_frame_t out;
+        assert_int_equal(can_frame_decode_input(LATCTL_VEHICLE_SPEED_FRAME_ID, g, sizeof g, &out),
+                         CAN_FRAME_BAD_CHECKSUM);
+    }
+    /* The same payload under another ID has another checksum. */
+    can_input_frame_t out;
+    assert_int_equal(can_frame_decode_input(LATCTL_YAW_RATE_FRAME_ID, f, sizeof f, &out),
+                     CAN_FRAME_BAD_CHECKSUM);
+}
+
+static void out_of_range_names_the_signal(void **state)
+{
+    (void)state;
+    can_input_frame_t out;
+    uint8_t f[CAN_FRAME_DLC];
+    speed_frame(7001, 0, 0, f); /* 70.01 m/s */
+    assert_int_equal(can_frame_decode_input(LATCTL_VEHICLE_SPEED_FRAME_ID, f, sizeof f, &out),
+                     CAN_FRAME_OUT_OF_RANGE);
+    assert_string_equal(out.bad_signal, "VX");
+    assert_float_equal(out.u.vehicle_speed.vx_m_s, 70.01, 1e-5);
+    speed_frame(-1001, 0, 0, f);
+    assert_int_equal(can_frame_decode_input(LATCTL_VEHICLE_SPEED_FRAME_ID, f, sizeof f, &out),
+                     CAN_FRAME_OUT_OF_RANGE);
+    assert_string_equal(out.bad_signal, "VX");
+    speed_frame(7000, -2001, 0, f);
+    assert_int_equal(can_frame_decode_input(LATCTL_VEHICLE_SPEED_FRAME_ID, f, sizeof f, &out),
+                     CAN_FRAME_OUT_OF_RANGE);
+    assert_string_equal(out.bad_signal, "VY");
+
+    const struct latctl_yaw_rate_t y = {.yaw_rate = 25001};
+    assert_int_equal(latctl_yaw_rate_pack(f, &y, sizeof f), CAN_FRAME_DLC);
+    seal(LATCTL_YAW_RATE_FRAME_ID, f);
+    assert_int_equal(can_frame_decode_input(LATCTL_YAW_RATE_FRAME_ID, f, sizeof f, &out),
+                     CAN_FRAME_OUT_OF_RANGE);
+    assert_string_equal(out.bad_signal, "YAW_RATE");
+
+    const struct latctl_pose_heading_t h = {.heading = -31417};
+    assert_int_equal(latctl_pose_heading_pack(f, &h, sizeof f), CAN_FRAME_DLC);
+    seal(LATCTL_POSE_HEADING_FRAME_ID, f);
+    assert_int_equal(can_frame_decode_input(LATCTL_POSE_HEADING_FRAME_ID, f, sizeof f, &out),
+                     CAN_FRAME_OUT_OF_RANGE);
+    assert_string_equal(out.bad_signal, "HEADING");
+}
+
+static void ids_and_names_of_inputs(void **state)
+{
+    (void)state;
+    assert_int_equal(can_input_frame_id(CAN_INPUT_VEHICLE_SPEED), 0x100);
+    assert_int_equal(can_input_frame_id(CAN_INPUT_POSE_HEADING), 0x103);
+    assert_int_equal(can_input_frame_id(CAN_INPUT_KINDS), 0);
+    assert_string_equal(can_input_name(CAN_INPUT_POSE_XY), "POSE_XY");
+    assert_string_equal(can_frame_status_name(CAN_FRAME_BAD_CHECKSUM), "BAD_CHECKSUM");
+}
+
+static struct latctl_steering_cmd_t unpack_steer(const uint8_t f[CAN_FRAME_DLC])
+{
+    struct latctl_steering_cmd_t m;
+    assert_int_equal(latctl_steering_cmd_unpack(&m, f, CAN_FRAME_DLC), 0);
+    assert_true(can_checksum_matches(LATCTL_STEERING_CMD_FRAME_ID, f));
+    return m;
+}
+
+static void steering_cmd_rounds_to_nearest_and_fills_counter_and_checksum(void **state)
+{
+    (void)state;
+    static const struct {
+        float angle;
+        int16_t raw;
+    } cases[] = {{0.0f, 0}, {0.00006f, 1}, {-0.00006f, -1}, {0.00004f, 0}, {0.12345f, 1235},
+                 {0.8f, 8000}, {-0.8f, -8000}};
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        uint8_t f[CAN_FRAME_DLC];
+        const can_steering_cmd_t cmd = {.steer_angle_rad = cases[i].angle, .active = true};
+        assert_int_equal(can_frame_encode_steering_cmd(&cmd, 17, f), CAN_FRAME_OK);
+        const struct latctl_steering_cmd_t m = unpack_steer(f);
+        assert_int_equal(m.steer_angle, cases[i].raw);
+        assert_int_equal(m.active, 1);
+        assert_int_equal(m.counter, 1); /* 17 & 15 */
+    }
+}
+
+static void steering_cmd_refuses_out_of_range_and_non_finite(void **state)
+{
+    (void)state;
+    const float bad[] = {0.80006f, -0.80006f, -0.9f, NAN, INFINITY, -INFINITY};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+        uint8_t f[CAN_FRAME_DLC] = {0xA5, 0xA5, 0xA5, 0xA5, 0xA5, 0xA5, 0xA5, 0xA5};
+        const can_steering_cmd_t cmd = {.steer_angle_rad = bad[i], .active = false};
+        assert_int_equal(can_frame_encode_steering_cmd(&cmd, 0, f), CAN_FRAME_OUT_OF_RANGE);
+        for (size_t b = 0; b < CAN_FRAME_DLC; ++b) {
+            assert_int_equal(f[b], 0xA5); /* untouched */
+        }
+    }
+}
+
+static struct latctl_latctl_status_t encode_status(const can_latctl_status_t *st)
+{
+    uint8_t f[CAN_FRAME_DLC];
+    assert_int_equal(can_frame_encode_latctl_status(st, 5, f), CAN_FRAME_OK);
+    assert_true(can_checksum_matches(LATCTL_LATCTL_STATUS_FRAME_ID, f));
+    struct latctl_latctl_status_t m;
+    assert_int_equal(latctl_latctl_status_unpack(&m, f, sizeof f), 0);
+    assert_int_equal(m.counter, 5);
+    return m;
+}
+
+static void status_saturates_errors_and_sends_nan_as_zero(void **state)
+{
+    (void)state;
+    const can_latctl_status_t normal = {.state = CAN_STATE_ACTIVE, .faults = 0x2041,
+                                        .lat_error_m = -0.1234f, .heading_error_rad = 0.05f};
+    struct latctl_latctl_status_t m = encode_status(&normal);
+    assert_int_equal(m.state, 2);
+    assert_int_equal(m.faults, 0x2041);
+    assert_int_equal(m.lat_error, -123);
+    assert_int_equal(m.heading_error, 500);
+
+    const can_latctl_status_t wild = {.state = CAN_STATE_FAULT, .faults = 0xFFFF,
+                                      .lat_error_m = 1e9f, .heading_error_rad = -INFINITY};
+    m = encode_status(&wild);
+    assert_int_equal(m.faults, 0xFFFF);
+    assert_int_equal(m.lat_error, 32767);
+    assert_int_equal(m.heading_error, -31416);
+
+    const can_latctl_status_t nan = {.state = CAN_STATE_INIT, .lat_error_m = NAN,
+                                     .heading_error_rad = NAN};
+    m = encode_status(&nan);
+    assert_int_equal(m.lat_error, 0);
+    assert_int_equal(m.heading_error, 0);
+}
+
+static void status_refuses_unknown_state(void **state)
+{
+    (void)state;
+    uint8_t f[CAN_FRAME_DLC];
+    const can_latctl_status_t st = {.state = (can_latctl_state_t)4};
+    assert_int_equal(can_frame_encode_latctl_status(&st, 0, f), CAN_FRAME_OUT_OF_RANGE);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(decodes_speed_in_si),
+        cmocka_unit_test(decodes_pose_to_exact_millimetres),
+        cmocka_unit_test(unknown_ids_are_refused),
+        cmocka_unit_test(wrong_length_is_bad_dlc),
+        cmocka_unit_test(every_single_bit_flip_is_a_bad_checksum),
+        cmocka_unit_test(out_of_range_names_the_signal),
+        cmocka_unit_test(ids_and_names_of_inputs),
+        cmocka_unit_test(steering_cmd_rounds_to_nearest_and_fills_counter_and_checksum),
+        cmocka_unit_test(steering_cmd_refuses_out_of_range_and_non_finite),
+        cmocka_unit_test(status_saturates_errors_and_sends_nan_as_zero),
+        cmocka_unit_test(status_refuses_unknown_state),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
