@@ -17,3 +17,51 @@ $(CORE_LIB): $(CORE_OBJ)
 
 BINS += $(CORE_LIB)
 HELP_LINES += $(CORE_LIB):the-controller-core-library
+
+# --- unit tests (cmocka): one binary runs every group in tests/unit/core/ ---
+# The tests compute their oracles in double on purpose, hence -Wno-double-promotion there;
+# the core itself always builds with the full $(CFLAGS).
+CORE_TEST_SRC := $(sort $(wildcard tests/unit/core/*.c))
+CORE_TEST_CFLAGS = $(CFLAGS) -Wno-double-promotion $(CORE_INC)
+CORE_TEST_LIBS := -lcmocka -lz -lm
+CORE_TEST_BIN := $(BIN)/test-unit-core
+
+$(OBJ)/tests/core/%.o: tests/unit/core/%.c tests/unit/core/core_test.h $(wildcard firmware/core/*.h)
+	@mkdir -p $(@D)
+	$(CC) $(CORE_TEST_CFLAGS) -c $< -o $@
+
+$(CORE_TEST_BIN): $(patsubst tests/unit/core/%.c,$(OBJ)/tests/core/%.o,$(CORE_TEST_SRC)) $(CORE_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -o $@ $^ $(CORE_TEST_LIBS)
+
+# Same sources with ASan + UBSan, no recovery; every object in its own tree.
+SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+CORE_ASAN_BIN := $(BIN)/test-unit-core-asan
+CORE_ASAN_OBJ := $(patsubst firmware/core/%.c,$(OBJ)/asan/core/%.o,$(CORE_SRC)) \
+                 $(patsubst tests/unit/core/%.c,$(OBJ)/asan/tests/core/%.o,$(CORE_TEST_SRC))
+
+$(OBJ)/asan/core/%.o: firmware/core/%.c $(wildcard firmware/core/*.h)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(SAN_FLAGS) $(CORE_INC) -c $< -o $@
+
+$(OBJ)/asan/tests/core/%.o: tests/unit/core/%.c tests/unit/core/core_test.h $(wildcard firmware/core/*.h)
+	@mkdir -p $(@D)
+	$(CC) $(CORE_TEST_CFLAGS) $(SAN_FLAGS) -c $< -o $@
+
+$(CORE_ASAN_BIN): $(CORE_ASAN_OBJ)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(SAN_FLAGS) -o $@ $^ $(CORE_TEST_LIBS)
+
+.PHONY: test-unit-core test-unit-core-asan test-unit-core-valgrind
+test-unit-core: $(CORE_TEST_BIN)
+	$(CORE_TEST_BIN)
+
+test-unit-core-asan: $(CORE_ASAN_BIN)
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 $(CORE_ASAN_BIN)
+
+test-unit-core-valgrind: $(CORE_TEST_BIN)
+	valgrind --quiet --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all $(CORE_TEST_BIN)
+
+TESTS += test-unit-core test-unit-core-asan test-unit-core-valgrind
+HELP_LINES += test-unit-core:cmocka-tests-of-the-core test-unit-core-asan:the-same-under-ASan+UBSan \
+              test-unit-core-valgrind:the-same-under-valgrind

@@ -3,10 +3,13 @@
 
 #include <math.h>
 
-/* 2π split into the float nearest it and the remainder (Cody–Waite), so subtracting whole
- * turns does not add the 1.7e-7 rad error of the float constant once per turn. */
-#define TWO_PI_HI 6.28318548202514648f
-#define TWO_PI_LO (-1.74845553146951715e-7f)
+/* 2π in three parts (Cody–Waite): HI and MID have 12 significant bits, so turns·HI and
+ * turns·MID are exact for |turns| < 4096, and a − turns·HI is exact (Sterbenz); only the
+ * small MID and LO terms round. One float constant for 2π would add its 1.7e-7 rad error per
+ * turn and round the product. */
+#define TWO_PI_HI 6.283203125f
+#define TWO_PI_MID (-1.7814338207244873e-05f)
+#define TWO_PI_LO (-3.4822065231310262e-09f)
 
 float lat_angle_wrap(float angle_rad)
 {
@@ -17,7 +20,7 @@ float lat_angle_wrap(float angle_rad)
         return NAN;
     }
     const float turns = roundf(angle_rad / LAT_TWO_PI_F);
-    float r = (angle_rad - turns * TWO_PI_HI) - turns * TWO_PI_LO;
+    float r = ((angle_rad - turns * TWO_PI_HI) - turns * TWO_PI_MID) - turns * TWO_PI_LO;
     if (r <= -LAT_PI_F) {
         r += LAT_TWO_PI_F;
     } else if (r > LAT_PI_F) {

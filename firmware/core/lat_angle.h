@@ -10,9 +10,10 @@
 
 /**
  * `angle_rad` wrapped to (−LAT_PI_F, LAT_PI_F]: a value already inside is returned unchanged
- * (bit-exact); otherwise a multiple of 2π is removed with a two-part constant, so the result is
- * within a few ulps of the exact reduction for |angle| up to ~1e4 rad. −LAT_PI_F maps to
- * +LAT_PI_F. NaN and ±inf give NaN. Pure; cost: one division and a few multiplies.
+ * (bit-exact); otherwise the nearest multiple of the exact 2π is removed (three-part constant),
+ * so the result is within ~2 ulps of the exact reduction for |angle| < 25 000 rad. (So −LAT_PI_F,
+ * which is just below −π, maps to −LAT_PI_F + 2π = 3.1415925, not to +LAT_PI_F.) NaN and ±inf
+ * give NaN. Pure; cost: one division, a roundf and a few multiplies.
  */
 float lat_angle_wrap(float angle_rad);
 

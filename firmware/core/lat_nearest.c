@@ -1,16 +1,20 @@
 /* lat_nearest.c — windowed nearest-point search with a full-search fallback. */
 #include "lat_nearest.h"
 
+#include <math.h>
+
 lat_nearest_t lat_nearest_in_range(const lat_traj_point_t *points, uint32_t first, uint32_t last,
                                    float x_m, float y_m)
 {
-    lat_nearest_t best = { .index = first, .dist2_m2 = 0.0f, .full_search = false };
+    /* a point with a NaN coordinate never compares less, so it is never chosen (unless all
+     * are, then `first`); window and full search agree on that too */
+    lat_nearest_t best = { .index = first, .dist2_m2 = INFINITY, .full_search = false };
     for (uint32_t i = first; i <= last; i++) {
         const float dx = x_m - points[i].x_m;
         const float dy = y_m - points[i].y_m;
         const float d2 = dx * dx + dy * dy;
         /* strict: the first (lowest) index keeps a tie */
-        if (i == first || d2 < best.dist2_m2) {
+        if (d2 < best.dist2_m2) {
             best.index = i;
             best.dist2_m2 = d2;
         }

@@ -29,7 +29,9 @@ typedef struct {
 
 /**
  * Full search over points[first … last] (inclusive, first ≤ last < the array's length) for the
- * point nearest to (x_m, y_m) in the local frame. Lowest index wins a tie. Cost O(last − first).
+ * point nearest to (x_m, y_m) in the local frame. Lowest index wins a tie; points whose
+ * squared distance is NaN are skipped (if every one is, `first` with dist2 = +inf is returned).
+ * Cost O(last − first).
  */
 lat_nearest_t lat_nearest_in_range(const lat_traj_point_t *points, uint32_t first, uint32_t last,
                                    float x_m, float y_m);

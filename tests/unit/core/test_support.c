@@ -1,0 +1,105 @@
+/* test_support.c — shared helpers of the core tests (see core_test.h). */
+#include "core_test.h"
+
+#include <string.h>
+#include <zlib.h>
+
+double test_rng_uniform(test_rng_t *rng, double lo, double hi)
+{
+    rng->s ^= rng->s >> 12;
+    rng->s ^= rng->s << 25;
+    rng->s ^= rng->s >> 27;
+    const uint64_t r = rng->s * 2685821657736338717ull;
+    return lo + (hi - lo) * ((double)(r >> 11) / 9007199254740992.0);
+}
+
+double test_rng_gauss(test_rng_t *rng, double sigma)
+{
+    const double u1 = test_rng_uniform(rng, 1e-12, 1.0);
+    const double u2 = test_rng_uniform(rng, 0.0, 1.0);
+    return sigma * sqrt(-2.0 * log(u1)) * cos(2.0 * M_PI * u2);
+}
+
+lat_vehicle_t test_sedan(void)
+{
+    const lat_vehicle_t v = {
+        .a_m = 1.015f, .b_m = 1.895f, .cf_n_rad = -110000.0f, .cr_n_rad = -110000.0f,
+        .m_kg = 1412.0f, .iz_kg_m2 = 1536.7f, .max_steer_rad = 0.5f,
+        .max_steer_rate_rad_s = 0.8f, .preview_time_s = 0.0f, .engage_speed_m_s = 1.0f,
+        .theta_ref = LAT_THETA_REF_SEED,
+    };
+    return v;
+}
+
+void test_put_u16(uint8_t *p, uint32_t v)
+{
+    p[0] = (uint8_t)v;
+    p[1] = (uint8_t)(v >> 8);
+}
+
+void test_put_u32(uint8_t *p, uint32_t v)
+{
+    for (unsigned i = 0; i < 4; i++) {
+        p[i] = (uint8_t)(v >> (8 * i));
+    }
+}
+
+void test_put_f32(uint8_t *p, float v)
+{
+    uint32_t bits;
+    memcpy(&bits, &v, sizeof bits);
+    test_put_u32(p, bits);
+}
+
+void test_table_reseal(uint8_t *bytes, size_t len)
+{
+    const uLong crc = crc32(0L, bytes, (uInt)(len - 4));
+    test_put_u32(bytes + len - 4, (uint32_t)crc);
+}
+
+size_t test_table_build(uint32_t *buf, size_t cap_bytes, const test_segment_t *segs,
+                        unsigned n_segs, test_gain_fn gain)
+{
+    uint32_t n_rows = 0;
+    for (unsigned i = 0; i < n_segs; i++) {
+        n_rows += segs[i].n_points;
+    }
+    const size_t len = 204u + 16u * (size_t)n_rows + 4u;
+    if (len > cap_bytes) {
+        return 0;
+    }
+    uint8_t *p = (uint8_t *)buf;
+    memset(p, 0, len);
+    memcpy(p, "LQRK", 4);
+    test_put_u16(p + 4, 1);
+    test_put_u16(p + 6, 204);
+    test_put_u32(p + 8, (uint32_t)len);
+    test_put_u32(p + 12, n_rows);
+    p[16] = 0;
+    p[17] = (uint8_t)n_segs;
+    const lat_vehicle_t v = test_sedan();
+    const float params[] = { v.a_m, v.b_m, v.cf_n_rad, v.cr_n_rad, v.m_kg, v.iz_kg_m2,
+                             1.0f, 2.0f, 3.0f, 4.0f, 10.0f, 0.01f };
+    for (unsigned i = 0; i < sizeof params / sizeof params[0]; i++) {
+        test_put_f32(p + 20 + 4 * i, params[i]);
+    }
+    const test_segment_t *last = &segs[n_segs - 1];
+    test_put_f32(p + 68, (float)segs[0].v0);
+    test_put_f32(p + 72, (float)(last->v0 + last->dv * (last->n_points - 1)));
+    uint32_t row = 0;
+    for (unsigned s = 0; s < n_segs; s++) {
+        uint8_t *d = p + 76 + 16 * s;
+        test_put_f32(d, (float)segs[s].v0);
+        test_put_f32(d + 4, (float)segs[s].dv);
+        test_put_u32(d + 8, segs[s].n_points);
+        test_put_u32(d + 12, row);
+        for (uint32_t j = 0; j < segs[s].n_points; j++, row++) {
+            const double speed = segs[s].v0 + segs[s].dv * j;
+            for (unsigned i = 0; i < 4; i++) {
+                test_put_f32(p + 204 + 16 * row + 4 * i, (float)gain(speed, i));
+            }
+        }
+    }
+    test_table_reseal(p, len);
+    return len;
+}

@@ -1,0 +1,296 @@
+/* test_table.c — CRC-32 against zlib; table validation (each corruption) and K(vx) lookup. */
+#include "core_test.h"
+
+#include <string.h>
+#include <zlib.h>
+
+#include "lat_crc32.h"
+
+#define TABLE_CAP_BYTES 8192u
+
+/* Two segments: 0.01 … 2.01 by 0.25 (9 points), then 2.01 … 50.01 by 4 (13 points). */
+static const test_segment_t two_segments[] = { { 0.01, 0.25, 9 }, { 2.01, 4.0, 13 } };
+
+/* A gain that is not linear in v, so interpolation error and bracket choice both show. */
+static double curved_gain(double v, unsigned i)
+{
+    return (i + 1.0) * sqrt(v) - 0.3 * i * v + 0.01 * v * v;
+}
+
+typedef struct {
+    uint32_t words[TABLE_CAP_BYTES / 4];
+    size_t len;
+    lat_table_t table;
+} table_fixture_t;
+
+static int setup_table(void **state)
+{
+    static table_fixture_t f;
+    memset(&f, 0, sizeof f);
+    f.len = test_table_build(f.words, sizeof f.words, two_segments, 2, curved_gain);
+    *state = &f;
+    return f.len == 0 ? -1 : 0;
+}
+
+static void crc32_matches_zlib(void **state)
+{
+    (void)state;
+    assert_int_equal(lat_crc32_update(0, "123456789", 9), 0xCBF43926u);
+    assert_int_equal(lat_crc32_update(0, NULL, 0), 0u);
+    test_rng_t rng = { 0x1234567u };
+    uint8_t buf[1500];
+    for (size_t i = 0; i < sizeof buf; i++) {
+        buf[i] = (uint8_t)test_rng_uniform(&rng, 0.0, 256.0);
+    }
+    for (size_t len = 0; len <= sizeof buf; len += 7) {
+        const uint32_t expected = (uint32_t)crc32(0L, buf, (uInt)len);
+        assert_int_equal(lat_crc32_update(0, buf, len), expected);
+        /* chained updates equal one pass, like zlib */
+        const size_t half = len / 3;
+        assert_int_equal(lat_crc32_update(lat_crc32_update(0, buf, half), buf + half, len - half),
+                         expected);
+    }
+}
+
+static void open_parses_header(void **state)
+{
+    table_fixture_t *f = *state;
+    assert_int_equal(lat_table_open(&f->table, f->words, f->len), LAT_TABLE_OK);
+    const lat_table_t *t = &f->table;
+    assert_int_equal(t->n_rows, 22);
+    assert_int_equal(t->n_segments, 2);
+    assert_int_equal(t->segments[1].first_row, 9);
+    assert_int_equal(t->segments[1].n_points, 13);
+    assert_near(t->segments[1].dv_m_s, 4.0, 0.0);
+    assert_near(t->v_min_m_s, 0.01, 1e-9);
+    assert_near(t->v_max_m_s, 50.01, 1e-5);
+    assert_near(t->params.a_m, 1.015, 1e-7);
+    assert_near(t->params.cf_n_rad, -110000.0, 0.0);
+    assert_near(t->params.iz_kg_m2, 1536.7, 1e-4);
+    assert_near(t->params.q[3], 4.0, 0.0);
+    assert_near(t->params.r, 10.0, 0.0);
+    assert_near(t->params.ts_s, 0.01, 1e-9);
+    assert_int_equal(t->params.method, LAT_METHOD_CARE);
+    assert_ptr_equal(t->bytes, (const uint8_t *)f->words);
+}
+
+/* The oracle: find the bracketing grid speeds by scanning every grid point in double, and
+ * interpolate the float32 rows in double. */
+static double expected_gain(double v, unsigned i)
+{
+    double lo_v = two_segments[0].v0, lo_k = (float)curved_gain(lo_v, i);
+    for (unsigned s = 0; s < 2; s++) {
+        for (uint32_t j = 0; j < two_segments[s].n_points; j++) {
+            const double gv = two_segments[s].v0 + two_segments[s].dv * j;
+            const double gk = (float)curved_gain(gv, i);
+            if (gv >= v) {
+                if (gv <= lo_v) {
+                    return gk;
+                }
+                return lo_k + (gk - lo_k) * (v - lo_v) / (gv - lo_v);
+            }
+            lo_v = gv;
+            lo_k = gk;
+        }
+    }
+    return lo_k; /* above v_max: clamped */
+}
+
+static void lookup_interpolates_and_clamps(void **state)
+{
+    table_fixture_t *f = *state;
+    assert_int_equal(lat_table_open(&f->table, f->words, f->len), LAT_TABLE_OK);
+    test_rng_t rng = { 42 };
+    float k[LAT_N_STATES];
+    for (int n = 0; n < 20000; n++) {
+        const float v = (float)test_rng_uniform(&rng, -5.0, 60.0);
+        lat_table_gain_at(&f->table, v, k);
+        const double vc = fmin(fmax((double)v, 0.01), 50.01);
+        for (unsigned i = 0; i < LAT_N_STATES; i++) {
+            assert_near(k[i], expected_gain(vc, i), 2e-5 * (1.0 + fabs(expected_gain(vc, i))));
+        }
+    }
+    /* grid points return their row exactly, both sides of the segment boundary agree */
+    lat_table_gain_at(&f->table, 2.01f, k);
+    assert_near(k[2], (float)curved_gain(2.01, 2), 1e-6);
+    lat_table_gain_at(&f->table, 0.76f, k);
+    assert_near(k[0], (float)curved_gain(0.76, 0), 1e-6);
+    /* clamping at both ends and for NaN */
+    lat_table_gain_at(&f->table, -3.0f, k);
+    assert_near(k[1], (float)curved_gain(0.01, 1), 0.0);
+    lat_table_gain_at(&f->table, NAN, k);
+    assert_near(k[1], (float)curved_gain(0.01, 1), 0.0);
+    lat_table_gain_at(&f->table, 1e9f, k);
+    assert_near(k[3], (float)curved_gain(50.01, 3), 0.0);
+    lat_table_gain_at(&f->table, INFINITY, k);
+    assert_near(k[3], (float)curved_gain(50.01, 3), 0.0);
+}
+
+/* A linear gain is reproduced by linear interpolation to float32 rounding. */
+static double linear_gain(double v, unsigned i) { return 0.5 + 0.1 * (i + 1) * v; }
+
+static void lookup_exact_for_linear_gains(void **state)
+{
+    (void)state;
+    static uint32_t words[TABLE_CAP_BYTES / 4];
+    const test_segment_t uniform[] = { { 0.01, 0.01, 400 } };
+    const size_t len = test_table_build(words, sizeof words, uniform, 1, linear_gain);
+    lat_table_t t;
+    assert_int_equal(lat_table_open(&t, words, len), LAT_TABLE_OK);
+    float k[LAT_N_STATES];
+    for (float v = 0.01f; v < 4.0f; v += 0.0037f) {
+        lat_table_gain_at(&t, v, k);
+        for (unsigned i = 0; i < LAT_N_STATES; i++) {
+            assert_near(k[i], linear_gain((double)v, i), 2e-6);
+        }
+    }
+}
+
+/* --- every corruption is rejected with the status of the check it breaks --- */
+
+typedef void (*mutate_fn)(uint8_t *bytes, size_t *len);
+
+static void bad_magic(uint8_t *b, size_t *len) { (void)len; b[3] = 'X'; }
+static void bad_version(uint8_t *b, size_t *len) { (void)len; test_put_u16(b + 4, 2); }
+static void truncated(uint8_t *b, size_t *len) { (void)b; *len -= 16; }
+static void too_short(uint8_t *b, size_t *len) { (void)b; *len = 100; }
+static void total_bytes_off(uint8_t *b, size_t *len) { test_put_u32(b + 8, (uint32_t)*len + 16); }
+static void flipped_row_bit(uint8_t *b, size_t *len) { (void)len; b[204 + 37] ^= 0x10; }
+static void flipped_header_bit(uint8_t *b, size_t *len) { (void)len; b[30] ^= 0x01; }
+static void flipped_crc_bit(uint8_t *b, size_t *len) { b[*len - 1] ^= 0x80; }
+static void header_bytes_wrong(uint8_t *b, size_t *len) { (void)len; test_put_u16(b + 6, 208); }
+static void n_rows_wrong(uint8_t *b, size_t *len) { (void)len; test_put_u32(b + 12, 21); }
+static void no_segments(uint8_t *b, size_t *len) { (void)len; b[17] = 0; }
+static void too_many_segments(uint8_t *b, size_t *len) { (void)len; b[17] = 9; }
+static void bad_method(uint8_t *b, size_t *len) { (void)len; b[16] = 2; }
+static void reserved_set(uint8_t *b, size_t *len) { (void)len; b[18] = 1; }
+static void rows_gap(uint8_t *b, size_t *len) { (void)len; test_put_u32(b + 76 + 16 + 12, 10); }
+static void rows_overlap(uint8_t *b, size_t *len) { (void)len; test_put_u32(b + 76 + 16 + 12, 8); }
+static void one_point_segment(uint8_t *b, size_t *len)
+{
+    (void)len;
+    test_put_u32(b + 76 + 8, 1);
+}
+static void speed_gap(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 76 + 16, 2.5f); }
+static void speeds_decreasing(uint8_t *b, size_t *len)
+{
+    (void)len;
+    test_put_f32(b + 76 + 16, 1.0f);
+}
+static void zero_dv(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 76 + 4, 0.0f); }
+static void negative_dv(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 76 + 20, -4.0f); }
+static void nan_v0(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 76, NAN); }
+static void v_min_mismatch(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 68, 0.5f); }
+static void v_max_mismatch(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 72, 40.0f); }
+static void unused_segment_set(uint8_t *b, size_t *len)
+{
+    (void)len;
+    test_put_f32(b + 76 + 2 * 16, 50.01f);
+}
+static void nan_gain(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 204 + 16 * 5 + 8, NAN); }
+static void inf_gain(uint8_t *b, size_t *len)
+{
+    test_put_f32(b + *len - 8, -INFINITY); /* the last gain of the last row */
+}
+
+typedef struct {
+    const char *name;
+    mutate_fn mutate;
+    bool reseal; /* recompute the CRC so that the check after it is reached */
+    lat_table_status_t expected;
+} corruption_t;
+
+static const corruption_t corruptions[] = {
+    { "bad magic", bad_magic, true, LAT_TABLE_ERR_MAGIC },
+    { "bad version", bad_version, true, LAT_TABLE_ERR_VERSION },
+    { "truncated", truncated, false, LAT_TABLE_ERR_SIZE },
+    { "shorter than a header", too_short, false, LAT_TABLE_ERR_SIZE },
+    { "total_bytes off", total_bytes_off, true, LAT_TABLE_ERR_SIZE },
+    { "row bit flipped", flipped_row_bit, false, LAT_TABLE_ERR_CRC },
+    { "header bit flipped", flipped_header_bit, false, LAT_TABLE_ERR_CRC },
+    { "CRC bit flipped", flipped_crc_bit, false, LAT_TABLE_ERR_CRC },
+    { "header_bytes wrong", header_bytes_wrong, true, LAT_TABLE_ERR_LAYOUT },
+    { "n_rows wrong", n_rows_wrong, true, LAT_TABLE_ERR_LAYOUT },
+    { "no segments", no_segments, true, LAT_TABLE_ERR_LAYOUT },
+    { "9 segments", too_many_segments, true, LAT_TABLE_ERR_LAYOUT },
+    { "method 2", bad_method, true, LAT_TABLE_ERR_LAYOUT },
+    { "reserved set", reserved_set, true, LAT_TABLE_ERR_LAYOUT },
+    { "row gap", rows_gap, true, LAT_TABLE_ERR_LAYOUT },
+    { "row overlap", rows_overlap, true, LAT_TABLE_ERR_LAYOUT },
+    { "1-point segment", one_point_segment, true, LAT_TABLE_ERR_LAYOUT },
+    { "speed gap", speed_gap, true, LAT_TABLE_ERR_LAYOUT },
+    { "speeds decreasing", speeds_decreasing, true, LAT_TABLE_ERR_LAYOUT },
+    { "dv = 0", zero_dv, true, LAT_TABLE_ERR_LAYOUT },
+    { "dv < 0", negative_dv, true, LAT_TABLE_ERR_LAYOUT },
+    { "v0 NaN", nan_v0, true, LAT_TABLE_ERR_LAYOUT },
+    { "v_min mismatch", v_min_mismatch, true, LAT_TABLE_ERR_LAYOUT },
+    { "v_max mismatch", v_max_mismatch, true, LAT_TABLE_ERR_LAYOUT },
+    { "unused segment set", unused_segment_set, true, LAT_TABLE_ERR_LAYOUT },
+    { "NaN gain", nan_gain, true, LAT_TABLE_ERR_LAYOUT },
+    { "-inf gain", inf_gain, true, LAT_TABLE_ERR_LAYOUT },
+};
+
+static void open_rejects_each_corruption(void **state)
+{
+    table_fixture_t *f = *state;
+    static uint32_t copy[TABLE_CAP_BYTES / 4];
+    for (size_t c = 0; c < sizeof corruptions / sizeof corruptions[0]; c++) {
+        memcpy(copy, f->words, f->len);
+        size_t len = f->len;
+        corruptions[c].mutate((uint8_t *)copy, &len);
+        if (corruptions[c].reseal) {
+            test_table_reseal((uint8_t *)copy, len);
+        }
+        lat_table_t t;
+        memset(&t, 0xA5, sizeof t);
+        const lat_table_status_t st = lat_table_open(&t, copy, len);
+        if (st != corruptions[c].expected) {
+            fail_msg("%s: got \"%s\", expected \"%s\"", corruptions[c].name,
+                     lat_table_status_name(st), lat_table_status_name(corruptions[c].expected));
+        }
+        assert_int_equal(t.n_rows, 0);
+    }
+    /* the untouched image still opens, so each failure above came from its mutation */
+    lat_table_t t;
+    assert_int_equal(lat_table_open(&t, f->words, f->len), LAT_TABLE_OK);
+}
+
+static void open_rejects_null_and_misaligned(void **state)
+{
+    table_fixture_t *f = *state;
+    lat_table_t t;
+    assert_int_equal(lat_table_open(&t, NULL, f->len), LAT_TABLE_ERR_SIZE);
+    static uint32_t shifted[TABLE_CAP_BYTES / 4 + 1];
+    uint8_t *odd = (uint8_t *)shifted + 2;
+    memcpy(odd, f->words, f->len);
+    assert_int_equal(lat_table_open(&t, odd, f->len), LAT_TABLE_ERR_LAYOUT);
+    assert_int_equal(t.n_rows, 0);
+}
+
+static void status_names_are_distinct(void **state)
+{
+    (void)state;
+    const lat_table_status_t all[] = { LAT_TABLE_OK, LAT_TABLE_ERR_SIZE, LAT_TABLE_ERR_MAGIC,
+                                       LAT_TABLE_ERR_VERSION, LAT_TABLE_ERR_CRC,
+                                       LAT_TABLE_ERR_LAYOUT };
+    for (size_t i = 0; i < 6; i++) {
+        assert_non_null(lat_table_status_name(all[i]));
+        for (size_t j = 0; j < i; j++) {
+            assert_string_not_equal(lat_table_status_name(all[i]), lat_table_status_name(all[j]));
+        }
+    }
+}
+
+int run_table_tests(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(crc32_matches_zlib),
+        cmocka_unit_test_setup(open_parses_header, setup_table),
+        cmocka_unit_test_setup(lookup_interpolates_and_clamps, setup_table),
+        cmocka_unit_test(lookup_exact_for_linear_gains),
+        cmocka_unit_test_setup(open_rejects_each_corruption, setup_table),
+        cmocka_unit_test_setup(open_rejects_null_and_misaligned, setup_table),
+        cmocka_unit_test(status_names_are_distinct),
+    };
+    return cmocka_run_group_tests_name("table", tests, NULL, NULL);
+}
