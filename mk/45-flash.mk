@@ -1,0 +1,91 @@
+# mk/45-flash.mk — gain tables in flash (firmware/flash/): A/B slots, the MTD/image backend, the
+# table source the daemon loads from, the built-in table section, and the latctl-flash CLI.
+#   FLASH_LIB + FLASH_INC: link $(FLASH_LIB) $(FLASH_BUILTIN_OBJ) $(CORE_LIB) -lm, compile with
+#                          $(FLASH_INC) $(CORE_INC) (table_source.h, flash_slots.h, ...)
+#   FLASH_BUILTIN_OBJ:     tables/sedan.bin in section .latctl_gain_table (builtin_table.h)
+# Tests: test-unit-flash (cmocka: slot logic with power cuts, table sources, the built-in section
+# and swapping it with objcopy); test-hil-flash (latctl-flash on a real MTD partition, mtdram
+# in the vcan VM).
+
+FLASH_INC := -Ifirmware/flash
+FLASH_HDRS := $(wildcard firmware/flash/*.h) firmware/core/lat_table.h firmware/core/lat_crc32.h
+FLASH_SRC := firmware/flash/flash_slots.c firmware/flash/flash_posix_dev.c \
+             firmware/flash/table_source.c
+FLASH_OBJ := $(patsubst firmware/flash/%.c,$(OBJ)/flash/%.o,$(FLASH_SRC))
+FLASH_LIB := $(BUILD)/lib/liblatflash.a
+FLASH_BUILTIN_TABLE := tables/sedan.bin
+FLASH_BUILTIN_OBJ := $(OBJ)/flash/builtin_table.o
+LATCTL_FLASH := $(BIN)/latctl-flash
+
+$(OBJ)/flash/%.o: firmware/flash/%.c $(FLASH_HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(FLASH_INC) $(CORE_INC) -c $< -o $@
+
+$(FLASH_BUILTIN_OBJ): firmware/flash/builtin_table.S firmware/flash/builtin_table.h $(FLASH_BUILTIN_TABLE)
+	@mkdir -p $(@D)
+	$(CC) $(FLASH_INC) -DLATCTL_BUILTIN_TABLE_PATH='"$(FLASH_BUILTIN_TABLE)"' -c $< -o $@
+
+$(FLASH_LIB): $(FLASH_OBJ)
+	@mkdir -p $(@D)
+	rm -f $@
+	$(AR) rcs $@ $^
+
+$(LATCTL_FLASH): host_tools/flash/latctl_flash.c $(FLASH_LIB) $(FLASH_BUILTIN_OBJ) $(CONFIG_LIB) \
+                 $(CORE_LIB) $(FLASH_HDRS) $(CONFIG_HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(FLASH_INC) $(CORE_INC) $(CONFIG_INC) $< $(FLASH_LIB) $(FLASH_BUILTIN_OBJ) \
+	    $(CONFIG_LIB) $(CORE_LIB) $(LDLIBS) -o $@
+
+# ---- tests ----------------------------------------------------------------------------------
+# Tests compile the sources themselves, with ASan+UBSan (no recovery), against liblatcore.
+FLASH_TEST_DIR := $(BUILD)/tests/flash
+FLASH_TEST_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+FLASH_TEST_LIBS := $(CORE_LIB) -lcmocka $(LDLIBS)
+
+$(FLASH_TEST_DIR)/test_flash_slots: tests/unit/flash/test_flash_slots.c tests/unit/flash/nor_sim.c \
+                                    tests/unit/flash/nor_sim.h firmware/flash/flash_slots.c \
+                                    $(FLASH_HDRS) $(CORE_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(FLASH_TEST_FLAGS) $(FLASH_INC) $(CORE_INC) -Itests/unit/flash $< \
+	    tests/unit/flash/nor_sim.c firmware/flash/flash_slots.c $(FLASH_TEST_LIBS) -o $@
+
+$(FLASH_TEST_DIR)/test_table_source: tests/unit/flash/test_table_source.c $(FLASH_SRC) \
+                                     $(FLASH_BUILTIN_OBJ) $(FLASH_HDRS) $(CORE_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(FLASH_TEST_FLAGS) $(FLASH_INC) $(CORE_INC) $< $(FLASH_SRC) \
+	    $(FLASH_BUILTIN_OBJ) $(FLASH_TEST_LIBS) -o $@
+
+# A second valid table (changed gains, CRC resealed with zlib) to swap into the built-in section.
+FLASH_VARIANT_TABLE := $(FLASH_TEST_DIR)/variant.bin
+$(FLASH_VARIANT_TABLE): $(FLASH_BUILTIN_TABLE) tests/unit/flash/table_variant.py
+	@mkdir -p $(@D)
+	python3 tests/unit/flash/table_variant.py $< $@
+
+# The documented swap: pad the new table to the section's size, objcopy --update-section.
+FLASH_SWAPPED_TEST := $(FLASH_TEST_DIR)/test_table_source_swapped
+FLASH_SECTION_BYTES := $(shell sed -n 's/^\#define LATCTL_BUILTIN_TABLE_CAPACITY \([0-9]*\).*/\1/p' firmware/flash/builtin_table.h)
+$(FLASH_SWAPPED_TEST): $(FLASH_TEST_DIR)/test_table_source $(FLASH_VARIANT_TABLE)
+	cp $(FLASH_VARIANT_TABLE) $@.section && truncate -s $(FLASH_SECTION_BYTES) $@.section
+	objcopy --update-section .latctl_gain_table=$@.section $< $@
+
+.PHONY: test-unit-flash test-hil-flash
+test-unit-flash: $(FLASH_TEST_DIR)/test_flash_slots $(FLASH_TEST_DIR)/test_table_source \
+                 $(FLASH_SWAPPED_TEST) $(LATCTL_FLASH) $(DEPS_STAMP)
+	$(FLASH_TEST_DIR)/test_flash_slots
+	$(FLASH_TEST_DIR)/test_table_source $(FLASH_BUILTIN_TABLE) $(FLASH_VARIANT_TABLE) $(FLASH_TEST_DIR)
+	$(FLASH_SWAPPED_TEST) $(FLASH_VARIANT_TABLE) $(FLASH_BUILTIN_TABLE) $(FLASH_TEST_DIR)
+	$(VENV)/bin/pytest -q tests/unit/flash/test_latctl_flash_cli.py
+
+test-hil-flash: $(LATCTL_FLASH) $(FLASH_VARIANT_TABLE) $(DEPS_STAMP)
+	$(BIN)/vcan-run --timeout 600 --mtdram 1024:64 -- $(VENV)/bin/pytest -q tests/hil/test_flash_mtd.py
+
+BINS += $(FLASH_LIB)
+# Until tables/sedan.bin is committed the built-in object (and what links it) cannot be built.
+ifneq ($(wildcard $(FLASH_BUILTIN_TABLE)),)
+BINS += $(FLASH_BUILTIN_OBJ) $(LATCTL_FLASH)
+TESTS += test-unit-flash test-hil-flash
+endif
+HELP_LINES += $(LATCTL_FLASH):write/verify/info-gain-tables-in-A/B-flash-slots \
+              $(FLASH_LIB):slots,MTD/image-backend,table-source \
+              test-unit-flash:cmocka-slots+power-cuts,table-sources,builtin-section-swap \
+              test-hil-flash:latctl-flash-on-mtdram-in-the-vcan-VM,SIGKILL-during-writes

@@ -1,0 +1,251 @@
+/*
+ * test_table_source.c — "builtin", table files and slot image files as table sources.
+ *
+ * usage: test_table_source BUILTIN.bin OTHER.bin SCRATCH_DIR
+ *   BUILTIN.bin is what the built-in section must hold (the make rule also runs a copy of this
+ *   program whose section was swapped with objcopy, passing the swapped-in table here); OTHER.bin
+ *   is a second valid table. Both are read with stdio: the oracle is the files themselves.
+ */
+#include <errno.h>
+#include <fcntl.h>
+#include <stdbool.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <cmocka.h>
+
+#include "builtin_table.h"
+#include "flash_posix_dev.h"
+#include "flash_slots.h"
+#include "table_source.h"
+
+enum { MAX_TABLE = 65536, IMAGE_BYTES = 64 * 1024, SLOT_BYTES = IMAGE_BYTES / 2, HDR = 32 };
+
+typedef struct {
+    uint8_t bytes[MAX_TABLE];
+    size_t len;
+    const char *path;
+} table_file_t;
+
+static table_file_t builtin_expected, other;
+static const char *scratch;
+static char err[256];
+
+/* Outside any cmocka test, so failures are reported by hand. */
+static bool read_table_file(table_file_t *t, const char *path)
+{
+    FILE *const f = fopen(path, "rb");
+    if (f == NULL) {
+        fprintf(stderr, "%s: %s\n", path, strerror(errno));
+        return false;
+    }
+    t->len = fread(t->bytes, 1, sizeof t->bytes, f);
+    const bool whole = feof(f) && !ferror(f);
+    if (fclose(f) != 0 || !whole || t->len == 0u) {
+        fprintf(stderr, "%s: empty, unreadable or larger than %d bytes\n", path, MAX_TABLE);
+        return false;
+    }
+    t->path = path;
+    return true;
+}
+
+static const char *scratch_path(const char *name)
+{
+    static char path[512];
+    snprintf(path, sizeof path, "%s/%s", scratch, name);
+    return path;
+}
+
+static void write_file(const char *path, const uint8_t *bytes, size_t len)
+{
+    FILE *const f = fopen(path, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(bytes, 1, len, f), len);
+    assert_int_equal(fclose(f), 0);
+}
+
+static void poke_file(const char *path, long offset, uint8_t xor_mask)
+{
+    const int fd = open(path, O_RDWR);
+    assert_true(fd >= 0);
+    uint8_t b;
+    assert_int_equal(pread(fd, &b, 1, offset), 1);
+    b ^= xor_mask;
+    assert_int_equal(pwrite(fd, &b, 1, offset), 1);
+    assert_int_equal(close(fd), 0);
+}
+
+/* A fresh erased image file holding the given payloads, written in order through flash_slots. */
+static const char *image_with(const uint8_t *const *payloads, const size_t *lens, size_t n)
+{
+    const char *const path = scratch_path("slots.img");
+    (void)unlink(path);
+    flash_posix_t dev;
+    assert_true(flash_posix_open(&dev, path, true, IMAGE_BYTES, err, sizeof err));
+    for (size_t i = 0; i < n; i++) {
+        assert_int_equal(flash_slots_write(&dev.dev, payloads[i], (uint32_t)lens[i], NULL),
+                         FLASH_OK);
+    }
+    assert_true(flash_posix_close(&dev));
+    return path;
+}
+
+static void assert_loaded(const table_source_t *s, const table_file_t *expected)
+{
+    assert_int_equal(s->len, expected->len);
+    assert_memory_equal(s->bytes, expected->bytes, expected->len);
+    assert_true(s->table.n_rows > 0u);
+    assert_ptr_equal(s->table.bytes, s->bytes);
+}
+
+static void test_builtin_is_the_expected_table_in_place(void **state)
+{
+    (void)state;
+    table_source_t s;
+    assert_true(table_source_load("builtin", &s, err, sizeof err));
+    assert_int_equal(s.kind, TABLE_SOURCE_KIND_BUILTIN);
+    assert_ptr_equal(s.bytes, latctl_builtin_table); /* not copied: read from the section */
+    assert_null(s.owned);
+    assert_loaded(&s, &builtin_expected);
+    for (size_t i = s.len; i < LATCTL_BUILTIN_TABLE_CAPACITY; i++) {
+        assert_int_equal(latctl_builtin_table[i], 0);
+    }
+    table_source_release(&s);
+}
+
+static void test_plain_table_file(void **state)
+{
+    (void)state;
+    table_source_t s;
+    assert_true(table_source_load(other.path, &s, err, sizeof err));
+    assert_int_equal(s.kind, TABLE_SOURCE_KIND_FILE);
+    assert_loaded(&s, &other);
+    table_source_release(&s);
+    table_source_release(&s); /* twice is harmless */
+}
+
+static void test_slot_image_newest_valid_slot_then_fallback(void **state)
+{
+    (void)state;
+    const uint8_t *const p[] = {builtin_expected.bytes, other.bytes};
+    const size_t n[] = {builtin_expected.len, other.len};
+    const char *const img = image_with(p, n, 2);
+    table_source_t s;
+    assert_true(table_source_load(img, &s, err, sizeof err));
+    assert_int_equal(s.kind, TABLE_SOURCE_KIND_SLOT);
+    assert_int_equal(s.slot_index, 1);
+    assert_int_equal(s.slot_sequence, 2);
+    assert_false(s.slot_fallback);
+    assert_loaded(&s, &other);
+    table_source_release(&s);
+
+    poke_file(img, SLOT_BYTES + HDR + 100, 0x01); /* one byte of B's payload */
+    assert_true(table_source_load(img, &s, err, sizeof err));
+    assert_int_equal(s.slot_index, 0);
+    assert_int_equal(s.slot_sequence, 1);
+    assert_loaded(&s, &builtin_expected);
+    table_source_release(&s);
+
+    poke_file(img, 9, 0x80); /* A's sequence number: header CRC now wrong */
+    assert_false(table_source_load(img, &s, err, sizeof err));
+    assert_non_null(strstr(err, "no valid slot"));
+    assert_non_null(strstr(err, "A: bad header"));
+    assert_non_null(strstr(err, "B: bad payload CRC"));
+    assert_null(s.bytes);
+}
+
+static void test_newest_slot_not_a_table_falls_back_to_the_older(void **state)
+{
+    (void)state;
+    static uint8_t junk[300];
+    for (size_t i = 0; i < sizeof junk; i++) {
+        junk[i] = (uint8_t)(i * 7u + 1u);
+    }
+    const uint8_t *const p[] = {other.bytes, junk};
+    const size_t n[] = {other.len, sizeof junk};
+    table_source_t s;
+    assert_true(table_source_load(image_with(p, n, 2), &s, err, sizeof err));
+    assert_int_equal(s.slot_index, 0);
+    assert_true(s.slot_fallback);
+    assert_loaded(&s, &other);
+    table_source_release(&s);
+
+    assert_false(table_source_load(image_with(p + 1, n + 1, 1), &s, err, sizeof err));
+    assert_non_null(strstr(err, "slot A: "));
+}
+
+static void test_invalid_table_files_are_refused_with_the_reason(void **state)
+{
+    (void)state;
+    static uint8_t bad[MAX_TABLE];
+    memcpy(bad, other.bytes, other.len);
+    bad[other.len - 10] ^= 0x04u; /* inside the last row */
+    const char *const path = scratch_path("bad-crc.bin");
+    write_file(path, bad, other.len);
+    table_source_t s;
+    assert_false(table_source_load(path, &s, err, sizeof err));
+    assert_non_null(strstr(err, "CRC mismatch"));
+    assert_null(s.owned);
+
+    write_file(path, other.bytes, other.len - 1);
+    assert_false(table_source_load(path, &s, err, sizeof err));
+    assert_non_null(strstr(err, "bad size"));
+
+    assert_false(table_source_load(scratch_path("missing.bin"), &s, err, sizeof err));
+    assert_non_null(strstr(err, strerror(ENOENT)));
+}
+
+static void test_image_file_geometry(void **state)
+{
+    (void)state;
+    flash_posix_t dev;
+    const char *const path = scratch_path("geometry.img");
+    (void)unlink(path);
+    assert_true(flash_posix_open(&dev, path, true, IMAGE_BYTES, err, sizeof err));
+    assert_false(dev.is_mtd);
+    assert_int_equal(dev.dev.size_bytes, IMAGE_BYTES);
+    assert_int_equal(dev.dev.erase_bytes, IMAGE_BYTES / 2);
+    assert_int_equal(dev.dev.write_bytes, 1);
+    assert_int_equal(flash_slots_slot_bytes(&dev.dev), SLOT_BYTES);
+    uint8_t b[4];
+    assert_true(dev.dev.read(dev.dev.ctx, IMAGE_BYTES - 4, b, 4));
+    assert_int_equal(b[0] & b[1] & b[2] & b[3], 0xFF); /* created erased */
+    assert_false(dev.dev.read(dev.dev.ctx, IMAGE_BYTES - 2, b, 4)); /* past the end */
+    char io[128];
+    flash_posix_describe_error(&dev, io, sizeof io);
+    assert_non_null(strstr(io, "pread"));
+    assert_true(flash_posix_close(&dev));
+
+    write_file(path, builtin_expected.bytes, 3001); /* odd size: not a usable image */
+    assert_false(flash_posix_open(&dev, path, false, 0, err, sizeof err));
+    assert_non_null(strstr(err, "even size"));
+    assert_false(flash_posix_open(&dev, scratch, false, 0, err, sizeof err));
+    assert_non_null(strstr(err, "neither"));
+}
+
+int main(int argc, char **argv)
+{
+    if (argc != 4) {
+        fprintf(stderr, "usage: %s BUILTIN.bin OTHER.bin SCRATCH_DIR\n", argv[0]);
+        return 1;
+    }
+    if (!read_table_file(&builtin_expected, argv[1]) || !read_table_file(&other, argv[2])) {
+        return 1;
+    }
+    scratch = argv[3];
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_builtin_is_the_expected_table_in_place),
+        cmocka_unit_test(test_plain_table_file),
+        cmocka_unit_test(test_slot_image_newest_valid_slot_then_fallback),
+        cmocka_unit_test(test_newest_slot_not_a_table_falls_back_to_the_older),
+        cmocka_unit_test(test_invalid_table_files_are_refused_with_the_reason),
+        cmocka_unit_test(test_image_file_geometry),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
