@@ -1,0 +1,242 @@
+// riccati.cpp — CARE by the Hamiltonian sign function, DARE by doubling; both Newton-refined.
+#include "riccati.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace latctl {
+namespace {
+
+using Mat8 = Eigen::Matrix<double, 8, 8>;
+using Mat16 = Eigen::Matrix<double, 16, 16>;
+
+constexpr int kMaxSignIterations = 100;
+constexpr int kMaxDoublingIterations = 100;
+constexpr int kMaxNewtonSteps = 8;
+
+Mat4 symmetric_part(const Mat4 &m) { return 0.5 * (m + m.transpose()); }
+
+// vec() stacks columns; (I ⊗ X + Y ⊗ I) vec(P) = vec(XP + PYᵀ).
+Mat16 kron(const Mat4 &x, const Mat4 &y)
+{
+    Mat16 k;
+    for (int i = 0; i < 4; i++) {
+        for (int j = 0; j < 4; j++) {
+            k.block<4, 4>(4 * i, 4 * j) = x(i, j) * y;
+        }
+    }
+    return k;
+}
+
+Mat4 unvec(const Eigen::Matrix<double, 16, 1> &v) { return Eigen::Map<const Mat4>(v.data()); }
+
+Eigen::Matrix<double, 16, 1> vec(const Mat4 &m)
+{
+    return Eigen::Map<const Eigen::Matrix<double, 16, 1>>(m.data());
+}
+
+// ---- CARE -----------------------------------------------------------------------------------
+
+struct CareTerms {
+    Mat4 residual;
+    double scale;
+};
+
+CareTerms care_terms(const ContinuousModel &c, const LqrWeights &w, const Mat4 &p)
+{
+    const Mat4 q = w.q.asDiagonal();
+    const Mat4 atp = c.a.transpose() * p;
+    const Mat4 pa = p * c.a;
+    const Eigen::Vector4d pb = p * c.b;
+    const Mat4 pgp = pb * pb.transpose() / w.r;
+    return {atp + pa - pgp + q, atp.norm() + pa.norm() + pgp.norm() + q.norm()};
+}
+
+double care_relative_residual(const ContinuousModel &c, const LqrWeights &w, const Mat4 &p)
+{
+    const CareTerms t = care_terms(c, w, p);
+    return t.residual.norm() / t.scale;
+}
+
+// P from the stable invariant subspace of H = [[A, −G], [−Q, −Aᵀ]] given by sign(H) = −I on it.
+bool care_by_sign_function(const ContinuousModel &c, const LqrWeights &w, Mat4 *p)
+{
+    Mat8 h;
+    h.topLeftCorner<4, 4>() = c.a;
+    h.topRightCorner<4, 4>() = -(c.b * c.b.transpose()) / w.r;
+    h.bottomLeftCorner<4, 4>() = -Mat4(w.q.asDiagonal());
+    h.bottomRightCorner<4, 4>() = -c.a.transpose();
+    Mat8 z = h;
+    bool converged = false;
+    for (int it = 0; it < kMaxSignIterations && !converged; it++) {
+        Eigen::PartialPivLU<Mat8> lu(z);
+        const double det = std::fabs(lu.determinant());
+        if (!(det > 0.0) || !std::isfinite(det)) {
+            return false;  // eigenvalue on (or numerically at) the imaginary axis
+        }
+        const double g = std::pow(det, -1.0 / 8.0);  // determinant scaling
+        const Mat8 next = 0.5 * (g * z + lu.inverse() / g);
+        converged = (next - z).lpNorm<1>() <= 1e-13 * next.lpNorm<1>();
+        z = next;
+    }
+    if (!converged) {
+        return false;
+    }
+    Eigen::Matrix<double, 8, 4> lhs, rhs;
+    lhs << z.topRightCorner<4, 4>(), z.bottomRightCorner<4, 4>() + Mat4::Identity();
+    rhs << z.topLeftCorner<4, 4>() + Mat4::Identity(), z.bottomLeftCorner<4, 4>();
+    *p = symmetric_part(lhs.colPivHouseholderQr().solve(-rhs));
+    return p->allFinite();
+}
+
+// One Newton–Kleinman step: solve (A − GP)ᵀX + X(A − GP) = −(Q + PGP).
+Mat4 care_newton_step(const ContinuousModel &c, const LqrWeights &w, const Mat4 &p)
+{
+    const Eigen::RowVector4d k = c.b.transpose() * p / w.r;
+    const Mat4 ac = c.a - c.b * k;
+    const Mat4 rhs = -(Mat4(w.q.asDiagonal()) + k.transpose() * w.r * k);
+    const Mat16 lyap = kron(Mat4::Identity(), ac.transpose()) + kron(ac.transpose(), Mat4::Identity());
+    return symmetric_part(unvec(lyap.fullPivLu().solve(vec(rhs))));
+}
+
+// ---- DARE -----------------------------------------------------------------------------------
+
+struct DareTerms {
+    Mat4 residual;
+    double scale;
+};
+
+DareTerms dare_terms(const DiscreteModel &d, const LqrWeights &w, const Mat4 &p)
+{
+    const Mat4 q = w.q.asDiagonal();
+    const Mat4 atpa = d.ad.transpose() * p * d.ad;
+    const Eigen::RowVector4d btpa = d.bd.transpose() * p * d.ad;
+    const double s = w.r + d.bd.dot(p * d.bd);
+    const Mat4 corr = btpa.transpose() * btpa / s;
+    return {atpa - p - corr + q, atpa.norm() + p.norm() + corr.norm() + q.norm()};
+}
+
+double dare_relative_residual(const DiscreteModel &d, const LqrWeights &w, const Mat4 &p)
+{
+    const DareTerms t = dare_terms(d, w, p);
+    return t.residual.norm() / t.scale;
+}
+
+Eigen::RowVector4d dare_gain(const DiscreteModel &d, const LqrWeights &w, const Mat4 &p)
+{
+    return (d.bd.transpose() * p * d.ad) / (w.r + d.bd.dot(p * d.bd));
+}
+
+// Structure-preserving doubling: H_k → P quadratically when the closed loop is stable.
+bool dare_by_doubling(const DiscreteModel &d, const LqrWeights &w, Mat4 *p)
+{
+    Mat4 a = d.ad;
+    Mat4 g = d.bd * d.bd.transpose() / w.r;
+    Mat4 h = w.q.asDiagonal();
+    for (int it = 0; it < kMaxDoublingIterations; it++) {
+        Eigen::PartialPivLU<Mat4> lu(Mat4::Identity() + g * h);
+        const Mat4 wa = lu.solve(a);                  // (I + GH)⁻¹ A
+        const Mat4 wg = lu.solve(g);                  // (I + GH)⁻¹ G
+        const Mat4 h_next = symmetric_part(h + a.transpose() * h * wa);
+        g = symmetric_part(g + a * wg * a.transpose());
+        a = a * wa;
+        const bool converged = (h_next - h).norm() <= 1e-14 * h_next.norm();
+        h = h_next;
+        if (!h.allFinite()) {
+            return false;
+        }
+        if (converged) {
+            *p = h;
+            return true;
+        }
+    }
+    return false;
+}
+
+// One Newton (Hewer) step: solve Acᵀ X Ac − X = −(Q + KᵀRK) with Ac = Ad − Bd K.
+Mat4 dare_newton_step(const DiscreteModel &d, const LqrWeights &w, const Mat4 &p)
+{
+    const Eigen::RowVector4d k = dare_gain(d, w, p);
+    const Mat4 ac = d.ad - d.bd * k;
+    const Mat4 rhs = -(Mat4(w.q.asDiagonal()) + k.transpose() * w.r * k);
+    const Mat16 stein = kron(ac.transpose(), ac.transpose()) - Mat16::Identity();
+    return symmetric_part(unvec(stein.fullPivLu().solve(vec(rhs))));
+}
+
+// ---- shared ---------------------------------------------------------------------------------
+
+// Newton steps while they lower the residual; returns the best P seen.
+template <typename Step, typename Residual>
+Mat4 refine(Mat4 p, Step step, Residual residual)
+{
+    double best = residual(p);
+    for (int i = 0; i < kMaxNewtonSteps && best > 0.0; i++) {
+        const Mat4 next = step(p);
+        const double r = next.allFinite() ? residual(next) : INFINITY;
+        if (!(r < best)) {
+            break;
+        }
+        best = r;
+        p = next;
+    }
+    return p;
+}
+
+void finish(RiccatiSolution *s, const Eigen::Vector4cd &closed_loop_eigs, bool discrete)
+{
+    for (int i = 0; i < 4; i++) {
+        const bool stable = discrete ? std::abs(closed_loop_eigs[i]) < 1.0
+                                     : closed_loop_eigs[i].real() < 0.0;
+        if (!stable) {
+            s->error = "no stabilising solution (closed-loop eigenvalue " +
+                       std::to_string(closed_loop_eigs[i].real()) + (discrete ? ", |.| >= 1)" : ", Re >= 0)");
+            return;
+        }
+    }
+    if (!(s->relative_residual < kMaxRelativeResidual)) {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "not converged: relative residual %.3g >= %.0e",
+                      s->relative_residual, kMaxRelativeResidual);
+        s->error = buf;
+        return;
+    }
+    s->ok = true;
+}
+
+}  // namespace
+
+RiccatiSolution solve_care(const ContinuousModel &c, const LqrWeights &w)
+{
+    RiccatiSolution s;
+    Mat4 p0;
+    if (!care_by_sign_function(c, w, &p0)) {
+        s.error = "no stabilising solution (Hamiltonian sign iteration failed)";
+        return s;
+    }
+    s.p = refine(
+        p0, [&](const Mat4 &p) { return care_newton_step(c, w, p); },
+        [&](const Mat4 &p) { return care_relative_residual(c, w, p); });
+    s.k = c.b.transpose() * s.p / w.r;
+    s.relative_residual = care_relative_residual(c, w, s.p);
+    finish(&s, Mat4(c.a - c.b * s.k).eigenvalues(), false);
+    return s;
+}
+
+RiccatiSolution solve_dare(const DiscreteModel &d, const LqrWeights &w)
+{
+    RiccatiSolution s;
+    Mat4 p0;
+    if (!dare_by_doubling(d, w, &p0)) {
+        s.error = "no stabilising solution (doubling iteration did not converge)";
+        return s;
+    }
+    s.p = refine(
+        p0, [&](const Mat4 &p) { return dare_newton_step(d, w, p); },
+        [&](const Mat4 &p) { return dare_relative_residual(d, w, p); });
+    s.k = dare_gain(d, w, s.p);
+    s.relative_residual = dare_relative_residual(d, w, s.p);
+    finish(&s, Mat4(d.ad - d.bd * s.k).eigenvalues(), true);
+    return s;
+}
+
+}  // namespace latctl

@@ -1,0 +1,68 @@
+# mk/20-table.mk — the vehicle-file parser, the gain-table generator and the offline stepper.
+#   CONFIG_LIB + CONFIG_INC  firmware/config/ (vehicle_file.h); link $(CONFIG_LIB) $(CORE_LIB) -lm
+#   $(BIN)/latctl-table      gen / dump / info (host_tools/table/, C++17 + Eigen 3)
+#   $(BIN)/latctl-step       the core over CSV rows (host_tools/step/)
+#   $(BUILD)/tables/NAME.bin every tables/NAME.toml solved (`make tables`); tables-update copies
+#                            the regenerated tables/sedan.bin over the committed one
+# Tests: test-unit-config (cmocka, the parser), test-table-files (committed table == regenerated,
+# size bound, CLI errors; tests/python/test_table_files.py).
+
+EIGEN_INC := -isystem /usr/include/eigen3
+CONFIG_INC := -Ifirmware/config
+CONFIG_LIB := $(BUILD)/lib/liblatconfig.a
+CONFIG_HDRS := firmware/config/vehicle_file.h firmware/core/lat_table.h firmware/core/lat_types.h
+
+$(OBJ)/config/%.o: firmware/config/%.c $(CONFIG_HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(CORE_INC) $(CONFIG_INC) -c $< -o $@
+
+$(CONFIG_LIB): $(OBJ)/config/vehicle_file.o
+	@mkdir -p $(@D)
+	rm -f $@
+	$(AR) rcs $@ $^
+
+TABLE_TOOL := $(BIN)/latctl-table
+TABLE_SRC := $(sort $(wildcard host_tools/table/*.cpp))
+TABLE_OBJ := $(patsubst host_tools/table/%.cpp,$(OBJ)/table/%.o,$(TABLE_SRC))
+
+$(OBJ)/table/%.o: host_tools/table/%.cpp $(wildcard host_tools/table/*.hpp) $(CONFIG_HDRS)
+	@mkdir -p $(@D)
+	$(CXX) $(CXXFLAGS) $(EIGEN_INC) $(CORE_INC) $(CONFIG_INC) -c $< -o $@
+
+$(TABLE_TOOL): $(TABLE_OBJ) $(CONFIG_LIB) $(CORE_LIB)
+	@mkdir -p $(@D)
+	$(CXX) $(CXXFLAGS) $^ -o $@ $(LDLIBS)
+
+# Every vehicle file solved into build/tables/; the committed tables/sedan.bin must equal its
+# regenerated copy (test-table-files).
+TABLE_BINS := $(patsubst tables/%.toml,$(BUILD)/tables/%.bin,$(sort $(wildcard tables/*.toml)))
+
+$(BUILD)/tables/%.bin: tables/%.toml $(TABLE_TOOL)
+	@mkdir -p $(@D)
+	$(TABLE_TOOL) gen $< -o $@
+
+.PHONY: tables tables-update test-unit-config test-table-files
+tables: $(TABLE_BINS)
+
+tables-update: $(BUILD)/tables/sedan.bin
+	cp $< tables/sedan.bin
+
+CONFIG_TEST := $(BUILD)/tests/test_vehicle_file
+$(CONFIG_TEST): tests/unit/config/test_vehicle_file.c $(CONFIG_LIB) $(CORE_LIB) $(CONFIG_HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(CORE_INC) $(CONFIG_INC) $< $(CONFIG_LIB) $(CORE_LIB) -o $@ -lcmocka $(LDLIBS)
+
+test-unit-config: $(CONFIG_TEST)
+	$(CONFIG_TEST)
+
+test-table-files: $(TABLE_TOOL) $(TABLE_BINS) $(DEPS_STAMP)
+	$(VENV)/bin/pytest -q tests/python/test_table_files.py
+
+BINS += $(CONFIG_LIB) $(TABLE_TOOL) $(TABLE_BINS)
+TESTS += test-unit-config test-table-files
+HELP_LINES += latctl-table:gen/dump/info-gain-tables-(build/bin/latctl-table) \
+              latctl-step:run-the-core-over-CSV-rows-(build/bin/latctl-step) \
+              tables:solve-every-tables/NAME.toml-into-build/tables/NAME.bin \
+              tables-update:copy-the-regenerated-sedan.bin-over-tables/sedan.bin \
+              test-unit-config:cmocka-tests-of-the-vehicle-file-parser \
+              test-table-files:committed-table-equals-regenerated,-size,-CLI-errors

@@ -1,0 +1,320 @@
+/* test_vehicle_file.c — cmocka tests of the vehicle-file parser (firmware/config/vehicle_file.h).
+ * The oracle is the text itself: each test writes a file with a known defect (or none) and
+ * checks the parse result or that the error names the key and the line. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "vehicle_file.h"
+
+/* A valid file, one key per line (line numbers below are 1-based indices into this). */
+static const char *const BASE[] = {
+    "# test vehicle",      /* 1 */
+    "m = 1412",            /* 2 */
+    "iz = 1536.7",         /* 3 */
+    "a = 1.015",           /* 4 */
+    "b = 1.895",           /* 5 */
+    "cf = -110000",        /* 6 */
+    "cr = -1.1e5",         /* 7 */
+    "q = [1, 2.5, 0, 4]",  /* 8 */
+    "r = 10",              /* 9 */
+    "method = \"dare\"",   /* 10 */
+    "ts = 0.01",           /* 11 */
+    "v_min = 0.01",        /* 12 */
+    "v_max = 50",          /* 13 */
+    "grid = \"auto\"",     /* 14 */
+    "max_steer = 0.6",     /* 15 */
+    "max_steer_rate = 0.4",/* 16 */
+    "preview_time = 0.0",  /* 17 */
+    "theta_ref = \"apollo\"", /* 18 */
+    "engage_speed = 0.3",  /* 19 */
+};
+#define N_BASE (sizeof BASE / sizeof BASE[0])
+
+static char text[4096];
+static char err[256];
+static vehicle_file_t vf;
+
+/* BASE with line `line` (1-based; 0 = none) replaced by `repl` (NULL deletes it), plus `extra`. */
+static const char *edited(unsigned line, const char *repl, const char *extra)
+{
+    text[0] = '\0';
+    for (unsigned i = 0; i < N_BASE; i++) {
+        const char *l = (i + 1u == line) ? repl : BASE[i];
+        if (l != NULL) {
+            strcat(text, l);
+            strcat(text, "\n");
+        }
+    }
+    if (extra != NULL) {
+        strcat(text, extra);
+    }
+    return text;
+}
+
+/* exact float32 equality, bit for bit (the parser must round each value once, to nearest) */
+static bool f32_is(float got, float want) { return memcmp(&got, &want, sizeof got) == 0; }
+
+static bool parse(const char *t) { return vehicle_file_parse(t, strlen(t), "v.toml", &vf, err, sizeof err); }
+
+static void expect_error(const char *t, const char *needle)
+{
+    assert_false(parse(t));
+    if (strstr(err, needle) == NULL) {
+        fail_msg("error \"%s\" lacks \"%s\"", err, needle);
+    }
+    assert_null(strchr(err, '\n'));
+    /* a failed parse leaves nothing half-filled */
+    assert_true(f32_is(vf.vehicle.m_kg, 0.0f) && f32_is(vf.r, 0.0f));
+}
+
+static void test_valid_file_parses_every_key(void **state)
+{
+    (void)state;
+    assert_true(parse(edited(0, NULL, NULL)));
+    assert_string_equal(err, "");
+    assert_true(f32_is(vf.vehicle.m_kg, 1412.0f));
+    assert_true(f32_is(vf.vehicle.iz_kg_m2, 1536.7f));
+    assert_true(f32_is(vf.vehicle.a_m, 1.015f));
+    assert_true(f32_is(vf.vehicle.b_m, 1.895f));
+    assert_true(f32_is(vf.vehicle.cf_n_rad, -110000.0f));
+    assert_true(f32_is(vf.vehicle.cr_n_rad, -110000.0f));
+    assert_true(f32_is(vf.q[0], 1.0f) && f32_is(vf.q[1], 2.5f) && f32_is(vf.q[2], 0.0f) && f32_is(vf.q[3], 4.0f));
+    assert_true(f32_is(vf.r, 10.0f));
+    assert_int_equal(vf.method, LAT_METHOD_DARE);
+    assert_true(f32_is(vf.ts_s, 0.01f));
+    assert_true(f32_is(vf.v_min_m_s, 0.01f) && f32_is(vf.v_max_m_s, 50.0f));
+    assert_int_equal(vf.grid, VEHICLE_GRID_AUTO);
+    assert_true(f32_is(vf.grid_step_m_s, 0.0f));
+    assert_true(f32_is(vf.vehicle.max_steer_rad, 0.6f));
+    assert_true(f32_is(vf.vehicle.max_steer_rate_rad_s, 0.4f));
+    assert_true(f32_is(vf.vehicle.preview_time_s, 0.0f));
+    assert_int_equal(vf.vehicle.theta_ref, LAT_THETA_REF_APOLLO);
+    assert_true(f32_is(vf.vehicle.engage_speed_m_s, 0.3f));
+}
+
+static void test_other_choices(void **state)
+{
+    (void)state;
+    edited(18, "theta_ref = \"seed\"", NULL);
+    /* edited() changes one line: change method by hand */
+    char *m = strstr(text, "method = \"dare\"");
+    assert_non_null(m);
+    memcpy(m, "method = \"care\"", strlen("method = \"care\""));
+    assert_true(parse(text));
+    assert_int_equal(vf.method, LAT_METHOD_CARE);
+    assert_int_equal(vf.vehicle.theta_ref, LAT_THETA_REF_SEED);
+}
+
+static void test_comments_blank_lines_crlf_tabs(void **state)
+{
+    (void)state;
+    const char *t = "\r\n# header\r\n\t\r\n";
+    strcpy(text, t);
+    for (unsigned i = 0; i < N_BASE; i++) {
+        strcat(text, "  ");
+        strcat(text, BASE[i]);
+        strcat(text, "\t# trailing comment\r\n");
+    }
+    assert_true(vehicle_file_parse(text, strlen(text), "v.toml", &vf, err, sizeof err));
+    assert_true(f32_is(vf.vehicle.engage_speed_m_s, 0.3f));
+    /* no final newline is fine too */
+    edited(0, NULL, "# last line without newline");
+    assert_true(parse(text));
+}
+
+static void test_every_missing_key_is_named(void **state)
+{
+    (void)state;
+    for (unsigned line = 2; line <= N_BASE; line++) {
+        char key[32];
+        const size_t n = strcspn(BASE[line - 1u], " ");
+        memcpy(key, BASE[line - 1u], n);
+        key[n] = '\0';
+        char needle[64];
+        snprintf(needle, sizeof needle, "v.toml: missing key '%s'", key);
+        expect_error(edited(line, NULL, NULL), needle);
+    }
+}
+
+static void test_unknown_and_duplicate_keys(void **state)
+{
+    (void)state;
+    expect_error(edited(0, NULL, "Iz = 3\n"), "v.toml:20: unknown key 'Iz'");
+    expect_error(edited(0, NULL, "wheelbase = 2.9\n"), "v.toml:20: unknown key 'wheelbase'");
+    expect_error(edited(0, NULL, "m = 1500\n"), "v.toml:20: key 'm': duplicate (first set on line 2)");
+    expect_error(edited(0, NULL, "[vehicle]\n"), "v.toml:20: expected 'key = value'");
+}
+
+static void test_ranges_name_key_and_line(void **state)
+{
+    (void)state;
+    expect_error(edited(4, "a = 0", NULL), "v.toml:4: key 'a': must be > 0 (got 0)");
+    expect_error(edited(5, "b = -1.9", NULL), "v.toml:5: key 'b': must be > 0");
+    expect_error(edited(6, "cf = 110000", NULL), "v.toml:6: key 'cf': must be < 0 (got 110000)");
+    expect_error(edited(7, "cr = 0", NULL), "v.toml:7: key 'cr': must be < 0");
+    expect_error(edited(7, "cr = -0", NULL), "v.toml:7: key 'cr': must be < 0");
+    expect_error(edited(2, "m = 0", NULL), "v.toml:2: key 'm'");
+    expect_error(edited(3, "iz = -5", NULL), "v.toml:3: key 'iz'");
+    expect_error(edited(8, "q = [1, 1, -1, 1]", NULL), "v.toml:8: key 'q': must be >= 0 (got -1)");
+    expect_error(edited(9, "r = 0", NULL), "v.toml:9: key 'r': must be > 0");
+    expect_error(edited(9, "r = 1e-60", NULL), "v.toml:9: key 'r': must be > 0");
+    expect_error(edited(11, "ts = 0", NULL), "v.toml:11: key 'ts': must be in (0, 1]");
+    expect_error(edited(11, "ts = 1.5", NULL), "v.toml:11: key 'ts'");
+    expect_error(edited(12, "v_min = 0", NULL), "v.toml:12: key 'v_min'");
+    expect_error(edited(13, "v_max = 0.005", NULL), "v.toml:13: key 'v_max': must be > v_min");
+    expect_error(edited(13, "v_max = 150", NULL), "v.toml:13: key 'v_max': must be in (0, 100]");
+    expect_error(edited(15, "max_steer = 2", NULL), "v.toml:15: key 'max_steer'");
+    expect_error(edited(16, "max_steer_rate = 0", NULL), "v.toml:16: key 'max_steer_rate'");
+    expect_error(edited(17, "preview_time = -0.1", NULL), "v.toml:17: key 'preview_time'");
+    expect_error(edited(19, "engage_speed = 0.001", NULL),
+                 "v.toml:19: key 'engage_speed': must be in [v_min, v_max]");
+    expect_error(edited(19, "engage_speed = 60", NULL), "v.toml:19: key 'engage_speed'");
+    expect_error(edited(6, "cf = -1e39", NULL), "v.toml:6: key 'cf'"); /* beyond float32 */
+    /* edges that are allowed */
+    assert_true(parse(edited(17, "preview_time = 5", NULL)));
+    assert_true(parse(edited(11, "ts = 1", NULL)));
+    assert_true(parse(edited(19, "engage_speed = 0.01", NULL)));
+}
+
+static void test_bad_syntax(void **state)
+{
+    (void)state;
+    static const char *const bad_numbers[] = {"1.", ".5", "inf", "nan", "0x10", "1e", "--1",
+                                              "1_000", "\"1\"", "", "1.2.3", "true"};
+    for (size_t i = 0; i < sizeof bad_numbers / sizeof bad_numbers[0]; i++) {
+        char line[64];
+        snprintf(line, sizeof line, "r = %s", bad_numbers[i]);
+        assert_false(parse(edited(9, line, NULL)));
+        if (strstr(err, "v.toml:9: key 'r'") == NULL) {
+            fail_msg("'%s' gave \"%s\"", line, err);
+        }
+    }
+    expect_error(edited(9, "r 10", NULL), "v.toml:9: key 'r': expected '='");
+    expect_error(edited(9, "r = 10 20", NULL), "v.toml:9: key 'r': unexpected text after the value");
+    expect_error(edited(10, "method = care", NULL), "v.toml:10: key 'method': expected \"care\" or \"dare\"");
+    expect_error(edited(10, "method = \"care", NULL), "v.toml:10: key 'method'");
+    expect_error(edited(10, "method = \"lqr\"", NULL), "(got \"lqr\")");
+    expect_error(edited(10, "method = \"ca\\re\"", NULL), "v.toml:10: key 'method'");
+    expect_error(edited(10, "method = 1", NULL), "v.toml:10: key 'method'");
+    expect_error(edited(8, "q = [1, 1, 1]", NULL), "v.toml:8: key 'q': expected exactly 4 numbers");
+    expect_error(edited(8, "q = [1, 1, 1, 1, 1]", NULL), "v.toml:8: key 'q': expected exactly 4");
+    expect_error(edited(8, "q = 1", NULL), "v.toml:8: key 'q': expected [n, n, n, n]");
+    expect_error(edited(8, "q = [1, x, 1, 1]", NULL), "v.toml:8: key 'q': element 2");
+    expect_error(edited(8, "q = [1, 1, 1, 1", NULL), "v.toml:8: key 'q'");
+    assert_true(parse(edited(8, "q = [ 1 ,2,3 , 4 ]  # spaced", NULL)));
+    const char nul[] = "m = 1412\n\0";
+    assert_false(vehicle_file_parse(nul, sizeof nul - 1u, "v.toml", &vf, err, sizeof err));
+    assert_non_null(strstr(err, "v.toml:2: NUL byte"));
+}
+
+static void test_grid_settings(void **state)
+{
+    (void)state;
+    expect_error(edited(14, "grid = \"uniform\"", NULL),
+                 "v.toml: missing key 'grid_step' (required with grid = \"uniform\")");
+    expect_error(edited(0, NULL, "grid_step = 0.01\n"),
+                 "v.toml:20: key 'grid_step': only allowed with grid = \"uniform\"");
+    assert_true(parse(edited(14, "grid = \"uniform\"", "grid_step = 0.01\n")));
+    assert_int_equal(vf.grid, VEHICLE_GRID_UNIFORM);
+    assert_true(f32_is(vf.grid_step_m_s, 0.01f));
+    expect_error(edited(14, "grid = \"uniform\"", "grid_step = 0.03\n"),
+                 "v.toml:20: key 'grid_step': must divide");
+    expect_error(edited(14, "grid = \"uniform\"", "grid_step = 100\n"), "key 'grid_step'");
+    expect_error(edited(14, "grid = \"uniform\"", "grid_step = 0\n"), "key 'grid_step': must be > 0");
+}
+
+static void test_error_buffer_is_bounded(void **state)
+{
+    (void)state;
+    char small[12];
+    memset(small, 'x', sizeof small);
+    const char *t = edited(6, "cf = 110000", NULL);
+    assert_false(vehicle_file_parse(t, strlen(t), "v.toml", &vf, small, sizeof small));
+    assert_int_equal(strlen(small), sizeof small - 1u);
+    assert_false(vehicle_file_parse(t, strlen(t), "v.toml", &vf, NULL, 0));
+}
+
+static void test_load_committed_sedan_and_missing_file(void **state)
+{
+    (void)state;
+    /* tables/sedan.toml must hold the issue's default vehicle (run from the repository root) */
+    assert_true(vehicle_file_load("tables/sedan.toml", &vf, err, sizeof err));
+    assert_true(f32_is(vf.vehicle.m_kg, 1412.0f) && f32_is(vf.vehicle.iz_kg_m2, 1536.7f));
+    assert_true(f32_is(vf.vehicle.a_m, 1.015f) && f32_is(vf.vehicle.b_m, 1.895f));
+    assert_true(f32_is(vf.vehicle.cf_n_rad, -110000.0f) && f32_is(vf.vehicle.cr_n_rad, -110000.0f));
+    assert_true(f32_is(vf.v_min_m_s, 0.01f) && f32_is(vf.v_max_m_s, 50.0f));
+    assert_false(vehicle_file_load("tables/no-such-file.toml", &vf, err, sizeof err));
+    assert_non_null(strstr(err, "tables/no-such-file.toml: cannot open"));
+}
+
+static lat_table_t table_for(const vehicle_file_t *v)
+{
+    lat_table_t t;
+    memset(&t, 0, sizeof t);
+    t.params = (lat_table_params_t){
+        .a_m = v->vehicle.a_m, .b_m = v->vehicle.b_m, .cf_n_rad = v->vehicle.cf_n_rad,
+        .cr_n_rad = v->vehicle.cr_n_rad, .m_kg = v->vehicle.m_kg, .iz_kg_m2 = v->vehicle.iz_kg_m2,
+        .q = {v->q[0], v->q[1], v->q[2], v->q[3]}, .r = v->r, .ts_s = v->ts_s, .method = v->method,
+    };
+    t.v_min_m_s = v->v_min_m_s;
+    t.v_max_m_s = v->v_max_m_s;
+    return t;
+}
+
+static void test_matches_table(void **state)
+{
+    (void)state;
+    assert_true(parse(edited(0, NULL, NULL)));
+    char why[128];
+    lat_table_t t = table_for(&vf);
+    assert_true(vehicle_file_matches_table(&vf, &t, why, sizeof why));
+    assert_string_equal(why, "");
+
+    t.params.cf_n_rad = -100000.0f;
+    assert_false(vehicle_file_matches_table(&vf, &t, why, sizeof why));
+    assert_string_equal(why, "cf: table -100000, vehicle file -110000");
+
+    t = table_for(&vf);
+    t.params.q[2] = 0.5f;
+    assert_false(vehicle_file_matches_table(&vf, &t, why, sizeof why));
+    assert_string_equal(why, "q[3]: table 0.5, vehicle file 0");
+
+    t = table_for(&vf);
+    t.params.method = LAT_METHOD_CARE;
+    assert_false(vehicle_file_matches_table(&vf, &t, why, sizeof why));
+    assert_string_equal(why, "method: table care, vehicle file dare");
+
+    t = table_for(&vf);
+    t.v_max_m_s = 40.0f;
+    assert_false(vehicle_file_matches_table(&vf, &t, why, sizeof why));
+    assert_non_null(strstr(why, "v_max"));
+
+    /* the limits and preview are the controller's, not the table's: they may differ */
+    t = table_for(&vf);
+    vf.vehicle.max_steer_rad = 0.5f;
+    assert_true(vehicle_file_matches_table(&vf, &t, why, sizeof why));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_valid_file_parses_every_key),
+        cmocka_unit_test(test_other_choices),
+        cmocka_unit_test(test_comments_blank_lines_crlf_tabs),
+        cmocka_unit_test(test_every_missing_key_is_named),
+        cmocka_unit_test(test_unknown_and_duplicate_keys),
+        cmocka_unit_test(test_ranges_name_key_and_line),
+        cmocka_unit_test(test_bad_syntax),
+        cmocka_unit_test(test_grid_settings),
+        cmocka_unit_test(test_error_buffer_is_bounded),
+        cmocka_unit_test(test_load_committed_sedan_and_missing_file),
+        cmocka_unit_test(test_matches_table),
+    };
+    return cmocka_run_group_tests_name("vehicle_file", tests, NULL, NULL);
+}
