@@ -33,6 +33,20 @@ $(TABLE_TOOL): $(TABLE_OBJ) $(CONFIG_LIB) $(CORE_LIB)
 	@mkdir -p $(@D)
 	$(CXX) $(CXXFLAGS) $^ -o $@ $(LDLIBS)
 
+# latctl-step reads tables through table_source_load (file, slot image or builtin: mk/45-flash.mk,
+# read after this fragment, hence $$ and second expansion) and trajectories through
+# host_tools/common/traj_csv.c (shared with latctl-replay).
+.SECONDEXPANSION:
+STEP_TOOL := $(BIN)/latctl-step
+STEP_SRC := $(sort $(wildcard host_tools/step/*.c)) host_tools/common/traj_csv.c
+STEP_INC = $(CORE_INC) $(CONFIG_INC) $(FLASH_INC) -Ihost_tools/common -Ihost_tools/step
+
+$(STEP_TOOL): $(STEP_SRC) $(wildcard host_tools/step/*.h) host_tools/common/traj_csv.h \
+              $(CONFIG_LIB) $$(FLASH_LIB) $$(FLASH_BUILTIN_OBJ) $(CORE_LIB) $(CONFIG_HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(STEP_INC) $(STEP_SRC) $(CONFIG_LIB) $(FLASH_LIB) $(FLASH_BUILTIN_OBJ) \
+	    $(CORE_LIB) -o $@ $(LDLIBS)
+
 # Every vehicle file solved into build/tables/; the committed tables/sedan.bin must equal its
 # regenerated copy (test-table-files).
 TABLE_BINS := $(patsubst tables/%.toml,$(BUILD)/tables/%.bin,$(sort $(wildcard tables/*.toml)))
@@ -58,7 +72,7 @@ test-unit-config: $(CONFIG_TEST)
 test-table-files: $(TABLE_TOOL) $(TABLE_BINS) $(DEPS_STAMP)
 	$(VENV)/bin/pytest -q tests/python/test_table_files.py
 
-BINS += $(CONFIG_LIB) $(TABLE_TOOL) $(TABLE_BINS)
+BINS += $(CONFIG_LIB) $(TABLE_TOOL) $(STEP_TOOL) $(TABLE_BINS)
 TESTS += test-unit-config test-table-files
 HELP_LINES += latctl-table:gen/dump/info-gain-tables-(build/bin/latctl-table) \
               latctl-step:run-the-core-over-CSV-rows-(build/bin/latctl-step) \
