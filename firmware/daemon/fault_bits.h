@@ -1,0 +1,42 @@
+/*
+ * fault_bits.h — the LATCTL_STATUS.FAULTS bits: one bit per reason the controller is not steering.
+ *
+ * The bit numbers are the CAN contract (dbc/latctl.dbc VAL_ table of FAULTS); they never change.
+ * A set bit in a cycle means STEERING_CMD.ACTIVE = 0 in that same cycle, except the advisory
+ * bits in FAULT_ADVISORY_MASK (see faults.h).
+ */
+#ifndef FAULT_BITS_H
+#define FAULT_BITS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+enum {
+    FAULT_TABLE_INVALID = 1u << 0,    /**< no valid gain table for this vehicle */
+    FAULT_SPEED_TIMEOUT = 1u << 1,    /**< VEHICLE_SPEED missing > 3 cycle times */
+    FAULT_YAW_RATE_TIMEOUT = 1u << 2, /**< YAW_RATE missing > 3 cycle times */
+    FAULT_POSE_TIMEOUT = 1u << 3,     /**< no paired POSE_XY + POSE_HEADING > 3 cycle times */
+    FAULT_CHECKSUM_ERROR = 1u << 4,   /**< an input frame failed its CRC-8 this cycle */
+    FAULT_COUNTER_ERROR = 1u << 5,    /**< an input stream's COUNTER policy tripped */
+    FAULT_RANGE_ERROR = 1u << 6,      /**< an input signal outside its physical range, or bad DLC */
+    FAULT_TRAJ_INVALID = 1u << 7,     /**< the newest published trajectory was rejected */
+    FAULT_TRAJ_STALE = 1u << 8,       /**< the trajectory in use is older than the stale age */
+    FAULT_NO_TRAJ = 1u << 9,          /**< no shm object, or never a valid trajectory */
+    FAULT_BUS_ERROR = 1u << 10,       /**< controller error-passive or bus-off */
+    FAULT_CYCLE_OVERRUN = 1u << 11,   /**< a cycle tick was missed */
+    FAULT_BAD_STATE = 1u << 12,       /**< the core refused the sample (reverse / non-finite) */
+    FAULT_TX_ERROR = 1u << 13,        /**< a frame could not be sent last cycle */
+};
+
+#define FAULT_N_BITS 14u
+
+/** The DBC VAL_ name of bit `bit` (0..15), or "?" for an unused bit. */
+const char *fault_bit_name(unsigned bit);
+
+/**
+ * Write the names of the set bits of `mask`, '|'-separated ("none" when 0), into buf (always
+ * NUL-terminated, truncated to len). Returns buf. O(FAULT_N_BITS).
+ */
+char *fault_bits_format(uint16_t mask, char *buf, size_t len);
+
+#endif /* FAULT_BITS_H */

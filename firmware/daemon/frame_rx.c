@@ -1,0 +1,111 @@
+/* frame_rx.c — decode, check and assemble the input frames (see frame_rx.h). */
+#include "frame_rx.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#include "fault_bits.h"
+
+void frame_rx_init(frame_rx_t *rx)
+{
+    memset(rx, 0, sizeof *rx);
+    for (unsigned k = 0; k < CAN_INPUT_KINDS; k++) {
+        can_counter_rx_reset(&rx->counter[k]);
+    }
+}
+
+static void reject(frame_rx_t *rx, uint16_t fault, const char *msg, const char *what,
+                   const char *detail)
+{
+    rx->event_faults |= fault;
+    rx->frames_rejected++;
+    snprintf(rx->last_problem, sizeof rx->last_problem, "%s: %s%s%s", msg, what,
+             detail[0] ? " " : "", detail);
+}
+
+static void use_frame(inputs_t *in, const can_input_frame_t *f, int64_t t_ns)
+{
+    switch (f->kind) {
+    case CAN_INPUT_VEHICLE_SPEED:
+        inputs_on_speed(in, f->u.vehicle_speed.vx_m_s, f->u.vehicle_speed.vy_m_s, t_ns);
+        break;
+    case CAN_INPUT_YAW_RATE:
+        inputs_on_yaw_rate(in, f->u.yaw_rate.yaw_rate_rad_s, t_ns);
+        break;
+    case CAN_INPUT_POSE_XY:
+        inputs_on_pose_xy(in, f->u.pose_xy.x_mm, f->u.pose_xy.y_mm, f->counter);
+        break;
+    case CAN_INPUT_POSE_HEADING:
+        inputs_on_pose_heading(in, f->u.pose_heading.heading_rad, f->counter, t_ns);
+        break;
+    case CAN_INPUT_KINDS:
+        break;
+    }
+}
+
+bool frame_rx_handle(frame_rx_t *rx, inputs_t *in, uint32_t can_id, const uint8_t *data,
+                     size_t len, int64_t t_ns)
+{
+    can_input_frame_t f;
+    const can_frame_status_t st = can_frame_decode_input(can_id, data, len, &f);
+    const bool closes = can_id == can_input_frame_id(CAN_INPUT_POSE_HEADING);
+    switch (st) {
+    case CAN_FRAME_OK:
+        break;
+    case CAN_FRAME_BAD_CHECKSUM:
+        reject(rx, FAULT_CHECKSUM_ERROR, can_input_name(f.kind), "bad CHECKSUM", "");
+        return closes;
+    case CAN_FRAME_BAD_DLC:
+        reject(rx, FAULT_RANGE_ERROR, can_input_name(f.kind), "bad DLC", "");
+        return closes;
+    case CAN_FRAME_OUT_OF_RANGE:
+        reject(rx, FAULT_RANGE_ERROR, can_input_name(f.kind), "out of range:",
+               f.bad_signal != NULL ? f.bad_signal : "?");
+        return closes;
+    case CAN_FRAME_UNKNOWN_ID:
+        return false; /* the kernel filter passes input IDs only; nothing to judge */
+    }
+    const can_counter_result_t cr = can_counter_rx_check(&rx->counter[f.kind], f.counter);
+    if (!can_counter_result_usable(cr)) {
+        rx->frames_rejected++;
+        snprintf(rx->last_problem, sizeof rx->last_problem, "%s: COUNTER %s",
+                 can_input_name(f.kind), can_counter_result_name(cr));
+        return closes;
+    }
+    rx->frames_ok++;
+    use_frame(in, &f, t_ns);
+    return closes;
+}
+
+/** The timeout bit of the stream a message belongs to (both pose halves are the pose). */
+static uint16_t stream_timeout_bit(can_input_kind_t kind)
+{
+    switch (kind) {
+    case CAN_INPUT_VEHICLE_SPEED:
+        return FAULT_SPEED_TIMEOUT;
+    case CAN_INPUT_YAW_RATE:
+        return FAULT_YAW_RATE_TIMEOUT;
+    case CAN_INPUT_POSE_XY:
+    case CAN_INPUT_POSE_HEADING:
+        return FAULT_POSE_TIMEOUT;
+    case CAN_INPUT_KINDS:
+        break;
+    }
+    return 0;
+}
+
+uint16_t frame_rx_take_faults(frame_rx_t *rx, uint16_t timeouts)
+{
+    uint16_t faults = rx->event_faults;
+    rx->event_faults = 0;
+    for (unsigned k = 0; k < CAN_INPUT_KINDS; k++) {
+        can_counter_rx_t *c = &rx->counter[k];
+        if ((timeouts & stream_timeout_bit((can_input_kind_t)k)) != 0) {
+            can_counter_rx_resync(c);
+        }
+        if (can_counter_rx_faulted(c)) {
+            faults |= FAULT_COUNTER_ERROR;
+        }
+    }
+    return faults;
+}

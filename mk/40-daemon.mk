@@ -1,0 +1,68 @@
+# mk/40-daemon.mk — latctld, the SocketCAN daemon (firmware/daemon/), and its cmocka tests.
+#   $(LATCTLD)                 the daemon: daemon objects + vehicle_file + CAN, shm, flash
+#                              (table sources), core libraries
+#   test-unit-daemon           tests/unit/daemon/: inputs, faults, frame checks, cycle, traj input
+#   test-unit-daemon-asan      the same under ASan+UBSan, no recovery
+# The CLI / start-up error / vcan smoke tests are tests/python/test_latctld_cli.py (test-python).
+#
+# The flash fragment (45) is read after this one, so its variables are expanded a second time
+# in prerequisite lists ($$(FLASH_LIB)): .SECONDEXPANSION only changes prerequisites with $$.
+
+.SECONDEXPANSION:
+
+LATCTLD := $(BIN)/latctld
+DAEMON_SRC := $(sort $(wildcard firmware/daemon/*.c))
+DAEMON_HDRS := $(wildcard firmware/daemon/*.h) $(wildcard firmware/core/*.h) \
+               firmware/config/vehicle_file.h
+DAEMON_OBJ := $(patsubst firmware/daemon/%.c,$(OBJ)/daemon/%.o,$(DAEMON_SRC))
+# The vehicle-file parser is one source file with no library of its own: build it here.
+DAEMON_CONFIG_SRC := firmware/config/vehicle_file.c
+DAEMON_CONFIG_OBJ := $(OBJ)/daemon/config/vehicle_file.o
+DAEMON_INC = -Ifirmware/daemon $(CORE_INC) -Ifirmware/config $(CAN_INC) $(SHM_INC) $(FLASH_INC)
+
+$(OBJ)/daemon/%.o: firmware/daemon/%.c $(DAEMON_HDRS) $(CAN_GEN_HDRS) $$(FLASH_HDRS) $(SHM_HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(DAEMON_INC) -c $< -o $@
+
+$(DAEMON_CONFIG_OBJ): $(DAEMON_CONFIG_SRC) $(DAEMON_HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(CORE_INC) -Ifirmware/config -c $< -o $@
+
+$(LATCTLD): $(DAEMON_OBJ) $(DAEMON_CONFIG_OBJ) $(CAN_LIB) $(SHM_LIB) $$(FLASH_LIB) \
+            $$(FLASH_BUILTIN_OBJ) $(CORE_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(DAEMON_OBJ) $(DAEMON_CONFIG_OBJ) $(CAN_LIB) $(SHM_LIB) $(FLASH_LIB) \
+	    $(FLASH_BUILTIN_OBJ) $(CORE_LIB) $(LDLIBS) -o $@
+
+# ---- tests ----------------------------------------------------------------------------------
+# Each test links the daemon's pure modules (no main, loop, sockets) and the sources of the
+# layers under them, so the ASan flavour instruments everything it runs.
+DAEMON_TEST_NAMES := test_inputs test_faults test_frame_rx test_cycle test_traj_input
+DAEMON_TEST_UNITS := $(addprefix firmware/daemon/,fault_bits.c faults.c inputs.c frame_rx.c \
+                     output.c cycle.c traj_input.c cycle_stats.c)
+DAEMON_TEST_SRC = $(DAEMON_TEST_UNITS) $(CAN_SRC) $(CAN_GEN_SRC) $(SHM_SRC) $(CORE_SRC)
+DAEMON_TEST_DIR := $(BUILD)/tests/daemon
+DAEMON_ASAN_DIR := $(BUILD)/tests/daemon-asan
+DAEMON_ASAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+DAEMON_TEST_DEPS = tests/unit/daemon/daemon_test_frames.h $(DAEMON_TEST_SRC) $(DAEMON_HDRS) \
+                   $(CAN_GEN_HDRS)
+
+$(DAEMON_TEST_DIR)/test_%: tests/unit/daemon/test_%.c $$(DAEMON_TEST_DEPS)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(DAEMON_INC) -Itests/unit/daemon $< $(DAEMON_TEST_SRC) -lcmocka $(LDLIBS) -o $@
+$(DAEMON_ASAN_DIR)/test_%: tests/unit/daemon/test_%.c $$(DAEMON_TEST_DEPS)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(DAEMON_ASAN_FLAGS) $(DAEMON_INC) -Itests/unit/daemon $< $(DAEMON_TEST_SRC) \
+	    -lcmocka $(LDLIBS) -o $@
+
+.PHONY: test-unit-daemon test-unit-daemon-asan
+test-unit-daemon: $(addprefix $(DAEMON_TEST_DIR)/,$(DAEMON_TEST_NAMES))
+	@set -e; for t in $^; do echo "-- $$t"; $$t; done
+test-unit-daemon-asan: $(addprefix $(DAEMON_ASAN_DIR)/,$(DAEMON_TEST_NAMES))
+	@set -e; for t in $^; do echo "-- $$t"; ASAN_OPTIONS=detect_leaks=1 $$t; done
+
+BINS += $(LATCTLD)
+# TESTS += test-unit-daemon test-unit-daemon-asan  (enabled with the tests)
+HELP_LINES += $(LATCTLD):the-CAN-daemon-(latctld---help) \
+              test-unit-daemon:cmocka-inputs,faults,frame-checks,cycle,trajectory-input \
+              test-unit-daemon-asan:the-same-under-ASan+UBSan
