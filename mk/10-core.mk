@@ -65,3 +65,47 @@ test-unit-core-valgrind: $(CORE_TEST_BIN)
 TESTS += test-unit-core test-unit-core-asan test-unit-core-valgrind
 HELP_LINES += test-unit-core:cmocka-tests-of-the-core test-unit-core-asan:the-same-under-ASan+UBSan \
               test-unit-core-valgrind:the-same-under-valgrind
+
+# --- the same core sources for a Cortex-M4F: they must compile with the strict flags, and the
+# objects may call nothing but the single-precision libm and mem* functions listed here (no
+# double arithmetic helpers __aeabi_d*, no heap, no OS; __aeabi_l2f is the int64 → float
+# conversion of the mm → local-frame step) ---
+ARM_CC := arm-none-eabi-gcc
+ARM_NM := arm-none-eabi-nm
+CORE_ARM_FLAGS := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
+CORE_ARM_OBJ := $(patsubst firmware/core/%.c,$(OBJ)/arm/core/%.o,$(CORE_SRC))
+CORE_ARM_ALLOWED := memcpy memset memcmp sinf cosf sqrtf fabsf roundf fmaxf fminf __aeabi_l2f
+
+$(OBJ)/arm/core/%.o: firmware/core/%.c $(wildcard firmware/core/*.h)
+	@mkdir -p $(@D)
+	$(ARM_CC) $(CFLAGS) $(CORE_ARM_FLAGS) $(CORE_INC) -c $< -o $@
+
+.PHONY: test-core-arm
+test-core-arm: $(CORE_ARM_OBJ)
+	@extra=$$($(ARM_NM) -u $^ | awk 'NF == 2 {print $$2}' | sort -u | grep -v '^lat_' \
+	         | grep -vxF $(addprefix -e ,$(CORE_ARM_ALLOWED)) || true); \
+	if [ -n "$$extra" ]; then echo "core objects need symbols outside the allowed set:" $$extra; exit 1; fi; \
+	echo "core builds for Cortex-M4F; external symbols: $$($(ARM_NM) -u $^ | awk 'NF == 2 {print $$2}' | sort -u | grep -v '^lat_' | tr '\n' ' ')"
+
+TESTS += test-core-arm
+HELP_LINES += test-core-arm:core-compiles-for-Cortex-M4F-single-precision-only
+
+# --- benchmark: ns per cycle, windowed vs full search (figures only) ---
+CORE_BENCH_BIN := $(BIN)/bench-core-cycle
+CORE_BENCH_OBJ := $(OBJ)/tests/core/bench/bench_cycle.o $(OBJ)/tests/core/test_support.o \
+                  $(OBJ)/tests/core/test_paths.o
+
+$(OBJ)/tests/core/bench/%.o: tests/unit/core/bench/%.c tests/unit/core/core_test.h $(wildcard firmware/core/*.h)
+	@mkdir -p $(@D)
+	$(CC) $(CORE_TEST_CFLAGS) -c $< -o $@
+
+$(CORE_BENCH_BIN): $(CORE_BENCH_OBJ) $(CORE_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -o $@ $^ $(CORE_TEST_LIBS)
+
+.PHONY: bench-core
+bench-core: $(CORE_BENCH_BIN)
+	$(CORE_BENCH_BIN)
+
+BENCHES += bench-core
+HELP_LINES += bench-core:ns-per-core-cycle-windowed-vs-full-search

@@ -72,9 +72,9 @@ typedef struct {
     float yaw_rate_rad_s; /**< φ̇, CCW positive */
 } lat_state_t;
 
-/** Result flags (bitmask in lat_result_t.flags). */
+/** Result flags (bitmask in lat_result_t.flags); exact semantics at lat_cycle_run (lat_cycle.h). */
 enum {
-    LAT_FLAG_BELOW_ENGAGE = 1u << 0, /**< vx < engage speed: output held */
+    LAT_FLAG_BELOW_ENGAGE = 1u << 0, /**< 0 ≤ vx < engage speed: output held (not set in reverse) */
     LAT_FLAG_REVERSE = 1u << 1,      /**< vx < 0: refused, output held */
     LAT_FLAG_ANGLE_LIMIT = 1u << 2,  /**< ±max_steer clamp acted */
     LAT_FLAG_RATE_LIMIT = 1u << 3,   /**< max_steer_rate·dt limit acted */
