@@ -18,7 +18,7 @@ void traj_shm_reader_close(traj_shm_reader_t *r)
     if (r->fd >= 0) {
         (void)close(r->fd);
     }
-    *r = (traj_shm_reader_t){.fd = -1, .header = NULL, .map_bytes = 0};
+    *r = (traj_shm_reader_t){.fd = -1, .header = NULL, .map_bytes = 0, .torn_copies = 0};
 }
 
 /* Map the whole object as it is now; the old mapping (if any) is released after success. */
@@ -46,7 +46,7 @@ static traj_shm_status_t map_object(traj_shm_reader_t *r)
 
 traj_shm_status_t traj_shm_reader_open(traj_shm_reader_t *r, const char *name)
 {
-    *r = (traj_shm_reader_t){.fd = -1, .header = NULL, .map_bytes = 0};
+    *r = (traj_shm_reader_t){.fd = -1, .header = NULL, .map_bytes = 0, .torn_copies = 0};
     r->fd = shm_open(name, O_RDONLY, 0);
     if (r->fd < 0) {
         return errno == ENOENT ? TRAJ_SHM_NO_OBJECT : TRAJ_SHM_SYS_ERROR;
@@ -82,7 +82,7 @@ static uint32_t mapped_capacity(const traj_shm_reader_t *r)
  * not move. Every length used for copying is clamped to what is mapped and what the caller
  * has, so a torn header can make a copy wrong but never out of bounds.
  */
-static bool copy_consistent(const traj_shm_reader_t *r, traj_shm_header_t *hdr,
+static bool copy_consistent(traj_shm_reader_t *r, traj_shm_header_t *hdr,
                             lat_traj_point_t *points, uint32_t points_cap)
 {
     /* Wait out a write in progress with cheap loads, then copy at once: the gap between two
@@ -100,7 +100,11 @@ static bool copy_consistent(const traj_shm_reader_t *r, traj_shm_header_t *hdr,
     atomic_thread_fence(memory_order_acquire);
     const uint64_t s2 = traj_shm_seq_load(r->header, memory_order_relaxed);
     hdr->seq = s1;
-    return s1 == s2;
+    if (s1 != s2) {
+        r->torn_copies++;
+        return false;
+    }
+    return true;
 }
 
 traj_shm_status_t traj_shm_reader_snapshot(traj_shm_reader_t *r, lat_traj_point_t *points,

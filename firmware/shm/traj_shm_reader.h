@@ -28,6 +28,7 @@ typedef struct {
     int fd;                          /**< -1 when closed */
     const traj_shm_header_t *header; /**< the read-only mapping, NULL when closed */
     size_t map_bytes;                /**< bytes mapped (the object's size at the last (re)map) */
+    uint64_t torn_copies;            /**< copies discarded because seq moved during them */
 } traj_shm_reader_t;
 
 /** What one accepted (or content-rejected) snapshot was. */

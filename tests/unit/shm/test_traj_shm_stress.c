@@ -11,6 +11,7 @@
  * publication is read.
  */
 #include <pthread.h>
+#include <sched.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stdatomic.h>
@@ -107,6 +108,10 @@ static void million_reads_never_torn_never_starved(void **state)
     atomic_init(&arg.published, 0);
     pthread_t thread;
     assert_int_equal(pthread_create(&thread, NULL, writer_main, &arg), 0);
+    /* Count reads from the first publication on: before it there is nothing to tear. */
+    while (traj_shm_reader_seq(&r) == 0u) {
+        (void)sched_yield();
+    }
 
     lat_traj_point_t snap[STRESS_CAP];
     uint64_t accepted = 0, busy = 0, empty = 0, torn_accepted = 0, other = 0, new_generations = 0;
@@ -147,10 +152,12 @@ static void million_reads_never_torn_never_starved(void **state)
     assert_int_equal(traj_shm_reader_snapshot(&r, snap, STRESS_CAP, &final_snap), TRAJ_SHM_OK);
     const uint64_t published = atomic_load(&arg.published);
     printf("stress: %u reads, %llu published, %llu accepted (%llu new generations), %llu busy, "
-           "%llu empty, %llu torn accepted, %u/%u windows with a busy writer starved\n",
+           "%llu empty, %llu torn copies rejected, %llu torn accepted, "
+           "%u/%u windows with a busy writer starved\n",
            STRESS_READS, (unsigned long long)published, (unsigned long long)accepted,
            (unsigned long long)new_generations, (unsigned long long)busy,
-           (unsigned long long)empty, (unsigned long long)torn_accepted, starved_windows,
+           (unsigned long long)empty, (unsigned long long)r.torn_copies,
+           (unsigned long long)torn_accepted, starved_windows,
            busy_windows);
     assert_int_equal(torn_accepted, 0);
     assert_int_equal(other, 0);
