@@ -5,7 +5,8 @@
 #   SHM_LIB + SHM_INC: link $(SHM_LIB) (plain C11 + POSIX shm), compile with $(SHM_INC)
 # Tests: test-unit-can (cmocka: CRC, counter, frames, shm validation + seqlock stress) and
 # test-unit-can-asan (the same under ASan+UBSan); tests/python/test_dbc_codec.py and test_crc.py
-# drive $(CAN_CODEC_CLI) and run in the shared test-python target.
+# drive $(CAN_CODEC_CLI), test_traj_shm_c_interop.py drives $(SHM_CLI); they run in the shared
+# test-python target.
 
 CAN_DBC := dbc/latctl.dbc
 CAN_GEN_SRC := $(GEN)/latctl.c
@@ -61,6 +62,12 @@ $(CAN_CODEC_CLI): tests/unit/can/codec_cli.c $(CAN_LIB) $(CAN_HDRS)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(CAN_INC) $< $(CAN_LIB) $(LDLIBS) -o $@
 
+# traj_shm_cli: the C shm reader/writer for tests/python/test_traj_shm_c_interop.py.
+SHM_CLI := $(BUILD)/tests/traj_shm_cli
+$(SHM_CLI): tests/unit/shm/traj_shm_cli.c $(SHM_LIB) $(SHM_HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(SHM_INC) $< $(SHM_LIB) $(LDLIBS) -o $@
+
 CAN_TEST_NAMES := test_crc8 test_can_counter test_can_frames
 SHM_TEST_NAMES := test_traj_shm_check test_traj_shm_stress
 CAN_TEST_LIBS := -lcmocka -pthread $(LDLIBS)
@@ -97,7 +104,7 @@ test-unit-can: $(CAN_TEST_BINS)
 test-unit-can-asan: $(CAN_ASAN_BINS)
 	@set -e; for t in $^; do echo "-- $$t"; ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 $$t; done
 
-BINS += $(CAN_LIB) $(SHM_LIB) $(CAN_CODEC_CLI)
+BINS += $(CAN_LIB) $(SHM_LIB) $(CAN_CODEC_CLI) $(SHM_CLI)
 TESTS += test-unit-can test-unit-can-asan
 HELP_LINES += $(CAN_LIB):CAN-frames-on-the-generated-codec $(SHM_LIB):trajectory-shm-reader+writer \
               test-unit-can:cmocka-CRC,counter,frames,shm-tests test-unit-can-asan:the-same-under-ASan+UBSan

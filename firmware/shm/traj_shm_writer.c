@@ -40,7 +40,7 @@ static bool header_reusable(const traj_shm_header_t *h, size_t bytes)
     return memcmp(h->magic, TRAJ_SHM_MAGIC, sizeof h->magic) == 0 &&
            h->version == TRAJ_SHM_VERSION && h->header_bytes == TRAJ_SHM_HEADER_BYTES &&
            h->capacity > 0u && h->capacity <= TRAJ_SHM_MAX_CAPACITY &&
-           object_bytes(h->capacity) <= bytes && (traj_shm_seq_load(h, memory_order_relaxed) & 1u) == 0u;
+           object_bytes(h->capacity) <= bytes;
 }
 
 traj_shm_status_t traj_shm_writer_open(traj_shm_writer_t *w, const char *name, uint32_t capacity)
@@ -76,9 +76,9 @@ traj_shm_status_t traj_shm_writer_open(traj_shm_writer_t *w, const char *name, u
     if (header_reusable(h, old_bytes)) {
         if (new_capacity != h->capacity) {
             /* A capacity change is an update like any other, so readers see it whole. */
-            const uint64_t s = traj_shm_write_begin(h);
+            const uint64_t busy = traj_shm_write_begin(h);
             h->capacity = new_capacity;
-            traj_shm_write_end(h, s);
+            traj_shm_write_end(h, busy);
         }
         return TRAJ_SHM_OK;
     }
@@ -105,13 +105,13 @@ traj_shm_status_t traj_shm_writer_publish(traj_shm_writer_t *w, const lat_traj_p
     if (count > h->capacity) {
         return TRAJ_SHM_BAD_COUNT;
     }
-    const uint64_t s = traj_shm_write_begin(h);
+    const uint64_t busy = traj_shm_write_begin(h);
     h->count = count;
     h->publish_time_ns = publish_time_ns;
     h->origin_x_mm = origin_x_mm;
     h->origin_y_mm = origin_y_mm;
     memcpy(h->points, points, (size_t)count * sizeof *points);
-    traj_shm_write_end(h, s);
+    traj_shm_write_end(h, busy);
     return TRAJ_SHM_OK;
 }
 

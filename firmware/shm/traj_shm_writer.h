@@ -23,7 +23,8 @@ typedef struct {
 /**
  * Create shm object `name` (mode 0644), or open an existing one, with room for at least
  * `capacity` points (1..TRAJ_SHM_MAX_CAPACITY). An existing valid object keeps its sequence
- * number (readers see a continuation) and is grown if it is smaller — never shrunk, because a
+ * number (readers see a continuation; an odd one left by a writer that died mid-update is
+ * stepped over at the next publish) and is grown if it is smaller — never shrunk, because a
  * reader mapping past the end of a shrunk object would fault (SIGBUS). A new or invalid one is
  * initialised with seq = 0 and count = 0 (readers see EMPTY). Returns OK, BAD_CAPACITY or
  * SYS_ERROR (errno kept); on failure `w` is closed. Cost: a few syscalls.

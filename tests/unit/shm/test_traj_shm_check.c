@@ -178,6 +178,19 @@ static void writer_stuck_mid_write_is_busy_never_half_data(void **state)
     assert_int_equal(out.count, 3);
 }
 
+static void next_writer_steps_over_a_dead_writers_odd_seq(void **state)
+{
+    fixture_t *f = *state;
+    traj_shm_snapshot_t out;
+    assert_int_equal(publish_and_read(f, 10, &out), TRAJ_SHM_OK);
+    f->w.header->seq += 1u; /* died mid-update: seq 3 */
+    traj_shm_writer_close(&f->w);
+    assert_int_equal(traj_shm_writer_open(&f->w, f->name, CAP), TRAJ_SHM_OK);
+    assert_int_equal(publish_and_read(f, 12, &out), TRAJ_SHM_OK);
+    assert_int_equal(out.seq, 6); /* 3 stepped over to 5, published as 6 */
+    assert_int_equal(out.count, 12);
+}
+
 static void writer_reopen_grows_and_reader_remaps(void **state)
 {
     fixture_t *f = *state;
@@ -225,6 +238,8 @@ int main(void)
         cmocka_unit_test_setup_teardown(absurd_curvature, setup, teardown),
         cmocka_unit_test_setup_teardown(bad_header_fields, setup, teardown),
         cmocka_unit_test_setup_teardown(writer_stuck_mid_write_is_busy_never_half_data, setup,
+                                        teardown),
+        cmocka_unit_test_setup_teardown(next_writer_steps_over_a_dead_writers_odd_seq, setup,
                                         teardown),
         cmocka_unit_test_setup_teardown(writer_reopen_grows_and_reader_remaps, setup, teardown),
         cmocka_unit_test(missing_object_and_bad_capacity),
