@@ -1,12 +1,16 @@
 #!/bin/sh
-# Stage-1 init of the vcan VM (runs from the initramfs, busybox sh, as PID 1).
-# Loads the modules, mounts the host's root over 9p and switch_roots into it, where the job's
-# stage-2 script (guest-run.sh, copied into the job directory by vcan-run) takes over.
+# Stage-1 init of the vcan VM: PID 1 from the initramfs (busybox sh).
+# Loads the modules, mounts the host's root over 9p, sets up what the command expects of a
+# normal system (done here, with the initramfs' busybox, because every exec over 9p under TCG
+# costs tenths of a second), then switch_roots to the host root and runs the job's stage 2
+# (guest-run.sh, which vcan-run copies into the job directory) with the host's busybox-static.
 # Kernel command line words read here:
-#   vcanrun.job=DIR           the job directory (host path, visible through the 9p root)
+#   vcanrun.job=DIR             the job directory (host path, visible through the 9p root)
 #   vcanrun.mtdram=TOTAL:ERASE  load mtdram with these sizes in KiB (optional)
+# The job directory's vm.conf sets: ifaces (space-separated vcan names), hostname.
 export PATH=/bin
 bb=/bin/busybox
+root=/newroot
 
 fail() {
     echo "vcan-vm init: $*" >/dev/console
@@ -31,20 +35,43 @@ for m in $($bb cat /modules/base.order); do
     $bb insmod "/modules/$m.ko" || fail "insmod $m"
 done
 if [ -n "$mtdram" ]; then
+    total=${mtdram%%:*}
+    erase=${mtdram##*:}
     for m in $($bb cat /modules/mtd.order); do
-        if [ "$m" = mtdram ]; then
-            $bb insmod /modules/mtdram.ko "total_size=${mtdram%%:*}" "erase_size=${mtdram##*:}" \
-                || fail "insmod mtdram total_size=${mtdram%%:*} erase_size=${mtdram##*:}"
-        else
-            $bb insmod "/modules/$m.ko" || fail "insmod $m"
-        fi
+        args=
+        [ "$m" = mtdram ] && args="total_size=$total erase_size=$erase"
+        $bb insmod "/modules/$m.ko" $args || fail "insmod $m $args"
     done
 fi
 
-$bb mount -t 9p -o trans=virtio,version=9p2000.L,msize=512000,cache=loose \
-    hostroot /newroot || fail "mount of the host root over 9p"
+# cache=mmap: reads and writes go straight to the host (files the command writes are there
+# at once and after the VM ends), the page cache serves only mmap and executables.
+$bb mount -t 9p -o trans=virtio,version=9p2000.L,msize=512000,cache=mmap \
+    hostroot $root || fail "mount of the host root over 9p"
+. "$root$job/vm.conf" || fail "cannot read $job/vm.conf"
+
 for d in proc sys dev; do
-    $bb mount --move "/$d" "/newroot/$d" || fail "mount --move /$d"
+    $bb mount --move "/$d" "$root/$d" || fail "mount --move /$d"
 done
-[ -r "/newroot$job/guest-run.sh" ] || fail "job script $job/guest-run.sh not readable"
-exec $bb switch_root /newroot /bin/sh "$job/guest-run.sh" "$job"
+# /dev/shm is a tmpfs because POSIX shm needs a memory filesystem. /tmp stays the host's, so
+# files written there (test outputs, traces) reach the host and a cwd under /tmp keeps working.
+$bb mkdir -p $root/dev/shm $root/dev/pts $root/dev/mqueue
+$bb mount -t tmpfs -o mode=1777,nosuid,nodev shm $root/dev/shm || fail "mount /dev/shm"
+$bb mount -t devpts -o gid=5,mode=620,ptmxmode=666 devpts $root/dev/pts || fail "mount /dev/pts"
+$bb mount -t mqueue mqueue $root/dev/mqueue || fail "mount /dev/mqueue"
+$bb ln -s /proc/self/fd $root/dev/fd
+$bb ln -s /proc/self/fd/0 $root/dev/stdin
+$bb ln -s /proc/self/fd/1 $root/dev/stdout
+$bb ln -s /proc/self/fd/2 $root/dev/stderr
+echo "$hostname" >/proc/sys/kernel/hostname 2>/dev/null
+
+# Loopback with a multicast route, so LCM's UDP multicast stays inside the VM.
+$bb ip link set lo up multicast on || fail "ip link set lo up"
+$bb ip route add 224.0.0.0/4 dev lo || fail "ip route add 224.0.0.0/4 dev lo"
+for iface in $ifaces; do
+    $bb ip link add dev "$iface" type vcan || fail "ip link add dev $iface type vcan"
+    $bb ip link set "$iface" up || fail "ip link set $iface up"
+done
+
+[ -r "$root$job/guest-run.sh" ] || fail "job script $job/guest-run.sh not readable"
+exec $bb switch_root $root /bin/busybox sh "$job/guest-run.sh" "$job"

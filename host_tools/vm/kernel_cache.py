@@ -41,6 +41,7 @@ BASE_MODULES = (
 )
 # Loaded only for --mtdram (mtdchar is part of mtd.ko in this kernel).
 MTD_MODULES = ("mtd", "mtdram")
+SIG_MAGIC = b"~Module signature appended~\n"
 
 
 class CacheError(Exception):
@@ -58,8 +59,23 @@ def _norm(name: str) -> str:
     return name.replace("-", "_")
 
 
-def newest_kernel_package() -> str:
-    """Name of the kernel package Debian's linux-image-amd64 currently depends on."""
+def newest_kernel_package(root: Path) -> str:
+    """Name of the kernel package Debian's linux-image-amd64 currently depends on.
+
+    apt-cache takes about a second, so the answer is kept until apt's lists change."""
+    lists = Path("/var/lib/apt/lists")
+    stamp = f"{lists.stat().st_mtime_ns}" if lists.exists() else "none"
+    memo = root / "newest-package"
+    if memo.exists():
+        words = memo.read_text().split()
+        if len(words) == 2 and words[0] == stamp:
+            return words[1]
+    package = _ask_apt()
+    memo.write_text(f"{stamp} {package}\n")
+    return package
+
+
+def _ask_apt() -> str:
     try:
         out = subprocess.run(["apt-cache", "depends", META_PACKAGE], check=True,
                              capture_output=True, text=True).stdout
@@ -83,6 +99,18 @@ def _modinfo_depends(ko: bytes) -> list:
 def _read_module(path: Path) -> bytes:
     data = path.read_bytes()
     return lzma.decompress(data) if path.name.endswith(".ko.xz") else data
+
+
+def _unsigned(ko: bytes) -> bytes:
+    """A module without its appended signature: checking Debian's RSA signatures costs about
+    0.1 s per module under TCG, and an unsigned module loads all the same (this kernel enforces
+    signatures only in lockdown, i.e. under Secure Boot, which the VM does not use)."""
+    if not ko.endswith(SIG_MAGIC):
+        return ko
+    # struct module_signature (12 bytes, big-endian sig_len last) precedes the magic.
+    info_end = len(ko) - len(SIG_MAGIC)
+    sig_len = int.from_bytes(ko[info_end - 4:info_end], "big")
+    return ko[:info_end - 12 - sig_len]
 
 
 def _extract_kernel(package: str, dest: Path) -> None:
@@ -201,7 +229,7 @@ def _write_initramfs(kdir: Path, target: Path) -> None:
     cpio.file("modules/base.order", ("\n".join(base) + "\n").encode())
     cpio.file("modules/mtd.order", ("\n".join(mtd) + "\n").encode())
     for ko in sorted((kdir / "modules").iterdir()):
-        cpio.file(f"modules/{ko.name}", ko.read_bytes())
+        cpio.file(f"modules/{ko.name}", _unsigned(ko.read_bytes()))
     tmp = target.with_suffix(".tmp")
     tmp.write_bytes(gzip.compress(cpio.finish(), compresslevel=6, mtime=0))
     tmp.rename(target)
@@ -220,7 +248,7 @@ def prepare(cache_root: Path = None, log=sys.stderr):
         started = time.monotonic()
         built = False
         try:
-            package = newest_kernel_package()
+            package = newest_kernel_package(root)
         except CacheError:
             cached = sorted(root.glob("6.1.0-*-amd64/package"))
             if not cached:

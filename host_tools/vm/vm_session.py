@@ -32,14 +32,21 @@ EXIT_TIMEOUT = 124      # like timeout(1)
 EXIT_VM_FAILED = 125    # the VM could not run the command or ended without its status
 SAFE_PATH = re.compile(r"^[A-Za-z0-9/._-]+$")
 SHELL_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
-# Host limits the command keeps in the VM (the guest kernel's defaults differ).
-LIMITS = (("nofile", resource.RLIMIT_NOFILE), ("memlock", resource.RLIMIT_MEMLOCK),
-          ("stack", resource.RLIMIT_STACK), ("core", resource.RLIMIT_CORE),
-          ("rtprio", resource.RLIMIT_RTPRIO), ("nproc", resource.RLIMIT_NPROC))
+# Host limits the command keeps in the VM (the guest kernel's defaults differ), as busybox
+# ash's ulimit flag and unit in bytes.
+LIMITS = (("n", resource.RLIMIT_NOFILE, 1), ("l", resource.RLIMIT_MEMLOCK, 1024),
+          ("s", resource.RLIMIT_STACK, 1024), ("c", resource.RLIMIT_CORE, 512),
+          ("r", resource.RLIMIT_RTPRIO, 1), ("u", resource.RLIMIT_NPROC, 1))
 
 
-def _limit(value: int) -> str:
-    return "unlimited" if value == resource.RLIM_INFINITY else str(value)
+def _ulimits() -> list:
+    lines = []
+    for flag, res, unit in LIMITS:
+        soft, hard = (("unlimited" if v == resource.RLIM_INFINITY else str(v // unit))
+                      for v in resource.getrlimit(res))
+        # Both to the hard limit first (never EINVAL for root), then the soft one down.
+        lines += [f"ulimit -{flag} {hard}", f"ulimit -S -{flag} {soft}"]
+    return lines
 
 
 def _job_dir() -> Path:
@@ -50,31 +57,41 @@ def _job_dir() -> Path:
     return Path(tempfile.mkdtemp(prefix="vcan-run-", dir=base))
 
 
+def _resolve(cmd0: str):
+    """The file the caller's execvp would run for cmd0 (busybox ash would prefer its applets)."""
+    if "/" in cmd0:
+        return cmd0
+    return shutil.which(cmd0, path=os.environ.get("PATH", os.defpath))
+
+
 def _write_job(job: Path, cmd, ifaces) -> None:
+    """job.sh, run by busybox ash under `env -i`: limits, cwd, the caller's env, then exec."""
     shutil.copy2(GUEST_SCRIPT, job / "guest-run.sh")
     (job / "vm.conf").write_text(f"ifaces={shlex.quote(' '.join(ifaces))}\n"
                                  f"hostname={shlex.quote(socket.gethostname())}\n")
-    lines = ["echo $$ > " + shlex.quote(str(job / "pid"))]
-    limits = " ".join(f"--{name}={_limit(soft)}:{_limit(hard)}"
-                      for name, res in LIMITS for soft, hard in [resource.getrlimit(res)])
-    lines.append(f"/usr/bin/prlimit --pid $$ {limits} || exit {EXIT_VM_FAILED}")
-    # Variables whose names the shell cannot export (e.g. bash's exported functions) are left out.
-    lines += [f"export {k}={shlex.quote(v)}" for k, v in os.environ.items() if SHELL_NAME.match(k)]
-    cwd = shlex.quote(os.getcwd())
-    lines.append(f"cd -- {cwd} || {{ echo \"vcan-run: cannot enter\" {cwd} \"in the VM\" >&2; "
-                 f"exit {EXIT_VM_FAILED}; }}")
-    lines.append("exec " + " ".join(shlex.quote(a) for a in cmd))
+    q = shlex.quote
+    lines = ["echo $$ >" + q(str(job / "pid"))] + _ulimits()
+    lines.append(f"cd -- {q(os.getcwd())} || exit {EXIT_VM_FAILED}")
+    # What ash itself exported goes; variables whose names a shell cannot export (bash's
+    # exported functions) are left out.
+    lines.append("unset PATH PWD OLDPWD SHLVL")
+    lines += [f"export {k}={q(v)}" for k, v in os.environ.items() if SHELL_NAME.match(k)]
+    path = _resolve(cmd[0])
+    if path is None:
+        lines += [f"echo {q('vcan-run: ' + cmd[0] + ': command not found')} >&2", "exit 127"]
+    else:
+        lines.append(f"exec -a {q(cmd[0])} {q(path)} " + " ".join(q(a) for a in cmd[1:]))
     (job / "job.sh").write_text("\n".join(lines) + "\n")
 
 
 def _qemu_argv(job: Path, kernel: Path, initrd: Path, mtdram, debug: bool) -> list:
-    append = ["console=ttyS0", "panic=-1", "random.trust_cpu=on", f"vcanrun.job={job}"]
+    append = ["console=ttyS0", "panic=-1", "random.trust_cpu=on", "mitigations=off", f"vcanrun.job={job}"]
     append += ["loglevel=7"] if debug else ["quiet", "loglevel=0"]
     if mtdram:
         append.append(f"vcanrun.mtdram={mtdram[0]}:{mtdram[1]}")
     argv = ["qemu-system-x86_64", "-accel", "tcg", "-cpu", "max", "-m", "2048", "-smp", "2",
             "-nodefaults", "-no-user-config", "-display", "none", "-no-reboot", "-net", "none",
-            "-monitor", "none", "-serial", f"file:{job}/console.log",
+            "-monitor", "none", *os.environ.get("VCAN_RUN_QEMU_EXTRA", "").split(), "-serial", f"file:{job}/console.log",
             "-kernel", str(kernel), "-initrd", str(initrd), "-append", " ".join(append),
             "-virtfs", "local,path=/,mount_tag=hostroot,security_model=passthrough,multidevs=remap",
             "-device", "virtio-serial-pci,id=vser"]
@@ -103,6 +120,7 @@ class _Session:
         self.forwarded = set()
         self.ctl_buf = b""
         self.out_broken = set()
+        self.marks = {}
 
     def listen(self):
         for name in PORTS:
@@ -113,6 +131,7 @@ class _Session:
 
     def start(self, argv):
         log = open(self.job / "qemu.log", "wb")
+        self.marks["qemu"] = time.monotonic()
         self.qemu = subprocess.Popen(argv, stdin=subprocess.DEVNULL, stdout=log, stderr=log,
                                      start_new_session=True)
         log.close()
@@ -133,6 +152,14 @@ class _Session:
                 text = path.read_bytes().decode(errors="replace").strip().splitlines()[-30:]
                 parts.append(f"--- {name} (last lines) ---\n" + "\n".join(text))
         return "\n".join(parts)
+
+    def timings(self) -> str:
+        m = self.marks
+        steps = [("boot (qemu start to ready)", "qemu", "ready"),
+                 ("command (ready to status)", "ready", "status"),
+                 ("power-off (status to qemu exit)", "status", "end")]
+        return "vcan-run: timings: " + ", ".join(
+            f"{label} {m[b] - m[a]:.2f} s" for label, a, b in steps if a in m and b in m)
 
     def kill(self):
         if self.qemu and self.qemu.poll() is None:
@@ -172,9 +199,11 @@ class _Session:
             words = line.decode(errors="replace").split()
             if words == ["ready"] and not self.ready:
                 self.ready = True
+                self.marks["ready"] = time.monotonic()
                 threading.Thread(target=self._stdin_relay, daemon=True).start()
             elif len(words) == 2 and words[0] == "status" and words[1].isdigit():
                 self.status = int(words[1])
+                self.marks["status"] = time.monotonic()
 
     def relay(self) -> int:
         """Pass the streams through until the VM ends; return the command's exit status."""
@@ -210,6 +239,7 @@ class _Session:
                         self.out_broken.add(name)
                         self.send_signal("PIPE")
         self.qemu.wait()
+        self.marks["end"] = time.monotonic()
         if self.status is None:
             print("vcan-run: the VM ended without the command's exit status\n"
                   + self.diagnostics(), file=sys.stderr, flush=True)
@@ -248,7 +278,7 @@ def run(cmd, ifaces, mtdram=None, timeout=None, debug=False) -> int:
         if "signum" in caught:
             return 128 + caught["signum"]
         if debug:
-            print(session.diagnostics(), file=sys.stderr)
+            print(session.diagnostics() + "\n" + session.timings(), file=sys.stderr)
         return rc
     finally:
         session.kill()
