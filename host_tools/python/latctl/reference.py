@@ -172,9 +172,11 @@ def limit(delta: float, last: float, max_steer: float, max_rate: float,
 
 
 def cycle(ctx: Context, vf: VehicleFile, gain_fn: GainFn, traj: Trajectory, st: State,
-          dt: float, use_feedforward: bool = True) -> Result:
+          dt: float, use_feedforward: bool = True, force_index: int | None = None) -> Result:
     """One control cycle: predict → nearest → errors → K(vx) → feedforward → output → limits.
-    use_feedforward=False drops δ_f (to show what it is for; the core always applies it)."""
+    use_feedforward=False drops δ_f (to show what it is for; the core always applies it);
+    force_index evaluates at that point instead of the nearest (to compare with a float32
+    search that picked the other of two points at equal distance)."""
     res = Result(delta=ctx.last_delta)
     if not all(math.isfinite(v) for v in (st.phi, st.vx, st.vy, st.yaw_rate)):
         res.flags = FLAG_BAD_INPUT
@@ -183,7 +185,7 @@ def cycle(ctx: Context, vf: VehicleFile, gain_fn: GainFn, traj: Trajectory, st: 
     y = (st.y_mm - traj.origin_y_mm) / 1000.0
     px, py, pphi = predict(x, y, st.phi, st.vx, st.vy, st.yaw_rate, vf.preview_time)
     res.pred = (px, py, pphi)
-    i = nearest(traj.points, px, py)
+    i = nearest(traj.points, px, py) if force_index is None else force_index
     flags = FLAG_FULL_SEARCH
     if i in (0, len(traj.points) - 1):
         flags |= FLAG_PATH_END
