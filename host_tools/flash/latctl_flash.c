@@ -11,7 +11,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "flash_posix_dev.h"
 #include "flash_slots.h"
@@ -24,7 +23,6 @@ enum {
     EXIT_DEVICE = 3,
     EXIT_MISMATCH = 4,
     ERR_LEN = 256,
-    DEFAULT_PACE_CHUNK_BYTES = 64,
 };
 
 static const char SLOT_NAMES[FLASH_SLOT_COUNT] = {'A', 'B'};
@@ -32,14 +30,14 @@ static const char SLOT_NAMES[FLASH_SLOT_COUNT] = {'A', 'B'};
 typedef struct {
     const char *vehicle_path; /* --vehicle */
     uint32_t image_bytes;     /* --image-kib: create a missing image file of this size */
-    long pace_us;             /* --pace-us: sleep after each programmed chunk (tests) */
-    uint32_t chunk_bytes;     /* --chunk-bytes: chunk size when pacing */
+    bool pause;               /* --pause-at given */
+    uint32_t pause_at;        /* --pause-at: stop once this many bytes are programmed */
 } options_t;
 
 static void usage(void)
 {
     fputs("usage: latctl-flash write DEVICE TABLE [--vehicle V.toml] [--image-kib N]\n"
-          "                            [--pace-us US [--chunk-bytes N]]\n"
+          "                            [--pause-at BYTES]\n"
           "       latctl-flash verify DEVICE [TABLE] [--vehicle V.toml]\n"
           "       latctl-flash info DEVICE\n"
           "\n"
@@ -49,9 +47,9 @@ static void usage(void)
           "TABLE); info lists both slots.\n"
           "  --vehicle V.toml  refuse (write) / fail (verify) unless the table was solved for V\n"
           "  --image-kib N     create DEVICE as an erased N KiB image file if it does not exist\n"
-          "  --pace-us US      program in chunks, print 'progress: programmed=N' after each and\n"
-          "                    sleep US microseconds (for power-loss tests)\n"
-          "  --chunk-bytes N   chunk size with --pace-us (default 64)\n"
+          "  --pause-at BYTES  for power-loss tests: once BYTES bytes are programmed (0: right\n"
+          "                    after the erase) print 'paused: programmed=BYTES' on stderr and\n"
+          "                    wait until stdin closes (a test kills the writer there)\n"
           "\n"
           "examples:\n"
           "  latctl-flash write /dev/mtd0 tables/sedan.bin --vehicle tables/sedan.toml\n"
@@ -61,52 +59,61 @@ static void usage(void)
           stderr);
 }
 
-/* ---- pacing: a flash_dev_t wrapper that splits writes and reports progress ---- */
+/* ---- pausing: a flash_dev_t wrapper that stops mid-write for power-loss tests ---- */
 
 typedef struct {
     const flash_dev_t *inner;
-    long pace_us;
-    uint32_t chunk_bytes;
-    uint32_t programmed;
-} paced_t;
+    uint32_t pause_at;   /* programmed-byte count to stop at (0: right after the erase) */
+    uint32_t programmed; /* bytes programmed so far */
+    bool paused;
+} pausing_t;
 
-static void pace(const paced_t *p, const char *what, uint32_t n)
+/* Say where we are and block until stdin closes: the test SIGKILLs us here, exactly between
+ * two programmed bytes, or closes stdin to let the write go on. */
+static void pause_here(pausing_t *p)
 {
-    fprintf(stderr, "progress: %s=%u\n", what, n);
+    p->paused = true;
+    fprintf(stderr, "paused: programmed=%u\n", p->programmed);
     fflush(stderr);
-    const struct timespec ts = {.tv_sec = p->pace_us / 1000000L,
-                                .tv_nsec = (p->pace_us % 1000000L) * 1000L};
-    struct timespec left = ts;
-    while (nanosleep(&left, &left) != 0 && errno == EINTR) {
+    while (getchar() != EOF) {
     }
 }
 
-static bool paced_read(void *ctx, uint32_t offset, void *buf, uint32_t len)
+static bool pausing_read(void *ctx, uint32_t offset, void *buf, uint32_t len)
 {
-    const paced_t *const p = ctx;
+    const pausing_t *const p = ctx;
     return p->inner->read(p->inner->ctx, offset, buf, len);
 }
 
-static bool paced_erase(void *ctx, uint32_t offset, uint32_t len)
+static bool pausing_erase(void *ctx, uint32_t offset, uint32_t len)
 {
-    const paced_t *const p = ctx;
+    pausing_t *const p = ctx;
     const bool ok = p->inner->erase(p->inner->ctx, offset, len);
-    pace(p, "erased", len);
+    if (ok && !p->paused && p->pause_at == 0u) {
+        pause_here(p);
+    }
     return ok;
 }
 
-static bool paced_write(void *ctx, uint32_t offset, const void *buf, uint32_t len)
+static bool pausing_write(void *ctx, uint32_t offset, const void *buf, uint32_t len)
 {
-    paced_t *const p = ctx;
-    const uint8_t *src = buf;
-    for (uint32_t done = 0; done < len;) {
-        const uint32_t n = len - done < p->chunk_bytes ? len - done : p->chunk_bytes;
-        if (!p->inner->write(p->inner->ctx, offset + done, src + done, n)) {
+    pausing_t *const p = ctx;
+    const uint8_t *const src = buf;
+    uint32_t done = 0;
+    if (!p->paused && p->pause_at > p->programmed && p->pause_at - p->programmed < len) {
+        done = p->pause_at - p->programmed;
+        if (!p->inner->write(p->inner->ctx, offset, src, done)) {
             return false;
         }
-        done += n;
-        p->programmed += n;
-        pace(p, "programmed", p->programmed);
+        p->programmed += done;
+        pause_here(p);
+    }
+    if (!p->inner->write(p->inner->ctx, offset + done, src + done, len - done)) {
+        return false;
+    }
+    p->programmed += len - done;
+    if (!p->paused && p->programmed == p->pause_at) {
+        pause_here(p);
     }
     return true;
 }
@@ -156,16 +163,15 @@ static int write_table(flash_posix_t *dev, const char *path, const table_source_
                 "most %u\n", t->len, path, capacity);
         return EXIT_REFUSED;
     }
-    /* chunks stay whole program units, so pacing never splits a write the device refuses */
-    const uint32_t unit = dev->dev.write_bytes;
-    const uint32_t chunk = o->chunk_bytes < unit ? unit : o->chunk_bytes - o->chunk_bytes % unit;
-    paced_t paced = {.inner = &dev->dev, .pace_us = o->pace_us, .chunk_bytes = chunk};
-    const flash_dev_t paced_dev = {
-        .ctx = &paced, .size_bytes = dev->dev.size_bytes, .erase_bytes = dev->dev.erase_bytes,
-        .write_bytes = dev->dev.write_bytes, .read = paced_read, .erase = paced_erase,
-        .write = paced_write,
+    /* the pause point is rounded down to whole program units, so a split write stays legal */
+    pausing_t pausing = {.inner = &dev->dev,
+                         .pause_at = o->pause_at - o->pause_at % dev->dev.write_bytes};
+    const flash_dev_t pausing_dev = {
+        .ctx = &pausing, .size_bytes = dev->dev.size_bytes, .erase_bytes = dev->dev.erase_bytes,
+        .write_bytes = dev->dev.write_bytes, .read = pausing_read, .erase = pausing_erase,
+        .write = pausing_write,
     };
-    const flash_dev_t *const use = o->pace_us > 0 ? &paced_dev : &dev->dev;
+    const flash_dev_t *const use = o->pause ? &pausing_dev : &dev->dev;
     flash_slots_t after;
     const flash_status_t st = flash_slots_write(use, t->bytes, (uint32_t)t->len, &after);
     if (st != FLASH_OK) {
@@ -305,12 +311,11 @@ static bool parse_u32(const char *s, uint32_t min, uint32_t max, uint32_t *out)
 
 int main(int argc, char **argv)
 {
-    options_t o = {.chunk_bytes = DEFAULT_PACE_CHUNK_BYTES};
+    options_t o = {0};
     static const struct option longopts[] = {
         {"vehicle", required_argument, NULL, 'v'},
         {"image-kib", required_argument, NULL, 'k'},
-        {"pace-us", required_argument, NULL, 'p'},
-        {"chunk-bytes", required_argument, NULL, 'c'},
+        {"pause-at", required_argument, NULL, 'p'},
         {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0},
     };
@@ -327,19 +332,11 @@ int main(int argc, char **argv)
             o.image_bytes = v * 1024u;
             break;
         case 'p':
-            if (!parse_u32(optarg, 1, 10u * 1000u * 1000u, &v)) {
-                fprintf(stderr, "latctl-flash: --pace-us wants 1..10000000, got '%s'\n", optarg);
+            if (!parse_u32(optarg, 0, UINT32_MAX, &o.pause_at)) {
+                fprintf(stderr, "latctl-flash: --pause-at wants a byte count, got '%s'\n", optarg);
                 return EXIT_USAGE;
             }
-            o.pace_us = (long)v;
-            break;
-        case 'c':
-            if (!parse_u32(optarg, 1, 1u << 20, &v)) {
-                fprintf(stderr, "latctl-flash: --chunk-bytes wants 1..1048576, got '%s'\n",
-                        optarg);
-                return EXIT_USAGE;
-            }
-            o.chunk_bytes = v;
+            o.pause = true;
             break;
         case 'h': usage(); return 0;
         default: usage(); return EXIT_USAGE;

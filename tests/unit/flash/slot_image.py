@@ -66,6 +66,16 @@ def run_flash(*args: str | Path, check: bool = False) -> subprocess.CompletedPro
                           check=check, timeout=120)
 
 
+def vehicle_variant(vehicle: Path, key: str, value: str, out: Path) -> Path:
+    """A copy of a vehicle file with one `key = value` line changed (a table for the original
+    no longer matches it)."""
+    text, n = re.subn(rf"^{key}\s*=\s*[^#\n]*", f"{key} = {value} ", vehicle.read_text(),
+                      flags=re.M)
+    assert n == 1, f"{vehicle} has no single '{key} =' line"
+    out.write_text(text)
+    return out
+
+
 INFO_ACTIVE = re.compile(r"^active: ([AB]), sequence (\d+)", re.M)
 
 

@@ -11,12 +11,11 @@ from pathlib import Path
 
 import pytest
 
-from slot_image import REPO, active_slot, info_active, read_slots, run_flash
+from slot_image import REPO, active_slot, info_active, read_slots, run_flash, vehicle_variant
 
 TABLE = REPO / "tables" / "sedan.bin"
 VARIANT = REPO / "build" / "tests" / "flash" / "variant.bin"
 VEHICLE = REPO / "tables" / "sedan.toml"
-OTHER_VEHICLE = REPO / "tables" / "sedan-lecture.toml"
 IMAGE_KIB = 128
 
 
@@ -93,14 +92,17 @@ def test_refuses_a_table_larger_than_a_slot(tmp_path: Path):
     assert small.read_bytes() == b"\xff" * 2048
 
 
-def test_vehicle_file_must_match_the_table(image: Path):
+@pytest.mark.parametrize("key,value,field", [("cf", "-100000", "cf"), ("r", "3", "r"),
+                                             ("m", "1500", "m")])
+def test_vehicle_file_must_match_the_table(image: Path, tmp_path: Path, key, value, field):
     assert write(image, TABLE, "--vehicle", str(VEHICLE)).returncode == 0
     before = image.read_bytes()
-    r = write(image, TABLE, "--vehicle", str(OTHER_VEHICLE))
+    other = vehicle_variant(VEHICLE, key, value, tmp_path / "other.toml")
+    r = write(image, TABLE, "--vehicle", str(other))
     assert r.returncode == 2
-    assert "was not solved for" in r.stderr and str(OTHER_VEHICLE) in r.stderr
+    assert "refusing" in r.stderr and f"was not solved for {other}: {field}" in r.stderr
     assert image.read_bytes() == before
-    v = run_flash("verify", image, "--vehicle", OTHER_VEHICLE)
+    v = run_flash("verify", image, "--vehicle", other)
     assert v.returncode == 2 and "verify failed" in v.stderr
     assert run_flash("verify", image, TABLE, "--vehicle", VEHICLE).returncode == 0
 
