@@ -142,3 +142,18 @@ def test_cycle_path_end_flag():
     assert _run(st).flags & ref.FLAG_PATH_END
     st = ref.quantise_state(500000.0 + 50.0, 200000.0, 0.0, 5.0, 0.0, 0.0)
     assert not _run(st).flags & ref.FLAG_PATH_END
+
+
+def test_vehicle_file_values_and_errors(tmp_path):
+    vf = vehicle.load(ROOT / "tables" / "sedan.toml")
+    assert vf.chassis.m == 1412 and vf.chassis.cf == -110000 and vf.q == (1, 1, 1, 1)
+    assert vf.chassis.iz == float(np.float32(1536.7))  # stored as float32, as the C does
+    assert vehicle.load(ROOT / "tables" / "sedan.toml", as_float32=False).chassis.iz == 1536.7
+    text = (ROOT / "tables" / "sedan.toml").read_text()
+    bad = tmp_path / "bad.toml"
+    bad.write_text("\n".join(l for l in text.splitlines() if not l.startswith("iz")))
+    with pytest.raises(vehicle.VehicleFileError, match="missing key 'iz'"):
+        vehicle.load(bad)
+    bad.write_text(text.replace('theta_ref      = "seed"', 'theta_ref = "north"'))
+    with pytest.raises(vehicle.VehicleFileError, match="theta_ref"):
+        vehicle.load(bad)

@@ -92,46 +92,36 @@ def _offset_profile(u: np.ndarray, h: float, length: float):
     return y, dy, ddy
 
 
-def _lateral_path(pieces: list[tuple[float, float]], ds: float) -> Path2D:
-    """A path y = f(x) from pieces (length along x, offset change over it; 0 = straight),
-    resampled uniformly in arc length."""
-    total_x = sum(p[0] for p in pieces)
-    xs = np.linspace(0.0, total_x, int(math.ceil(total_x / ds)) * 64 + 1)
-    y = np.zeros_like(xs)
-    dy = np.zeros_like(xs)
-    ddy = np.zeros_like(xs)
+def _piecewise_offset(pieces: list[tuple[float, float]], xs: np.ndarray):
+    """y, y', y'' at xs of a path made of pieces (length along x, offset change over it;
+    0 = straight), each changing piece a transition of _offset_profile."""
+    y, dy, ddy = np.zeros_like(xs), np.zeros_like(xs), np.zeros_like(xs)
     x_start, y_start = 0.0, 0.0
     for length, dh in pieces:
         sel = (xs >= x_start) & (xs <= x_start + length)
+        y[sel] = y_start
         if dh != 0.0:
-            py, pdy, pddy = _offset_profile(xs[sel] - x_start, dh, length)
+            py, dy[sel], ddy[sel] = _offset_profile(xs[sel] - x_start, dh, length)
+            y[sel] += py
         else:
-            py, pdy, pddy = (np.zeros(sel.sum()),) * 3
-        y[sel], dy[sel], ddy[sel] = y_start + py, pdy, pddy
+            dy[sel], ddy[sel] = 0.0, 0.0
         x_start += length
         y_start += dh
-    # arc length by the trapezoid rule on a grid 64× finer than ds, then invert s(x)
+    return y, dy, ddy
+
+
+def _lateral_path(pieces: list[tuple[float, float]], ds: float) -> Path2D:
+    """A path y = f(x) from pieces (see _piecewise_offset), resampled uniformly in arc
+    length: s(x) by the trapezoid rule on a grid 64× finer than ds, inverted by interpolation,
+    and the profile evaluated exactly at the resampled x."""
+    total_x = sum(p[0] for p in pieces)
+    xs = np.linspace(0.0, total_x, int(math.ceil(total_x / ds)) * 64 + 1)
+    _, dy, _ = _piecewise_offset(pieces, xs)
     speed = np.sqrt(1 + dy * dy)
     s = np.concatenate([[0.0], np.cumsum(0.5 * (speed[1:] + speed[:-1]) * np.diff(xs))])
-    s_out = np.arange(0.0, s[-1] + 1e-9, ds)
-    x_out = np.interp(s_out, s, xs)
-    # evaluate the profile exactly at the resampled x rather than interpolating it
-    y_out = np.zeros_like(x_out)
-    dy_out = np.zeros_like(x_out)
-    ddy_out = np.zeros_like(x_out)
-    x_start, y_start = 0.0, 0.0
-    for length, dh in pieces:
-        sel = (x_out >= x_start) & (x_out <= x_start + length)
-        if dh != 0.0:
-            py, pdy, pddy = _offset_profile(x_out[sel] - x_start, dh, length)
-        else:
-            py, pdy, pddy = (np.zeros(sel.sum()),) * 3
-        y_out[sel], dy_out[sel], ddy_out[sel] = y_start + py, pdy, pddy
-        x_start += length
-        y_start += dh
-    theta = np.arctan(dy_out)
-    kappa = ddy_out / (1 + dy_out * dy_out) ** 1.5
-    return Path2D(x_out, y_out, theta, kappa)
+    x_out = np.interp(np.arange(0.0, s[-1] + 1e-9, ds), s, xs)
+    y_out, dy_out, ddy_out = _piecewise_offset(pieces, x_out)
+    return Path2D(x_out, y_out, np.arctan(dy_out), ddy_out / (1 + dy_out * dy_out) ** 1.5)
 
 
 def iso_double_lane_change(ds: float = 0.5, offset: float = ISO_3888_1_OFFSET_M,

@@ -130,7 +130,20 @@ class _Mapping:
         self.mm.close()
 
 
-class TrajShmWriter:
+class _Closable:
+    """`with` support for the writer and the reader."""
+
+    def close(self) -> None:
+        raise NotImplementedError
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+class TrajShmWriter(_Closable):
     """Creates (if needed) and updates the object. One writer at a time."""
 
     def __init__(self, name: str = DEFAULT_NAME, capacity: int | None = None) -> None:
@@ -199,14 +212,8 @@ class TrajShmWriter:
     def close(self) -> None:
         self._m.close()
 
-    def __enter__(self) -> "TrajShmWriter":
-        return self
 
-    def __exit__(self, *exc) -> None:
-        self.close()
-
-
-class TrajShmReader:
+class TrajShmReader(_Closable):
     """Maps the object read-only and takes consistent snapshots of it."""
 
     def __init__(self, name: str = DEFAULT_NAME) -> None:
@@ -251,12 +258,6 @@ class TrajShmReader:
 
     def close(self) -> None:
         self._m.close()
-
-    def __enter__(self) -> "TrajShmReader":
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.close()
 
 
 def unlink(name: str) -> None:
