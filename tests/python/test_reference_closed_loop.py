@@ -9,6 +9,7 @@ linearisation, so the model the gains are solved for is the vehicle being driven
 """
 
 import math
+import subprocess
 from pathlib import Path
 
 import numpy as np
@@ -24,8 +25,13 @@ DT = 0.01      # controller period (s)
 SUBSTEPS = 5   # plant RK4 steps per controller period
 
 
-def drive_circle(radius: float, speed: float, use_ff: bool) -> np.ndarray:
-    """Drive 85 % of a left circle from a start on the path; (cycles, 4) errors."""
+STEP = ROOT / "build" / "bin" / "latctl-step"
+TABLE = ROOT / "build" / "tables" / "sedan.bin"
+
+
+def drive_circle(radius: float, speed: float, use_ff: bool, controller=None) -> np.ndarray:
+    """Drive 85 % of a left circle from a start on the path; (cycles, 4) errors. The
+    controller is the reference (exact scipy K) unless `controller(state) -> (δ, e)` is given."""
     traj = ref.Trajectory.from_map(paths.circle(radius, ds=0.5, turns=0.9).as_array())
     K = lqr.gain(VF.chassis, VF.q, VF.r, speed)
     plant = BicycleModel(BicycleParams.from_vehicle_file(SEDAN_TOML),
@@ -35,12 +41,57 @@ def drive_circle(radius: float, speed: float, use_ff: bool) -> np.ndarray:
     for _ in range(int(0.85 * 2 * math.pi * radius / speed / DT)):
         s = plant.state
         st = ref.quantise_state(s.x_m, s.y_m, s.phi_rad, speed, s.vy_m_s, s.yaw_rate_rad_s)
-        r = ref.cycle(ctx, VF, lambda _v: K, traj, st, DT, use_feedforward=use_ff)
-        assert not r.flags & ref.HOLD_FLAGS
-        out.append(r.e)
+        if controller is None:
+            r = ref.cycle(ctx, VF, lambda _v: K, traj, st, DT, use_feedforward=use_ff)
+            assert not r.flags & ref.HOLD_FLAGS
+            delta, e = r.delta, r.e
+        else:
+            delta, e = controller(st)
+        out.append(e)
         for _ in range(SUBSTEPS):
-            plant.step(DT / SUBSTEPS, r.delta, speed)
+            plant.step(DT / SUBSTEPS, delta, speed)
     return np.array(out)
+
+
+def test_c_core_in_the_loop(tmp_path):
+    """The same circle driven by the C core: latctl-step kept running, one state row in and
+    one result row out per cycle (line-buffered through stdbuf)."""
+    if not (STEP.exists() and TABLE.exists()):
+        pytest.fail("build/bin/latctl-step or build/tables/sedan.bin missing: run `make`")
+    radius, speed = 80.0, 15.0
+    csv = tmp_path / "circle.csv"
+    paths.write_csv(csv, paths.circle(radius, ds=0.5, turns=0.9))
+    proc = subprocess.Popen(["stdbuf", "-oL", str(STEP), "--vehicle", str(SEDAN_TOML),
+                             "--table", str(TABLE), "--traj", str(csv)],
+                            stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, bufsize=1)
+    try:
+        proc.stdin.write("x,y,phi,vx,vy,yaw_rate\n")
+        assert proc.stdout.readline().startswith("delta,")
+
+        def c_core(st: ref.State):
+            proc.stdin.write(f"{st.x_mm / 1000:.3f},{st.y_mm / 1000:.3f},{st.phi:.9g},"
+                             f"{st.vx:.9g},{st.vy:.9g},{st.yaw_rate:.9g}\n")
+            proc.stdin.flush()
+            row = [float(v) for v in proc.stdout.readline().split(",")]
+            assert int(row[12]) & int(ref.HOLD_FLAGS) == 0
+            return row[0], np.array(row[2:6])
+
+        with_c = drive_circle(radius, speed, True, c_core)
+    finally:
+        proc.stdin.close()
+        proc.wait(timeout=10)
+    assert proc.returncode == 0
+    with_ref = drive_circle(radius, speed, True)
+    tail = slice(len(with_c) // 2, None)
+    assert abs(with_c[tail, 0].mean()) < 0.5e-3 and np.max(np.abs(with_c[tail, 0])) < 2e-3
+    # the two closed loops stay together: the table's interpolated K differs from the exact
+    # one by < 1e-4 relative, float32 by ~1e-7, and the loop is stable, so these do not grow;
+    # single samples may differ by the 1 mm pose quantum where the two plants straddle a
+    # rounding boundary
+    diff = np.abs(with_c[:, 0] - with_ref[:, 0])
+    print(f"C vs reference closed loop: e_d differs by max {diff.max():.2e} m, "
+          f"median {np.median(diff):.2e} m")
+    assert np.max(diff) < 1.2e-3 and np.median(diff) < 1e-5
 
 
 @pytest.mark.parametrize("radius,speed", [(80.0, 15.0), (40.0, 10.0), (200.0, 25.0)])
