@@ -149,14 +149,19 @@ static void million_reads_never_torn_never_starved(void **state)
     assert_int_equal(pthread_join(thread, NULL), 0);
 
     traj_shm_snapshot_t final_snap;
-    assert_int_equal(traj_shm_reader_snapshot(&r, snap, STRESS_CAP, &final_snap), TRAJ_SHM_OK);
+    const traj_shm_status_t final_status = traj_shm_reader_snapshot(&r, snap, STRESS_CAP, &final_snap);
+    const uint64_t torn_copies = r.torn_copies;
+    /* Clean up before judging, so that a failing run leaves no object behind. */
+    traj_shm_reader_close(&r);
+    traj_shm_writer_close(&w);
+    assert_int_equal(traj_shm_unlink(name), TRAJ_SHM_OK);
     const uint64_t published = atomic_load(&arg.published);
     printf("stress: %u reads, %llu published, %llu accepted (%llu new generations), %llu busy, "
            "%llu empty, %llu torn copies rejected, %llu torn accepted, "
            "%u/%u windows with a busy writer starved\n",
            STRESS_READS, (unsigned long long)published, (unsigned long long)accepted,
            (unsigned long long)new_generations, (unsigned long long)busy,
-           (unsigned long long)empty, (unsigned long long)r.torn_copies,
+           (unsigned long long)empty, (unsigned long long)torn_copies,
            (unsigned long long)torn_accepted, starved_windows,
            busy_windows);
     assert_int_equal(torn_accepted, 0);
@@ -164,12 +169,9 @@ static void million_reads_never_torn_never_starved(void **state)
     assert_false(backwards);
     assert_int_equal(starved_windows, 0);
     assert_true(new_generations >= STRESS_READS / STRESS_WINDOW);
+    assert_int_equal(final_status, TRAJ_SHM_OK);
     assert_int_equal((uint64_t)final_snap.publish_time_ns, published);
     assert_true(self_consistent(&final_snap, snap));
-
-    traj_shm_reader_close(&r);
-    traj_shm_writer_close(&w);
-    assert_int_equal(traj_shm_unlink(name), TRAJ_SHM_OK);
 }
 
 int main(void)
