@@ -149,7 +149,8 @@ static void million_reads_never_torn_never_starved(void **state)
     assert_int_equal(pthread_join(thread, NULL), 0);
 
     traj_shm_snapshot_t final_snap;
-    const traj_shm_status_t final_status = traj_shm_reader_snapshot(&r, snap, STRESS_CAP, &final_snap);
+    const traj_shm_status_t final_status =
+        traj_shm_reader_snapshot(&r, snap, STRESS_CAP, &final_snap);
     const uint64_t torn_copies = r.torn_copies;
     /* Clean up before judging, so that a failing run leaves no object behind. */
     traj_shm_reader_close(&r);
