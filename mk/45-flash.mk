@@ -79,12 +79,8 @@ test-unit-flash: $(FLASH_TEST_DIR)/test_flash_slots $(FLASH_TEST_DIR)/test_table
 test-hil-flash: $(LATCTL_FLASH) $(FLASH_VARIANT_TABLE) $(DEPS_STAMP)
 	$(BIN)/vcan-run --timeout 600 --mtdram 1024:64 -- $(VENV)/bin/pytest -q tests/hil/test_flash_mtd.py
 
-BINS += $(FLASH_LIB)
-# Until tables/sedan.bin is committed the built-in object (and what links it) cannot be built.
-ifneq ($(wildcard $(FLASH_BUILTIN_TABLE)),)
-BINS += $(FLASH_BUILTIN_OBJ) $(LATCTL_FLASH)
+BINS += $(FLASH_LIB) $(FLASH_BUILTIN_OBJ) $(LATCTL_FLASH)
 TESTS += test-unit-flash test-hil-flash
-endif
 HELP_LINES += $(LATCTL_FLASH):write/verify/info-gain-tables-in-A/B-flash-slots \
               $(FLASH_LIB):slots,MTD/image-backend,table-source \
               test-unit-flash:cmocka-slots+power-cuts,table-sources,builtin-section-swap \

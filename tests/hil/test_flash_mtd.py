@@ -99,6 +99,8 @@ def test_geometry_matches_mtd_debug(erase_bytes: int):
 
 def test_write_verify_and_cross_check_with_mtd_debug(tmp_path: Path, erase_bytes: int, capsys):
     table, variant = TABLE.read_bytes(), VARIANT.read_bytes()
+    ts = time.perf_counter()
+    assert run_flash("--help").returncode == 0  # the cost of starting the process alone
     t0 = time.perf_counter()
     w = run_flash("write", MTD, TABLE, "--vehicle", VEHICLE)
     t1 = time.perf_counter()
@@ -125,7 +127,8 @@ def test_write_verify_and_cross_check_with_mtd_debug(tmp_path: Path, erase_bytes
     assert info_active(tmp_path / "dump.img") == ("B", 2)
     with capsys.disabled():
         print(f"\n  mtdram 1 MiB / 64 KiB: write {len(table)} B {1e3 * (t1 - t0):.0f} ms, "
-              f"verify {1e3 * (t2 - t1):.0f} ms (wall, incl. process start)")
+              f"verify {1e3 * (t2 - t1):.0f} ms (wall; starting the process alone: "
+              f"{1e3 * (t0 - ts):.0f} ms)")
 
 
 def kill_write_at(table: Path, target: int) -> int:
