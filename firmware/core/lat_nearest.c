@@ -40,8 +40,12 @@ lat_nearest_t lat_nearest_find(const lat_traj_t *traj, const lat_ctx_t *ctx, flo
     const uint32_t hi =
         last_point - m > LAT_NEAREST_HALF_WINDOW ? m + LAT_NEAREST_HALF_WINDOW : last_point;
     const lat_nearest_t w = lat_nearest_in_range(traj->points, lo, hi, x_m, y_m);
-    /* a minimum on an edge that is not the trajectory's end may continue outside the window */
-    if ((w.index == lo && lo > 0u) || (w.index == hi && hi < last_point)) {
+    /* A minimum on a window edge may continue outside the window. That includes an edge that
+     * is the trajectory's end: past the end of a closed or looping path the true nearest point
+     * can be the other end, which no window around the last match reaches. Only a window that
+     * already spans the whole trajectory is trusted on its edges. */
+    const bool whole = lo == 0u && hi == last_point;
+    if (!whole && (w.index == lo || w.index == hi)) {
         return full_search(traj, x_m, y_m);
     }
     return w;

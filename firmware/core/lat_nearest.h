@@ -3,10 +3,13 @@
  *
  * The windowed search looks at the points within LAT_NEAREST_HALF_WINDOW of the last match and
  * takes the minimum squared distance there. It trusts that answer only when the minimum lies
- * strictly inside the window (or on a window edge that is also the end of the trajectory):
- * along a path that does not come back within a few metres of itself the distance to the
- * vehicle falls towards the true nearest point, so an interior window minimum is the global one
- * and a minimum on the edge means the vehicle has moved past the window. Everything else — no
+ * strictly inside the window (or the window spans the whole trajectory): along a path that
+ * does not come back within a few metres of itself the distance to the vehicle falls towards
+ * the true nearest point, so an interior window minimum is the global one and a minimum on the
+ * edge means the vehicle has moved past the window. A minimum on the trajectory's first or last
+ * point is not trusted either: past the end of a closed path (a lap) the nearest point may be
+ * the other end. So a vehicle beyond either end of the path costs a full search per cycle (it
+ * is off the path then: PATH_END is flagged). Everything else — no
  * previous match, a new trajectory id, a stale index, an untrusted window — is answered by the
  * full O(N) search. Both use the same distance arithmetic and the same tie rule (the lowest
  * index among equal squared distances), so a trusted windowed answer is exactly what the full

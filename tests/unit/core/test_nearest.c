@@ -36,6 +36,10 @@ static const drive_t drives[] = {
       0 },
     { "localisation jumps", { TEST_PATH_LANE_CHANGE, 0 }, 0.25, 8000, 0.0, 10.0, 15.0, 0.02,
       4000, 700, 150.0 },
+    /* one closed lap of points (2π·60 m at 0.2 m), driven twice round: past the last point the
+     * nearest one is the first again */
+    { "closed lap twice", { TEST_PATH_CIRCLE, 60.0 }, 0.2, 1885, 0.0, 0.0, 15.0, 0.02, 2600, 0,
+      0 },
 };
 
 static void run_drive(const drive_t *d)
@@ -65,8 +69,10 @@ static void run_drive(const drive_t *d)
         if (got.index != expected) {
             fail_msg("%s, cycle %u: windowed %u, full %u", d->name, c, got.index, expected);
         }
-        full += got.full_search ? 1u : 0u;
-        path_end += (got.index == 0 || got.index == d->n_points - 1) ? 1u : 0u;
+        const bool at_end = got.index == 0 || got.index == d->n_points - 1;
+        /* beyond an end of the path every cycle is a full search by design: not counted */
+        full += (got.full_search && !at_end) ? 1u : 0u;
+        path_end += at_end ? 1u : 0u;
         ctx.match_index = got.index;
         ctx.traj_id = traj.id;
         ctx.have_match = true;
@@ -132,10 +138,15 @@ static void falls_back_when_it_must(void **state)
     assert_true(r.full_search);
     assert_int_equal(r.index, 200);
 
-    ctx.match_index = 480; /* window reaches the path end: its last point is trusted */
+    ctx.match_index = 480; /* beyond the path end: the end point is checked by a full search */
     r = lat_nearest_find(&traj, &ctx, 1000.0f, 400.0f);
-    assert_false(r.full_search);
+    assert_true(r.full_search);
     assert_int_equal(r.index, 499);
+
+    ctx.match_index = 470; /* near the end but on the path: the window is trusted */
+    r = lat_nearest_find(&traj, &ctx, (float)(485.0 * cos(0.3)), (float)(485.0 * sin(0.3)) + 1.0f);
+    assert_false(r.full_search);
+    assert_int_equal(r.index, 485);
 }
 
 static void ties_take_the_lowest_index(void **state)
