@@ -68,6 +68,7 @@ bool care_by_sign_function(const ContinuousModel &c, const LqrWeights &w, Mat4 *
     h.bottomRightCorner<4, 4>() = -c.a.transpose();
     Mat8 z = h;
     bool converged = false;
+    double last_change = INFINITY;
     for (int it = 0; it < kMaxSignIterations && !converged; it++) {
         Eigen::PartialPivLU<Mat8> lu(z);
         const double det = std::fabs(lu.determinant());
@@ -76,7 +77,11 @@ bool care_by_sign_function(const ContinuousModel &c, const LqrWeights &w, Mat4 *
         }
         const double g = std::pow(det, -1.0 / 8.0);  // determinant scaling
         const Mat8 next = 0.5 * (g * z + lu.inverse() / g);
-        converged = (next - z).lpNorm<1>() <= 1e-13 * next.lpNorm<1>();
+        const double change = (next - z).lpNorm<1>() / next.lpNorm<1>();
+        // Done at full accuracy, or once the iteration has reached its rounding floor (the
+        // change stops falling while already small): the Newton steps take it from there.
+        converged = change <= 1e-13 || (change < 1e-8 && change >= last_change);
+        last_change = change;
         z = next;
     }
     if (!converged) {

@@ -1,0 +1,256 @@
+"""Gain-table files and the latctl-table / latctl-step command lines (no scipy needed here).
+
+Oracles: the committed tables/sedan.bin against a fresh `latctl-table gen`; the header against
+the vehicle file read by tomllib (latctl.vehicle); rows, grid and interpolation against the
+independent Python reader (latctl.table_file, zlib CRC, float64 interpolation). The gains'
+agreement with scipy is checked in the reference tests.
+"""
+
+from __future__ import annotations
+
+import re
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from latctl import table_file, vehicle
+
+ROOT = Path(__file__).resolve().parents[2]
+TABLE_TOOL = ROOT / "build/bin/latctl-table"
+STEP_TOOL = ROOT / "build/bin/latctl-step"
+TABLES = ROOT / "tables"
+MAX_BYTES = 8192
+
+
+def run(*args: object, stdin: str | None = None) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([str(a) for a in args], capture_output=True, text=True, input=stdin,
+                          cwd=ROOT, timeout=120)
+
+
+def gen(toml: Path, out: Path) -> dict[str, str]:
+    p = run(TABLE_TOOL, "gen", toml, "-o", out)
+    assert p.returncode == 0, p.stderr
+    return dict(line.split(": ", 1) for line in p.stdout.splitlines())
+
+
+@pytest.fixture(scope="module")
+def fresh_sedan(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict[str, str]]:
+    out = tmp_path_factory.mktemp("tables") / "sedan.bin"
+    return out, gen(TABLES / "sedan.toml", out)
+
+
+def test_committed_sedan_table_is_the_regenerated_one(fresh_sedan):
+    out, _ = fresh_sedan
+    assert (TABLES / "sedan.bin").read_bytes() == out.read_bytes(), (
+        "tables/sedan.bin is stale: run `make tables-update` and commit it")
+
+
+def test_generation_is_deterministic(fresh_sedan, tmp_path):
+    out, _ = fresh_sedan
+    again = tmp_path / "again.bin"
+    gen(TABLES / "sedan.toml", again)
+    assert again.read_bytes() == out.read_bytes()
+
+
+@pytest.mark.parametrize("name", ["sedan", "sedan-lecture"])
+def test_auto_grid_tables_meet_size_and_report_bounds(name, tmp_path):
+    out = tmp_path / f"{name}.bin"
+    report = gen(TABLES / f"{name}.toml", out)
+    size = out.stat().st_size
+    assert size <= MAX_BYTES
+    assert int(report["bytes"]) == size
+    assert float(report["max_residual"].split()[0]) < 1e-9
+    assert float(report["max_interp_error"].split()[0]) <= 1e-4
+    t = table_file.load(out)
+    assert 1 <= len(t.segments) <= 8
+    assert t.total_bytes == 204 + 16 * len(t.rows) + 4
+
+
+@pytest.mark.parametrize("name", ["sedan", "sedan-lecture", "sedan-lecture-uniform"])
+def test_header_holds_the_vehicle_file_values(name, tmp_path):
+    out = tmp_path / f"{name}.bin"
+    gen(TABLES / f"{name}.toml", out)
+    t = table_file.load(out)
+    vf = vehicle.load(TABLES / f"{name}.toml")  # tomllib, rounded to float32 like the C parser
+    assert t.chassis == vf.chassis
+    assert t.q == vf.q and t.r == vf.r and t.ts == vf.ts and t.method == vf.method
+    assert t.v_min == vf.v_min and t.v_max == vf.v_max
+    assert t.segments[0].v0 == vf.v_min
+    last = t.segments[-1]
+    assert last.v0 + last.dv * (last.n_points - 1) == pytest.approx(vf.v_max, rel=1e-6)
+
+
+def test_uniform_lecture_table_is_the_5000_point_grid(tmp_path):
+    out = tmp_path / "u.bin"
+    gen(TABLES / "sedan-lecture-uniform.toml", out)
+    t = table_file.load(out)
+    assert len(t.segments) == 1 and len(t.rows) == 5000
+    assert t.segments[0].dv == pytest.approx(0.01, rel=1e-6)
+    assert t.grid()[-1] == pytest.approx(50.0, rel=1e-6)
+    assert out.stat().st_size == 204 + 16 * 5000 + 4
+
+
+def parse_csv(text: str) -> np.ndarray:
+    lines = text.splitlines()
+    assert lines[0] == "v,k1,k2,k3,k4"
+    return np.array([[float(x) for x in line.split(",")] for line in lines[1:]])
+
+
+def test_dump_csv_is_every_row_at_its_grid_speed(fresh_sedan):
+    out, _ = fresh_sedan
+    p = run(TABLE_TOOL, "dump", out, "--csv")
+    assert p.returncode == 0, p.stderr
+    d = parse_csv(p.stdout)
+    t = table_file.load(out)
+    np.testing.assert_allclose(d[:, 0], t.grid(), rtol=1e-8)
+    np.testing.assert_allclose(d[:, 1:], t.rows, rtol=1e-8)  # %.9g round-trips float32
+
+
+def test_dump_at_is_the_interpolated_gain(fresh_sedan):
+    out, _ = fresh_sedan
+    t = table_file.load(out)
+    rng = np.random.default_rng(7)
+    speeds = np.concatenate([[-1.0, 0.0, 0.01, 50.0, 80.0], t.grid()[1:-1:7],
+                             rng.uniform(0.01, 50.0, 60)])
+    p = run(TABLE_TOOL, "dump", out, "--at", ",".join(f"{v:.9g}" for v in speeds))
+    assert p.returncode == 0, p.stderr
+    d = parse_csv(p.stdout)
+    assert len(d) == len(speeds)
+    scale = np.max(np.abs(t.rows), axis=0)
+    for row in d:
+        # the C lookup is float32; 1e-6 of each gain's range covers its rounding
+        assert np.all(np.abs(row[1:] - t.gain_at(row[0])) <= 1e-6 * scale), row
+
+
+def test_info_prints_the_header(fresh_sedan):
+    out, _ = fresh_sedan
+    p = run(TABLE_TOOL, "info", out)
+    assert p.returncode == 0, p.stderr
+    t = table_file.load(out)
+    assert f"rows: {len(t.rows)}" in p.stdout
+    assert f"segments: {len(t.segments)}" in p.stdout
+    assert "method: care" in p.stdout
+    assert f"bytes: {t.total_bytes}" in p.stdout
+
+
+# ---- errors: exit 1 for bad use, 2 for bad input, one line naming the problem ---------------
+
+@pytest.mark.parametrize("args", [[], ["frobnicate"], ["gen", "tables/sedan.toml"],
+                                  ["gen", "tables/sedan.toml", "-x", "o.bin"], ["dump", "t.bin"],
+                                  ["dump", "tables/sedan.bin", "--at", "1,,2"],
+                                  ["dump", "tables/sedan.bin", "--at", "fast"], ["info"]])
+def test_bad_use_exits_1_with_usage(args):
+    p = run(TABLE_TOOL, *args)
+    assert p.returncode == 1
+    assert "usage: latctl-table" in p.stderr
+
+
+def write_vehicle(tmp_path: Path, **changes: str) -> Path:
+    text = (TABLES / "sedan.toml").read_text()
+    for key, value in changes.items():
+        text, n = re.subn(rf"(?m)^{key}\s*=.*$", f"{key} = {value}", text)
+        assert n == 1, key
+    path = tmp_path / "v.toml"
+    path.write_text(text)
+    return path
+
+
+@pytest.mark.parametrize("changes,needle", [
+    ({"cf": "110000"}, "v.toml:9: key 'cf': must be < 0"),
+    ({"q": "[1, 1, 1]"}, "key 'q'"),
+    ({"method": '"lqr"'}, "key 'method'"),
+    ({"grid": '"uniform"'}, "missing key 'grid_step'"),
+])
+def test_bad_vehicle_file_exits_2_naming_the_key(tmp_path, changes, needle):
+    p = run(TABLE_TOOL, "gen", write_vehicle(tmp_path, **changes), "-o", tmp_path / "o.bin")
+    assert p.returncode == 2
+    assert needle in p.stderr and p.stderr.count("\n") == 1
+    assert not (tmp_path / "o.bin").exists()
+
+
+@pytest.mark.parametrize("method", ['"care"', '"dare"'])
+def test_unsolvable_problem_exits_2_naming_the_speed(tmp_path, method):
+    # q1 = 0 leaves e_d unobserved at eigenvalue 0: no stabilising solution exists
+    p = run(TABLE_TOOL, "gen", write_vehicle(tmp_path, q="[0, 1, 1, 1]", method=method), "-o",
+            tmp_path / "o.bin")
+    assert p.returncode == 2
+    assert re.search(r"v = [0-9.]+ m/s: no stabilising solution", p.stderr), p.stderr
+    assert not (tmp_path / "o.bin").exists()
+
+
+def test_missing_files_exit_2(tmp_path):
+    p = run(TABLE_TOOL, "gen", tmp_path / "none.toml", "-o", tmp_path / "o.bin")
+    assert p.returncode == 2 and "none.toml: cannot open" in p.stderr
+    p = run(TABLE_TOOL, "dump", tmp_path / "none.bin", "--csv")
+    assert p.returncode == 2 and "none.bin: cannot open" in p.stderr
+
+
+@pytest.mark.parametrize("damage,needle", [
+    (lambda b: b[:-1], "bad size"),
+    (lambda b: b[:100] + bytes([b[100] ^ 1]) + b[101:], "CRC mismatch"),
+    (lambda b: b"XXXX" + b[4:], "bad magic"),
+])
+def test_damaged_table_exits_2(fresh_sedan, tmp_path, damage, needle):
+    out, _ = fresh_sedan
+    bad = tmp_path / "bad.bin"
+    bad.write_bytes(damage(out.read_bytes()))
+    for args in (["dump", bad, "--csv"], ["info", bad]):
+        p = run(TABLE_TOOL, *args)
+        assert p.returncode == 2
+        assert needle in p.stderr, p.stderr
+        assert p.stdout == ""
+
+
+# ---- latctl-step ----------------------------------------------------------------------------
+
+@pytest.fixture()
+def straight_path(tmp_path: Path) -> Path:
+    path = tmp_path / "path.csv"
+    xs = 400000.0 + np.arange(0.0, 200.0, 1.0)
+    path.write_text("x,y,theta,kappa\n" + "".join(f"{x:.3f},1200000.000,0,0\n" for x in xs))
+    return path
+
+
+def test_step_refuses_a_table_for_another_vehicle(tmp_path, straight_path):
+    other = write_vehicle(tmp_path, r="20")
+    p = run(STEP_TOOL, "--vehicle", other, "--table", TABLES / "sedan.bin", "--traj",
+            straight_path, stdin="x,y,phi,vx,vy,yaw_rate\n")
+    assert p.returncode == 2
+    assert "was not solved for" in p.stderr and "r: table 10, vehicle file 20" in p.stderr
+
+
+def test_step_one_output_row_per_state_with_the_tables_gains(fresh_sedan, straight_path):
+    out, _ = fresh_sedan
+    speeds = [1.0, 5.0, 12.5, 30.0]
+    states = "x,y,phi,vx,vy,yaw_rate\n" + "".join(
+        f"{400010.0 + i},{1200000.25},0.01,{v},0,0\n" for i, v in enumerate(speeds))
+    p = run(STEP_TOOL, "--vehicle", TABLES / "sedan.toml", "--table", out, "--traj",
+            straight_path, stdin=states)
+    assert p.returncode == 0, p.stderr
+    lines = p.stdout.splitlines()
+    assert lines[0] == "delta,delta_ff,e_d,e_d_dot,e_phi,e_phi_dot,k_r,k1,k2,k3,k4,index,flags"
+    rows = np.array([[float(x) for x in line.split(",")] for line in lines[1:]])
+    assert len(rows) == len(speeds)
+    t = table_file.load(out)
+    scale = np.max(np.abs(t.rows), axis=0)
+    for v, row in zip(speeds, rows):
+        assert np.all(np.abs(row[7:11] - t.gain_at(v)) <= 1e-6 * scale), row
+        assert row[2] == pytest.approx(0.25, abs=1e-6)  # e_d: 0.25 m left of a straight path
+
+
+@pytest.mark.parametrize("args,stdin,code", [
+    ([], "", 1),
+    (["--vehicle", "tables/sedan.toml", "--table", "tables/sedan.bin"], "", 1),
+    (["--dt", "-1"], "", 1),
+    (["--vehicle", "tables/sedan.toml", "--table", "tables/sedan.bin", "--traj", "PATH"],
+     "x,y\n", 2),
+    (["--vehicle", "tables/sedan.toml", "--table", "tables/sedan.bin", "--traj", "PATH"],
+     "x,y,phi,vx,vy,yaw_rate\n1,2,3\n", 2),
+])
+def test_step_errors(straight_path, args, stdin, code):
+    args = [str(straight_path) if a == "PATH" else a for a in args]
+    p = run(STEP_TOOL, *args, stdin=stdin)
+    assert p.returncode == code, p.stderr
+    assert p.stderr.startswith("latctl-step: ")
