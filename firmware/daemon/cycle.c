@@ -42,6 +42,11 @@ void cycle_run(cycle_t *c, int64_t now_ns, const lat_traj_t *traj, uint16_t loop
 
     out->core_ran = c->table != NULL && traj != NULL && timeouts == 0;
     if (out->core_ran) {
+        if (c->faults.state != CAN_STATE_ACTIVE) {
+            /* not steering: anchor the core's rate limit at the angle STEER_ANGLE holds, so
+             * the first active command is at most max_steer_rate·dt away from it */
+            c->core.last_delta_rad = c->out.last_active_angle_rad;
+        }
         lat_cycle_run(&c->core, c->vehicle, c->table, traj, inputs_sample(&c->inputs), c->dt_s,
                       &out->result);
         if ((out->result.flags & (LAT_FLAG_REVERSE | LAT_FLAG_BAD_INPUT)) != 0) {

@@ -6,7 +6,9 @@
  *        cycle's refused command
  *   the core runs when there is a table, a trajectory and all three input streams are fresh
  *   (so LAT_ERROR/HEADING_ERROR and the trace show the errors even while not steering); a
- *   sample the core refuses (reverse, non-finite) adds BAD_STATE
+ *   sample the core refuses (reverse, non-finite) adds BAD_STATE. While not ACTIVE the core's
+ *   rate limit is anchored at the held STEER_ANGLE each cycle, so engaging is bumpless: the
+ *   first active command is within max_steer_rate·dt of the held angle and ramps from there
  *   state = faults_step(bits, vx ≥ engage speed)  →  ACTIVE = (state == ACTIVE)
  *   STEERING_CMD and LATCTL_STATUS are built (output.h says what STEER_ANGLE holds)
  * No I/O and no clock: the loop owns time, sockets and shm. O(core cycle).
