@@ -10,6 +10,7 @@
 #include "lat_nearest.h"
 #include "lat_output.h"
 #include "lat_predict.h"
+#include "lat_vehicle.h"
 
 /* Any of these keeps ctx->last_delta_rad as the output. */
 #define HOLD_FLAGS (LAT_FLAG_BELOW_ENGAGE | LAT_FLAG_REVERSE | LAT_FLAG_BAD_INPUT)
@@ -23,18 +24,6 @@ static bool state_finite(const lat_state_t *s)
 {
     return isfinite(s->phi_rad) && isfinite(s->vx_m_s) && isfinite(s->vy_m_s) &&
            isfinite(s->yaw_rate_rad_s);
-}
-
-static bool positive(float v) { return isfinite(v) && v > 0.0f; }
-
-static bool vehicle_valid(const lat_vehicle_t *v)
-{
-    return positive(v->a_m) && positive(v->b_m) && positive(-v->cf_n_rad) &&
-           positive(-v->cr_n_rad) && positive(v->m_kg) && positive(v->iz_kg_m2) &&
-           positive(v->max_steer_rad) && positive(v->max_steer_rate_rad_s) &&
-           isfinite(v->preview_time_s) && v->preview_time_s >= 0.0f &&
-           isfinite(v->engage_speed_m_s) &&
-           (v->theta_ref == LAT_THETA_REF_SEED || v->theta_ref == LAT_THETA_REF_APOLLO);
 }
 
 static bool traj_usable(const lat_traj_t *t)
@@ -76,7 +65,7 @@ uint32_t lat_cycle_run(lat_ctx_t *ctx, const lat_vehicle_t *veh, const lat_table
     out->delta_rad = ctx->last_delta_rad;
     out->match_index = ctx->match_index;
     if (veh == NULL || table == NULL || state == NULL || table->n_rows == 0u ||
-        !vehicle_valid(veh) || !traj_usable(traj) || !state_finite(state)) {
+        !lat_vehicle_valid(veh) || !traj_usable(traj) || !state_finite(state)) {
         out->flags = LAT_FLAG_BAD_INPUT;
         return out->flags;
     }

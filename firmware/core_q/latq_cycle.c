@@ -1,0 +1,133 @@
+/* latq_cycle.c — one control cycle in Q formats: the modules composed (see latq_cycle.h). */
+#include "latq_cycle.h"
+
+#include <string.h>
+
+#include "latq_errors.h"
+#include "latq_feedforward.h"
+#include "latq_fixed.h"
+#include "latq_nearest.h"
+#include "latq_output.h"
+#include "latq_predict.h"
+
+#define HOLD_FLAGS (LAT_FLAG_BELOW_ENGAGE | LAT_FLAG_REVERSE | LAT_FLAG_BAD_INPUT)
+
+void latq_cycle_reset(latq_ctx_t *ctx)
+{
+    memset(ctx, 0, sizeof *ctx);
+}
+
+/* map mm − origin mm → local metres Q16: ·2^16/1000 = ·8192/125, rounded half away from 0 */
+static bool local_q16(int32_t map_mm, int32_t origin_mm, int32_t *out)
+{
+    const int64_t scaled = ((int64_t)map_mm - origin_mm) * (1 << (LATQ_POS_FRAC - 3));
+    const int64_t q = (scaled >= 0 ? scaled + 62 : scaled - 62) / 125;
+    if (q > INT32_MAX || q < INT32_MIN) {
+        return false;
+    }
+    *out = (int32_t)q;
+    return true;
+}
+
+typedef struct {
+    latq_pose_t pose;
+    int32_t vx_q20, vy_q20, yaw_rate_q24;
+    bool reverse; /* vx < 0 as a float, even when it rounds to 0 in Q20 */
+} q_state_t;
+
+static bool state_to_q(const lat_state_t *s, const latq_traj_t *traj, q_state_t *q)
+{
+    int64_t phi_q29;
+    if (!latq_from_f32(s->phi_rad, LATQ_RAD_FRAC, &phi_q29)) {
+        return false;
+    }
+    q->pose.phi = latq_bam_from_rad_q29(phi_q29);
+    uint32_t vx_bits;
+    memcpy(&vx_bits, &s->vx_m_s, sizeof vx_bits);
+    q->reverse = (vx_bits >> 31) != 0u && (vx_bits & 0x7FFFFFFFu) != 0u; /* −0 is not < 0 */
+    return latq_from_f32_i32(s->vx_m_s, LATQ_SPEED_FRAC, &q->vx_q20) &&
+           latq_from_f32_i32(s->vy_m_s, LATQ_SPEED_FRAC, &q->vy_q20) &&
+           latq_from_f32_i32(s->yaw_rate_rad_s, LATQ_RATE_FRAC, &q->yaw_rate_q24) &&
+           local_q16(s->x_mm, traj->origin_x_mm, &q->pose.x_q16) &&
+           local_q16(s->y_mm, traj->origin_y_mm, &q->pose.y_q16);
+}
+
+static void fill_errors(latq_result_t *out, const latq_errors_t *e)
+{
+    out->e_d_q16 = e->e_d_q16;
+    out->e_d_dot_q20 = e->e_d_dot_q20;
+    out->e_phi_q29 = e->e_phi_q29;
+    out->e_phi_dot_q24 = e->e_phi_dot_q24;
+    out->k_r_q28 = e->k_r_q28;
+}
+
+uint32_t latq_cycle_run(latq_ctx_t *ctx, const latq_vehicle_t *veh, const latq_table_t *table,
+                        const latq_traj_t *traj, const lat_state_t *state, float dt_s,
+                        latq_result_t *out)
+{
+    if (out == NULL) {
+        return LAT_FLAG_BAD_INPUT;
+    }
+    memset(out, 0, sizeof *out);
+    if (ctx == NULL) {
+        out->flags = LAT_FLAG_BAD_INPUT;
+        return out->flags;
+    }
+    out->delta_q24 = ctx->last_delta_q24;
+    out->match_index = ctx->match_index;
+    q_state_t s;
+    if (veh == NULL || table == NULL || state == NULL || traj == NULL || table->n_rows == 0u ||
+        veh->max_steer_q24 <= 0 || traj->points == NULL || traj->count < 2u ||
+        !state_to_q(state, traj, &s)) {
+        out->flags = LAT_FLAG_BAD_INPUT;
+        return out->flags;
+    }
+    uint32_t sat = 0;
+    const latq_pose_t pred = latq_predict_pose(s.pose, s.vx_q20, s.vy_q20, s.yaw_rate_q24,
+                                               veh->preview_time_q24, &sat);
+    out->pred_x_q16 = pred.x_q16;
+    out->pred_y_q16 = pred.y_q16;
+    out->pred_phi = pred.phi;
+
+    uint32_t flags = 0;
+    const latq_nearest_t near = latq_nearest_find(traj, ctx, pred.x_q16, pred.y_q16);
+    ctx->match_index = near.index;
+    ctx->traj_id = traj->id;
+    ctx->have_match = true;
+    out->match_index = near.index;
+    if (near.full_search) {
+        flags |= LAT_FLAG_FULL_SEARCH;
+    }
+    if (near.index == 0u || near.index == traj->count - 1u) {
+        flags |= LAT_FLAG_PATH_END;
+    }
+
+    latq_errors_t err;
+    latq_errors_compute(&traj->points[near.index], pred.x_q16, pred.y_q16, pred.phi, s.vx_q20,
+                        s.vy_q20, s.yaw_rate_q24, veh->theta_ref, &err, &sat);
+    flags |= err.flags;
+    fill_errors(out, &err);
+
+    latq_table_gain_at(table, s.vx_q20, out->k_q24);
+    out->delta_ff_q24 = latq_feedforward_q24(veh, s.vx_q20, err.k_r_q28, out->k_q24, &sat);
+    out->delta_unlimited_q24 = latq_output_command_q24(out->k_q24, &err, out->delta_ff_q24, &sat);
+
+    int32_t dt_q24;
+    if (!latq_from_f32_i32(dt_s, LATQ_TIME_FRAC, &dt_q24) || dt_q24 <= 0) {
+        flags |= LAT_FLAG_BAD_INPUT;
+    }
+    if (s.reverse) {
+        flags |= LAT_FLAG_REVERSE;
+    } else if (s.vx_q20 < veh->engage_speed_q20) {
+        flags |= LAT_FLAG_BELOW_ENGAGE;
+    }
+    if ((flags & HOLD_FLAGS) == 0u) {
+        out->delta_q24 = latq_output_limit_q24(out->delta_unlimited_q24, ctx->last_delta_q24,
+                                               veh->max_steer_q24, veh->max_steer_rate_q24,
+                                               dt_q24, &flags, &sat);
+        ctx->last_delta_q24 = out->delta_q24;
+    }
+    out->flags = flags;
+    out->saturations = sat;
+    return flags;
+}

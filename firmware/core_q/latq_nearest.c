@@ -1,0 +1,45 @@
+/* latq_nearest.c — windowed nearest point with a full-search fallback, exact integer distances. */
+#include "latq_nearest.h"
+
+#include "lat_nearest.h"
+
+static uint64_t square_clamped(int64_t d)
+{
+    const int64_t lim = INT32_MAX;
+    const int64_t c = d > lim ? lim : d < -lim ? -lim : d;
+    return (uint64_t)(c * c);
+}
+
+latq_nearest_t latq_nearest_in_range(const latq_traj_point_t *points, uint32_t first,
+                                     uint32_t last, int32_t x_q16, int32_t y_q16)
+{
+    latq_nearest_t best = { .index = first, .dist2_q32 = UINT64_MAX, .full_search = false };
+    for (uint32_t i = first; i <= last; i++) {
+        const uint64_t d2 = square_clamped((int64_t)x_q16 - points[i].x_q16) +
+                            square_clamped((int64_t)y_q16 - points[i].y_q16);
+        if (d2 < best.dist2_q32) { /* strict: the lowest index keeps a tie */
+            best.index = i;
+            best.dist2_q32 = d2;
+        }
+    }
+    return best;
+}
+
+latq_nearest_t latq_nearest_find(const latq_traj_t *traj, const latq_ctx_t *ctx, int32_t x_q16,
+                                 int32_t y_q16)
+{
+    const uint32_t end = traj->count - 1u;
+    const uint32_t m = ctx->match_index;
+    if (ctx->have_match && ctx->traj_id == traj->id && m <= end) {
+        const uint32_t lo = m > LAT_NEAREST_HALF_WINDOW ? m - LAT_NEAREST_HALF_WINDOW : 0u;
+        const uint32_t hi = end - m > LAT_NEAREST_HALF_WINDOW ? m + LAT_NEAREST_HALF_WINDOW : end;
+        const latq_nearest_t w = latq_nearest_in_range(traj->points, lo, hi, x_q16, y_q16);
+        const bool on_open_edge = (w.index == lo && lo > 0u) || (w.index == hi && hi < end);
+        if (!on_open_edge) {
+            return w;
+        }
+    }
+    latq_nearest_t full = latq_nearest_in_range(traj->points, 0, end, x_q16, y_q16);
+    full.full_search = true;
+    return full;
+}

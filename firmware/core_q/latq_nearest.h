@@ -1,0 +1,31 @@
+/*
+ * latq_nearest.h — the nearest trajectory point in integers, with the float search's window
+ * rules (lat_nearest.h: LAT_NEAREST_HALF_WINDOW each side of the last match, trusted only when
+ * the minimum is strictly inside the window or on a window edge that is the trajectory's end;
+ * otherwise, and without a usable last match, the full O(N) search; lowest index wins a tie).
+ *
+ * Squared distances are exact: Q16 differences squared in Q32, summed in a uint64. A
+ * difference beyond ±32 768 m is clamped there (not counted as a saturation: such a point is
+ * never the nearest unless every point is that far away).
+ */
+#ifndef LATQ_NEAREST_H
+#define LATQ_NEAREST_H
+
+#include "latq_types.h"
+
+typedef struct {
+    uint32_t index;
+    uint64_t dist2_q32; /**< squared distance, m², Q30 */
+    bool full_search;
+} latq_nearest_t;
+
+/** Full search over points[first … last] (inclusive) for (x, y) in Q16 m. Cost O(last − first). */
+latq_nearest_t latq_nearest_in_range(const latq_traj_point_t *points, uint32_t first,
+                                     uint32_t last, int32_t x_q16, int32_t y_q16);
+
+/** As lat_nearest_find: windowed around ctx->match_index when it belongs to traj->id, else
+ *  (or when the window is not trusted) full. `ctx` is only read. */
+latq_nearest_t latq_nearest_find(const latq_traj_t *traj, const latq_ctx_t *ctx, int32_t x_q16,
+                                 int32_t y_q16);
+
+#endif /* LATQ_NEAREST_H */

@@ -1,0 +1,53 @@
+/* latq_output.c — state feedback plus feedforward, then angle and rate limits, in Q. */
+#include "latq_output.h"
+
+#include "latq_fixed.h"
+
+#define ACC_FRAC (LATQ_GAIN_FRAC + LATQ_POS_FRAC) /* Q40: the finest product, k1·e_d */
+
+static int64_t product_q39(int32_t k_q24, int32_t e, unsigned e_frac)
+{
+    const int64_t p = (int64_t)k_q24 * e;
+    const unsigned extra = LATQ_GAIN_FRAC + e_frac - ACC_FRAC;
+    return extra == 0u ? p : latq_round_shift(p, extra);
+}
+
+int32_t latq_output_command_q24(const int32_t k_q24[LAT_N_STATES], const latq_errors_t *e,
+                                int32_t delta_ff_q24, uint32_t *sat)
+{
+    int64_t feedback = product_q39(k_q24[LAT_E_D], e->e_d_q16, LATQ_POS_FRAC);
+    feedback = latq_add64(feedback, product_q39(k_q24[LAT_E_D_DOT], e->e_d_dot_q20,
+                                                LATQ_SPEED_FRAC), sat);
+    feedback = latq_add64(feedback, product_q39(k_q24[LAT_E_PHI], e->e_phi_q29, LATQ_RAD_FRAC),
+                          sat);
+    feedback = latq_add64(feedback, product_q39(k_q24[LAT_E_PHI_DOT], e->e_phi_dot_q24,
+                                                LATQ_RATE_FRAC), sat);
+    const int64_t ff_q39 = (int64_t)delta_ff_q24 * ((int64_t)1 << (ACC_FRAC - LATQ_DELTA_FRAC));
+    return latq_narrow(latq_add64(ff_q39, -feedback, sat), ACC_FRAC - LATQ_DELTA_FRAC, sat);
+}
+
+int32_t latq_output_limit_q24(int32_t delta_q24, int32_t last_delta_q24, int32_t max_steer_q24,
+                              int32_t max_steer_rate_q24, int32_t dt_q24, uint32_t *flags,
+                              uint32_t *sat)
+{
+    int32_t delta = delta_q24;
+    if (delta > max_steer_q24) {
+        delta = max_steer_q24;
+        *flags |= LAT_FLAG_ANGLE_LIMIT;
+    } else if (delta < -max_steer_q24) {
+        delta = -max_steer_q24;
+        *flags |= LAT_FLAG_ANGLE_LIMIT;
+    }
+    const int32_t max_step = latq_mul(max_steer_rate_q24, dt_q24,
+                                      LATQ_RATE_FRAC + LATQ_TIME_FRAC - LATQ_DELTA_FRAC, sat);
+    const int32_t up = latq_add(last_delta_q24, max_step, sat);
+    const int32_t down = latq_sub(last_delta_q24, max_step, sat);
+    if (delta > up) {
+        delta = up;
+        *flags |= LAT_FLAG_RATE_LIMIT;
+    } else if (delta < down) {
+        delta = down;
+        *flags |= LAT_FLAG_RATE_LIMIT;
+    }
+    return delta;
+}

@@ -1,0 +1,70 @@
+/* latq_table.c — float32 table → Q24 rows once, integer K(vx) per cycle (see latq_table.h). */
+#include "latq_table.h"
+
+#include <string.h>
+
+#include "latq_fixed.h"
+
+static bool convert_segment(const lat_table_segment_t *s, latq_table_segment_t *q)
+{
+    q->n_points = s->n_points;
+    q->first_row = s->first_row;
+    return latq_from_f32_i32(s->v0_m_s, LATQ_SPEED_FRAC, &q->v0_q20) &&
+           latq_from_f32_i32(s->dv_m_s, LATQ_SPEED_FRAC, &q->dv_q20) && q->dv_q20 > 0;
+}
+
+bool latq_table_init(const lat_table_t *t, latq_gain_row_t *rows, uint32_t cap_rows,
+                     latq_table_t *out)
+{
+    memset(out, 0, sizeof *out);
+    if (t == NULL || t->n_rows == 0u || t->n_rows > cap_rows) {
+        return false;
+    }
+    latq_table_t q = { .rows = rows, .n_rows = t->n_rows, .n_segments = t->n_segments };
+    bool fits = latq_from_f32_i32(t->v_min_m_s, LATQ_SPEED_FRAC, &q.v_min_q20) &&
+                latq_from_f32_i32(t->v_max_m_s, LATQ_SPEED_FRAC, &q.v_max_q20);
+    for (uint32_t i = 0; fits && i < t->n_segments; i++) {
+        fits = convert_segment(&t->segments[i], &q.segments[i]);
+    }
+    for (uint32_t r = 0; fits && r < t->n_rows; r++) {
+        for (uint32_t i = 0; fits && i < LAT_N_STATES; i++) {
+            fits = latq_from_f32_i32(t->rows[r * LAT_N_STATES + i], LATQ_GAIN_FRAC,
+                                     &rows[r].k_q24[i]);
+        }
+    }
+    if (!fits) {
+        return false;
+    }
+    *out = q;
+    return true;
+}
+
+void latq_table_gain_at(const latq_table_t *t, int32_t vx_q20, int32_t k_q24[LAT_N_STATES])
+{
+    const int32_t v = vx_q20 < t->v_min_q20 ? t->v_min_q20
+                      : vx_q20 > t->v_max_q20 ? t->v_max_q20 : vx_q20;
+    uint32_t seg = t->n_segments - 1u;
+    while (seg > 0u && v < t->segments[seg].v0_q20) {
+        seg--;
+    }
+    const latq_table_segment_t *s = &t->segments[seg];
+    /* v ≥ v0 except for v_min rounding a hair below segment 0's v0: then cell 0, fraction 0 */
+    const uint32_t above = v > s->v0_q20 ? (uint32_t)((int64_t)v - s->v0_q20) : 0u;
+    const uint32_t dv = (uint32_t)s->dv_q20;
+    const uint32_t last_cell = s->n_points - 2u;
+    uint32_t cell = above / dv;
+    int64_t frac_q30;
+    if (cell > last_cell) { /* past the last cell (v_max rounding): its end, as the float clamp */
+        cell = last_cell;
+        frac_q30 = (int64_t)1 << 30;
+    } else {
+        frac_q30 = (int64_t)((((uint64_t)(above - cell * dv)) << 30) / dv);
+    }
+    const latq_gain_row_t *lo = &t->rows[s->first_row + cell];
+    const latq_gain_row_t *hi = lo + 1;
+    for (uint32_t i = 0; i < LAT_N_STATES; i++) {
+        const int64_t span = (int64_t)hi->k_q24[i] - lo->k_q24[i];
+        /* |span| < 2^32, frac ≤ 2^30: the product fits; the result lies between lo and hi */
+        k_q24[i] = (int32_t)(lo->k_q24[i] + latq_round_shift(span * frac_q30, 30));
+    }
+}

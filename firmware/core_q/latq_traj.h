@@ -1,0 +1,26 @@
+/*
+ * latq_traj.h — a float32 trajectory (lat_types.h) converted once, when it is accepted, into
+ * Q points: x, y in Q16 m, θ as a binary angle, κ in Q28 1/m.
+ */
+#ifndef LATQ_TRAJ_H
+#define LATQ_TRAJ_H
+
+#include "latq_types.h"
+
+typedef enum {
+    LATQ_TRAJ_OK = 0,
+    LATQ_TRAJ_ERR_EMPTY,     /**< NULL, no points, or count < 2 */
+    LATQ_TRAJ_ERR_CAPACITY,  /**< more points than the caller's buffer */
+    LATQ_TRAJ_ERR_RANGE,     /**< a value non-finite or outside its format (|x|, |y| ≥ 32 768 m,
+                                  |θ| ≥ 2^34 rad, |κ| ≥ 8 1/m) */
+} latq_traj_status_t;
+
+/**
+ * Convert `in` into `buf` (capacity `cap`, caller-owned, must outlive `out`) and point `out` at
+ * it with the same origin and id. On error out->count = 0 and *bad_index (if not NULL) names
+ * the first point that failed. θ is taken modulo one turn exactly. Integer-only; cost O(count).
+ */
+latq_traj_status_t latq_traj_init(const lat_traj_t *in, latq_traj_point_t *buf, uint32_t cap,
+                                  latq_traj_t *out, uint32_t *bad_index);
+
+#endif /* LATQ_TRAJ_H */

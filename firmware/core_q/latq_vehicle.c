@@ -1,0 +1,34 @@
+/* latq_vehicle.c — lat_vehicle_t → latq_vehicle_t (see latq_vehicle.h). */
+#include "latq_vehicle.h"
+
+#include <string.h>
+
+#include "lat_vehicle.h"
+#include "latq_fixed.h"
+
+bool latq_vehicle_init(const lat_vehicle_t *veh, latq_vehicle_t *out)
+{
+    memset(out, 0, sizeof *out);
+    if (veh == NULL || !lat_vehicle_valid(veh)) {
+        return false;
+    }
+    const float wheelbase = veh->a_m + veh->b_m;
+    const float mass_per_length = veh->m_kg / wheelbase;
+    latq_vehicle_t q = { .theta_ref = veh->theta_ref };
+    const bool fits =
+        latq_from_f32_i32(veh->max_steer_rad, LATQ_DELTA_FRAC, &q.max_steer_q24) &&
+        latq_from_f32_i32(veh->max_steer_rate_rad_s, LATQ_RATE_FRAC, &q.max_steer_rate_q24) &&
+        latq_from_f32_i32(veh->preview_time_s, LATQ_TIME_FRAC, &q.preview_time_q24) &&
+        latq_from_f32_i32(veh->engage_speed_m_s, LATQ_SPEED_FRAC, &q.engage_speed_q20) &&
+        latq_from_f32_i32(wheelbase, LATQ_LENGTH_FRAC, &q.wheelbase_q24) &&
+        latq_from_f32_i32(veh->b_m, LATQ_LENGTH_FRAC, &q.b_q24) &&
+        latq_from_f32_i32(mass_per_length * (veh->b_m / veh->cf_n_rad), LATQ_US_FRAC,
+                          &q.us_b_cf_q34) &&
+        latq_from_f32_i32(mass_per_length * (veh->a_m / veh->cr_n_rad), LATQ_US_FRAC,
+                          &q.us_a_cr_q34);
+    if (!fits) {
+        return false;
+    }
+    *out = q;
+    return true;
+}

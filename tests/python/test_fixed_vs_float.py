@@ -1,0 +1,211 @@
+"""The fixed-point core (firmware/core_q) against the float core and the float64 reference.
+
+build/bin/latq-compare runs lat_cycle_run and latq_cycle_run side by side on the same state
+rows (each with its own context), so both see exactly the same inputs; latctl.reference (float64,
+written from the equations, not from either C core) is the independent oracle.
+
+Bound: the fixed core's δ (the output and the command before limits) differs from the float
+core's, and from the float64 reference, by at most DELTA_BOUND = 5e-5 rad on every row here (the
+issue asked for ≤ 1e-3). Where it comes from: positions are Q16 m (lsb 15 µm; latq_types.h), so
+the pose (mm → Q16), each point (float → Q16) and e_d itself round by ≤ 7.6 µm each: |Δe_d| ≤
+23 µm, which moves e_s and so θ_r by κ·23 µm and ė_d by vx·that; through k1 ≈ 0.32 and k2 ≈ 0.27
+that is ≤ ~2e-5 rad, the worst measured here; everything else (gains 6e-8, sin/cos 3e-9, δ 6e-8)
+is two orders smaller. The float32 core is within ~6e-6 of float64 on the same rows.
+
+Also asserted on every row: same flags (the angle/rate-limit bits may differ where δ before
+limits is within rounding of a limit), same matched index (unless the two candidate points are
+equidistant to within rounding: then that row is skipped, and such rows must stay under 1 %),
+and zero saturations.
+
+Inputs: five standard paths placed far from the map origin (a 1 234 km / −987 km local-frame
+origin: the mm → local step matters), driven along at 1 … 40 m/s with noisy pose and velocities
+(windowed search, rate limit), and independent random states (fresh context, full search
+each time), with
+preview time on and off and both θ_r modes.
+"""
+
+import io
+import math
+import re
+import subprocess
+import zlib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from latctl import paths, reference as ref, table_file, vehicle
+
+ROOT = Path(__file__).resolve().parents[2]
+COMPARE = ROOT / "build" / "bin" / "latq-compare"
+TABLE = ROOT / "build" / "tables" / "sedan.bin"
+SEDAN = ROOT / "tables" / "sedan.toml"
+DT = float(np.float32(0.01))
+DELTA_BOUND = 5e-5  # rad
+ORIGIN = (1_234_567.891, -987_654.321)  # map metres of the path's start
+LIMIT_BITS = ref.FLAG_ANGLE_LIMIT | ref.FLAG_RATE_LIMIT
+COLUMNS = ("delta,delta_ff,e_d,e_d_dot,e_phi,e_phi_dot,k_r,k1,k2,k3,k4,index,flags,"
+           "delta_unlimited").split(",")
+
+
+def require(path: Path) -> Path:
+    if not path.exists():
+        pytest.fail(f"{path.relative_to(ROOT)} is missing: run `make` first")
+    return path
+
+
+def vehicle_file(tmp_path: Path, **values) -> Path:
+    text = SEDAN.read_text()
+    for key, v in values.items():
+        literal = f'"{v}"' if isinstance(v, str) else repr(v)
+        text, n = re.subn(rf"(?m)^{key}\s*=\s*\S+", f"{key} = {literal}", text)
+        assert n == 1, key
+    path = tmp_path / ("vehicle-" + "-".join(f"{k}{v}" for k, v in values.items()) + ".toml")
+    path.write_text(text)
+    return path
+
+
+def map_points(p: paths.Path2D) -> np.ndarray:
+    return p.moved(ORIGIN[0], ORIGIN[1], heading=0.7).as_array()
+
+
+def write_traj(path: Path, pts: np.ndarray) -> None:
+    lines = ["x,y,theta,kappa"] + [",".join(f"{v:.17g}" for v in row) for row in pts]
+    path.write_text("\n".join(lines) + "\n")
+
+
+def drive_states(pts: np.ndarray, rng: np.random.Generator, n: int) -> list[ref.State]:
+    """Consecutive samples moving along the path at a random speed, with noise."""
+    speed = rng.uniform(1.0, 40.0)
+    ds = np.hypot(np.diff(pts[:, 0]), np.diff(pts[:, 1]))
+    s_of = np.concatenate([[0.0], np.cumsum(ds)])
+    s = rng.uniform(0.0, 0.2 * s_of[-1])
+    out = []
+    for _ in range(n):
+        s = min(s + speed * DT, s_of[-1])
+        i = int(np.searchsorted(s_of, s))
+        i = min(i, len(pts) - 1)
+        x, y, th, kap = pts[i]
+        off = rng.normal(0.0, 0.4)
+        he = rng.normal(0.0, 0.05)
+        out.append(ref.quantise_state(x - math.sin(th) * off, y + math.cos(th) * off, th + he,
+                                      speed + rng.normal(0.0, 0.2), rng.normal(0.0, 0.2),
+                                      kap * speed + rng.normal(0.0, 0.05)))
+    return out
+
+
+def random_states(pts: np.ndarray, rng: np.random.Generator, n: int) -> list[ref.State]:
+    """Independent states anywhere near the path: larger errors, any speed up to 50 m/s."""
+    out = []
+    for _ in range(n):
+        x, y, th, kap = pts[rng.integers(len(pts))]
+        off = rng.normal(0.0, 1.5)
+        vx = rng.uniform(0.0, 50.0)
+        out.append(ref.quantise_state(x - math.sin(th) * off, y + math.cos(th) * off,
+                                      th + rng.normal(0.0, 0.3), vx, rng.normal(0.0, 0.5),
+                                      kap * vx + rng.normal(0.0, 0.2)))
+    return out
+
+
+def states_csv(states: list[ref.State]) -> str:
+    lines = ["x,y,phi,vx,vy,yaw_rate"]
+    lines += [f"{s.x_mm / 1000:.3f},{s.y_mm / 1000:.3f},{s.phi:.9g},{s.vx:.9g},{s.vy:.9g},"
+              f"{s.yaw_rate:.9g}" for s in states]
+    return "\n".join(lines) + "\n"
+
+
+def run_compare(vehicle_toml: Path, traj_csv: Path, states: list[ref.State],
+                independent: bool = False) -> dict:
+    cmd = [str(require(COMPARE)), "--vehicle", str(vehicle_toml), "--table", str(require(TABLE)),
+           "--traj", str(traj_csv)] + (["--independent"] if independent else [])
+    out = subprocess.run(cmd, input=states_csv(states), capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    header = out.stdout.splitlines()[0].split(",")
+    assert header == COLUMNS + ["q_" + c for c in COLUMNS] + ["saturations"]
+    rows = np.loadtxt(io.StringIO(out.stdout), delimiter=",", skiprows=1, ndmin=2)
+    assert len(rows) == len(states)
+    return {name: rows[:, i] for i, name in enumerate(header)}
+
+
+PATHS = {
+    "straight": lambda: paths.straight(300.0, 0.5),
+    "circle30": lambda: paths.circle(30.0, 0.25),
+    "iso_dlc": lambda: paths.iso_double_lane_change(0.5),
+    "s_curve": lambda: paths.s_curve(),
+    "highway_dlc": lambda: paths.highway_double_lane_change(),
+}
+
+VARIANTS = [dict(), dict(preview_time=0.2), dict(theta_ref="apollo", preview_time=0.1)]
+
+
+def check(cols: dict, states: list[ref.State], vf: vehicle.VehicleFile, traj: ref.Trajectory,
+          table: table_file.Table, label: str, independent: bool) -> float:
+    """Assert the bound and the structure on every row; returns the worst |δ_q − δ_f|."""
+    assert np.all(cols["saturations"] == 0), f"{label}: the fixed core saturated"
+    worst = 0.0
+    ties = 0
+    ctx = ref.Context()
+    for n, st in enumerate(states):
+        if independent:
+            ctx = ref.Context()
+        r = ref.cycle(ctx, vf, table.gain_at, traj, st, DT)
+        where = f"{label} row {n}: {st}"
+        f_idx, q_idx = int(cols["index"][n]), int(cols["q_index"][n])
+        if f_idx != q_idx:
+            # only a near-tie in distance (two points equidistant within the cores' rounding,
+            # or a circle's centre) may split the cores; then each is right about its own point
+            # and this row's δ is not comparable
+            d2 = ref.squared_distances(traj.points, *r.pred[:2])
+            assert abs(d2[f_idx] - d2[q_idx]) < 1e-4 * (1.0 + d2[f_idx]), where
+            ties += 1
+            continue
+        # a limit flag may flip when δ before limits lies within rounding of a limit (then δ
+        # itself still agrees within the bound, asserted next)
+        f_flags, q_flags = int(cols["flags"][n]), int(cols["q_flags"][n])
+        assert f_flags & ~LIMIT_BITS == q_flags & ~LIMIT_BITS, where
+        for col, r_val in (("delta", r.delta), ("delta_unlimited", r.delta_unlimited)):
+            d_q, d_f = cols["q_" + col][n], cols[col][n]
+            assert abs(d_q - d_f) <= DELTA_BOUND, f"{where}: {col} fixed {d_q} float {d_f}"
+            assert abs(d_q - r_val) <= DELTA_BOUND, f"{where}: {col} fixed {d_q} ref {r_val}"
+            worst = max(worst, abs(d_q - d_f))
+    assert ties <= len(states) // 100, f"{label}: {ties} index ties in {len(states)} rows"
+    return worst
+
+
+@pytest.mark.parametrize("variant", VARIANTS, ids=lambda v: "-".join(f"{k}{x}" for k, x in
+                                                                      v.items()) or "default")
+@pytest.mark.parametrize("name", sorted(PATHS))
+def test_fixed_matches_float_and_reference(tmp_path: Path, name: str, variant: dict) -> None:
+    toml = vehicle_file(tmp_path, **variant) if variant else SEDAN
+    vf = vehicle.load(toml)
+    table = table_file.load(require(TABLE))
+    pts = map_points(PATHS[name]())
+    traj_csv = tmp_path / f"{name}.csv"
+    write_traj(traj_csv, pts)
+    traj = ref.Trajectory.from_map(pts)
+    rng = np.random.default_rng(zlib.crc32(f"{name} {variant}".encode()))
+    drive = [s for _ in range(3) for s in drive_states(pts, rng, 300)]
+    jumps = random_states(pts, rng, 300)
+    for label, states, independent in (("drive", drive, False), ("random", jumps, True)):
+        cols = run_compare(toml, traj_csv, states, independent)
+        worst = check(cols, states, vf, traj, table, f"{name} {label}", independent)
+        print(f"{name} {variant} {label}: worst |δ_fixed − δ_float| = {worst:.2e} rad")
+
+
+def test_far_and_extreme_inputs_are_refused_not_saturated(tmp_path: Path) -> None:
+    """Inputs outside the Q formats (a speed of 3000 m/s, a pose 40 km from the trajectory
+    origin) get BAD_INPUT with the output held and no saturation; the float core takes them."""
+    pts = map_points(paths.straight(100.0, 0.5))
+    traj_csv = tmp_path / "straight.csv"
+    write_traj(traj_csv, pts)
+    x0, y0 = pts[10, 0], pts[10, 1]
+    states = [ref.quantise_state(x0, y0, 0.7, 10.0, 0.0, 0.0),
+              ref.quantise_state(x0, y0, 0.7, 3000.0, 0.0, 0.0),
+              ref.quantise_state(x0 + 40_000.0, y0, 0.7, 10.0, 0.0, 0.0)]
+    cols = run_compare(SEDAN, traj_csv, states)
+    assert np.all(cols["saturations"] == 0)
+    assert cols["q_flags"][0] == cols["flags"][0]
+    for n in (1, 2):
+        assert int(cols["q_flags"][n]) == ref.FLAG_BAD_INPUT
+        assert cols["q_delta"][n] == cols["q_delta"][0]
+        assert not int(cols["flags"][n]) & ref.FLAG_BAD_INPUT
