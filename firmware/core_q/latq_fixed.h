@@ -27,7 +27,7 @@ int32_t latq_sub(int32_t a, int32_t b, uint32_t *sat);
 /** v / 2^shift rounded (shift 1..62, |v| < 2^62 so the rounding add cannot overflow). */
 int64_t latq_round_shift(int64_t v, unsigned shift);
 
-/** a·b / 2^shift rounded and saturated: the product in Q(fa + fb) comes out in Q(fa + fb − shift). */
+/** a·b / 2^shift, rounded and saturated (a Q(fa + fb) product comes out in Q(fa + fb − shift)). */
 int32_t latq_mul(int32_t a, int32_t b, unsigned shift, uint32_t *sat);
 
 /** (a1·b1 + a2·b2) / 2^shift rounded and saturated (the int64 sum saturates too). */
@@ -48,8 +48,9 @@ bool latq_from_f32(float x, unsigned frac, int64_t *out);
 /** latq_from_f32 into an int32: false also when the result does not fit an int32. */
 bool latq_from_f32_i32(float x, unsigned frac, int32_t *out);
 
-/** An angle in rad (Q29, any magnitude) as a binary angle: exact modulo one turn (error <
- *  |angle|/2^31 units on top of the input's). */
+/** An angle in rad (Q29, any magnitude) as a binary angle, modulo one turn. Error: ≤ 0.5 unit
+ *  of rounding plus |angle|/4 units (4/π is a Q30 constant), i.e. 7e-10 + 3.7e-10·|angle| rad:
+ *  below 5e-9 rad for |angle| < 10 rad. */
 latq_bam_t latq_bam_from_rad_q29(int64_t rad_q29);
 
 /** A binary angle as a signed count: [−2^31, 2^31) ↔ [−π, π). */

@@ -4,10 +4,10 @@
  * The angle is reduced to a quadrant q and a remainder r ∈ [−π/4, π/4) (exact, integer bits of
  * the BAM); r is taken to rad in Q31, and sin r, cos r come from least-squares polynomials in r²
  * on that interval (sin: degree 9, cos: degree 8; truncation error < 1e-10), evaluated by Horner
- * in Q31; the quadrant swaps and negates them. Maximum error against the exact value, over every
- * input (tests/unit/core_q sweeps 2^20 angles plus the quadrant edges): 3e-9, i.e. ~3 lsb of
- * the Q30 result. No atan2: headings are differenced as binary angles (wrapping is free), so the
- * cycle never needs an arctangent.
+ * in Q31; the quadrant swaps and negates them. Maximum error against the exact value: 2e-9
+ * (about 2 lsb of the Q30 result; tests/unit/core_q sweeps 2^20 angles plus the quadrant edges
+ * and measures 1.2e-9). No atan2: headings are differenced as binary angles (wrapping is
+ * free), so the cycle never needs an arctangent.
  */
 #ifndef LATQ_TRIG_H
 #define LATQ_TRIG_H

@@ -9,7 +9,8 @@
  * float core's columns (delta,delta_ff,e_d,e_d_dot,e_phi,e_phi_dot,k_r,k1..k4,index,flags,
  * delta_unlimited),
  * the same from the fixed core with a q_ prefix (Q values divided by their scale, %.12g), and
- * saturations. Each core keeps its own context across rows (--independent: reset before each). Exit 0 ok, 1 bad use, 2 bad input.
+ * saturations. Each core keeps its own context across rows (--independent: reset before each).
+ * Exit status 0 ok, 1 bad use, 2 bad input.
  */
 #include <getopt.h>
 #include <stdio.h>
@@ -44,8 +45,8 @@ static double q(int32_t v, unsigned frac) { return (double)v / (double)(1ull << 
 
 static void print_rows(const lat_result_t *f, const latq_result_t *r)
 {
-    printf("%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%u,%u,%.9g,", (double)f->delta_rad,
-           (double)f->delta_ff_rad, (double)f->e[0], (double)f->e[1], (double)f->e[2],
+    printf("%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%u,%u,%.9g,",
+           (double)f->delta_rad, (double)f->delta_ff_rad, (double)f->e[0], (double)f->e[1], (double)f->e[2],
            (double)f->e[3], (double)f->k_r_1_m, (double)f->k[0], (double)f->k[1],
            (double)f->k[2], (double)f->k[3], f->match_index, f->flags,
            (double)f->delta_unlimited_rad);

@@ -1,0 +1,79 @@
+/* test_nearest_q.c — the windowed Q search against brute force over the same Q points. */
+#include "coreq_test.h"
+#include "latq_nearest.h"
+#include "latq_traj.h"
+
+#define N 2000u
+
+static uint32_t brute_force(const latq_traj_point_t *p, uint32_t n, int32_t x, int32_t y)
+{
+    uint32_t best = 0;
+    double best_d2 = INFINITY;
+    for (uint32_t i = 0; i < n; i++) {
+        const double dx = (double)x - p[i].x_q16, dy = (double)y - p[i].y_q16;
+        if (dx * dx + dy * dy < best_d2) {
+            best_d2 = dx * dx + dy * dy;
+            best = i;
+        }
+    }
+    return best;
+}
+
+static void windowed_equals_brute_force_along_a_drive(void **state)
+{
+    (void)state;
+    static lat_traj_point_t fpts[N];
+    static latq_traj_point_t qpts[N];
+    test_rng_t rng = { 4 };
+    const test_path_t lane = { TEST_PATH_LANE_CHANGE, 0 };
+    test_path_points(&lane, 0.0, 0.25, N, 0.02, &rng, fpts);
+    const lat_traj_t ft = { fpts, N, 0, 0, 7 };
+    latq_traj_t t;
+    assert_int_equal(latq_traj_init(&ft, qpts, N, &t, NULL), LATQ_TRAJ_OK);
+    latq_ctx_t ctx = { 0 };
+    uint32_t full = 0;
+    for (int c = 0; c < 20000; c++) {
+        /* forward at a varying pace with lateral noise, and now and then a jump */
+        const double u = c % 997 == 0 ? test_rng_uniform(&rng, 0, 499) : 0.025 * (c % 19000);
+        const test_path_sample_t p = test_path_at(&lane, u);
+        const int32_t x = (int32_t)lround(ldexp(p.x + test_rng_gauss(&rng, 0.5), 16));
+        const int32_t y = (int32_t)lround(ldexp(p.y + test_rng_gauss(&rng, 0.5), 16));
+        const latq_nearest_t r = latq_nearest_find(&t, &ctx, x, y);
+        assert_int_equal(r.index, brute_force(qpts, N, x, y));
+        full += r.full_search;
+        ctx = (latq_ctx_t){ r.index, t.id, true, 0 };
+    }
+    assert_true(full < 2000); /* mostly windowed */
+}
+
+static void traj_init_refuses_bad_points(void **state)
+{
+    (void)state;
+    lat_traj_point_t p[3] = { { 0, 0, 0, 0 }, { 1, 0, 0, 0 }, { 2, 0, 0, 0 } };
+    latq_traj_point_t q[3];
+    latq_traj_t t;
+    uint32_t bad = 99;
+    lat_traj_t ft = { p, 3, 0, 0, 1 };
+    assert_int_equal(latq_traj_init(&ft, q, 2, &t, &bad), LATQ_TRAJ_ERR_CAPACITY);
+    p[2].kappa_1_m = 9.0f;
+    assert_int_equal(latq_traj_init(&ft, q, 3, &t, &bad), LATQ_TRAJ_ERR_RANGE);
+    assert_int_equal(bad, 2);
+    assert_int_equal(t.count, 0);
+    p[2].kappa_1_m = 0.0f;
+    p[1].y_m = 40000.0f;
+    assert_int_equal(latq_traj_init(&ft, q, 3, &t, &bad), LATQ_TRAJ_ERR_RANGE);
+    assert_int_equal(bad, 1);
+    p[1].y_m = NAN;
+    assert_int_equal(latq_traj_init(&ft, q, 3, &t, &bad), LATQ_TRAJ_ERR_RANGE);
+    ft.count = 1;
+    assert_int_equal(latq_traj_init(&ft, q, 3, &t, &bad), LATQ_TRAJ_ERR_EMPTY);
+}
+
+int run_nearest_q_tests(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(windowed_equals_brute_force_along_a_drive),
+        cmocka_unit_test(traj_init_refuses_bad_points),
+    };
+    return cmocka_run_group_tests_name("nearest_q", tests, NULL, NULL);
+}

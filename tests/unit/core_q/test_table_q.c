@@ -1,0 +1,114 @@
+/* test_table_q.c — the Q24 gain table against a float64 reading of the format. */
+#include "coreq_test.h"
+#include "latq_fixed.h"
+#include "latq_table.h"
+
+static double gain_fn(double v, unsigned i)
+{
+    return (i + 1.0) * 0.7 * sin(0.3 * v + i) + 0.05 * v;
+}
+
+static const test_segment_t SEGS[] = { { 0.01, 0.2, 30 }, { 5.81, 0.5, 20 }, { 15.31, 2.0, 18 } };
+
+typedef struct {
+    uint32_t words[1024];
+    lat_table_t f;
+    latq_gain_row_t rows[128];
+    latq_table_t q;
+} tables_t;
+
+static void open_both(tables_t *t)
+{
+    const size_t len = test_table_build(t->words, sizeof t->words, SEGS, 3, gain_fn);
+    assert_int_equal(lat_table_open(&t->f, t->words, len), LAT_TABLE_OK);
+    assert_true(latq_table_init(&t->f, t->rows, 128, &t->q));
+}
+
+/* oracle: clamp, last segment starting at or below v, cell and fraction in double, over the
+ * stored Q24 rows */
+static double oracle(const latq_table_t *q, double v, unsigned i)
+{
+    const double vmin = q_to_double(q->v_min_q20, 20), vmax = q_to_double(q->v_max_q20, 20);
+    v = fmin(fmax(v, vmin), vmax);
+    uint32_t s = 0;
+    for (uint32_t k = 1; k < q->n_segments; k++) {
+        if (v >= q_to_double(q->segments[k].v0_q20, 20)) {
+            s = k;
+        }
+    }
+    const latq_table_segment_t *seg = &q->segments[s];
+    const double u = fmax((v - q_to_double(seg->v0_q20, 20)) / q_to_double(seg->dv_q20, 20), 0.0);
+    const uint32_t cell = u >= seg->n_points - 2 ? seg->n_points - 2 : (uint32_t)u;
+    const double frac = fmin(u - cell, 1.0);
+    const double lo = q->rows[seg->first_row + cell].k_q24[i];
+    const double hi = q->rows[seg->first_row + cell + 1].k_q24[i];
+    return (lo + frac * (hi - lo)) / 16777216.0;
+}
+
+static void lookup_matches_the_format_within_one_lsb(void **state)
+{
+    (void)state;
+    static tables_t t;
+    open_both(&t);
+    test_rng_t rng = { 21 };
+    for (int n = 0; n < 100000; n++) {
+        const double v = n < 1000 ? -1.0 + 0.06 * n : test_rng_uniform(&rng, -2.0, 55.0);
+        int32_t vq;
+        assert_true(latq_from_f32_i32((float)v, LATQ_SPEED_FRAC, &vq));
+        int32_t k[4];
+        float kf[4];
+        latq_table_gain_at(&t.q, vq, k);
+        lat_table_gain_at(&t.f, (float)q_to_double(vq, 20), kf);
+        for (unsigned i = 0; i < 4; i++) {
+            const double got = q_to_double(k[i], LATQ_GAIN_FRAC);
+            assert_near(got, oracle(&t.q, q_to_double(vq, 20), i), 1.0 / 16777216.0);
+            /* and the float core's lookup, within its float32 cell-fraction rounding */
+            assert_near(got, kf[i], 1e-5);
+        }
+    }
+}
+
+static void boundary_speeds_use_the_upper_segment(void **state)
+{
+    (void)state;
+    static tables_t t;
+    open_both(&t);
+    int32_t k[4];
+    latq_table_gain_at(&t.q, t.q.segments[1].v0_q20, k);
+    for (unsigned i = 0; i < 4; i++) {
+        assert_int_equal(k[i], t.rows[t.q.segments[1].first_row].k_q24[i]);
+    }
+    latq_table_gain_at(&t.q, INT32_MAX, k); /* clamped to v_max: the last row */
+    for (unsigned i = 0; i < 4; i++) {
+        assert_int_equal(k[i], t.rows[t.q.n_rows - 1].k_q24[i]);
+    }
+}
+
+static double big_gain(double v, unsigned i) { return i == 2 ? 200.0 : v; }
+
+static void init_refuses_what_does_not_fit(void **state)
+{
+    (void)state;
+    static tables_t t;
+    open_both(&t);
+    latq_table_t q;
+    assert_false(latq_table_init(&t.f, t.rows, 10, &q)); /* capacity */
+    assert_int_equal(q.n_rows, 0);
+    static uint32_t words[512];
+    const size_t len = test_table_build(words, sizeof words, SEGS, 1, big_gain);
+    lat_table_t f;
+    assert_int_equal(lat_table_open(&f, words, len), LAT_TABLE_OK);
+    assert_false(latq_table_init(&f, t.rows, 128, &q)); /* |k| ≥ 128 */
+    const lat_table_t closed = { 0 };
+    assert_false(latq_table_init(&closed, t.rows, 128, &q));
+}
+
+int run_table_q_tests(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(lookup_matches_the_format_within_one_lsb),
+        cmocka_unit_test(boundary_speeds_use_the_upper_segment),
+        cmocka_unit_test(init_refuses_what_does_not_fit),
+    };
+    return cmocka_run_group_tests_name("table_q", tests, NULL, NULL);
+}
