@@ -1,0 +1,169 @@
+"""Drive the emulated vehicle against a controller, cycle by cycle, and record what happened.
+
+Two clocks:
+- lock-step: send a sample, wait for latctld's answer to it (`latctld --trigger frame`),
+  apply it, advance the vehicle by one period. Deterministic and as fast as the two processes
+  can exchange frames, however slow the machine.
+- real time: samples go out on a 100 Hz wall-clock schedule and replies are applied when they
+  arrive (the vehicle is integrated up to each reply's arrival time), like a car on a bus.
+
+A controller is anything with `exchange(meas, inj, t_s) -> Answer | None` (lock-step); the CAN
+one is `CanController`; tests and the offline tuner may use an in-process one.
+"""
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Protocol
+
+import numpy as np
+
+from .canio import NO_INJECTION, Injection, Reply, VehicleBus
+from .plant import Plant
+from .sensors import Measurement
+
+Injector = Callable[[int, float], Injection]
+"""Cycle number and time → the faults to inject in that cycle."""
+
+
+@dataclass(frozen=True)
+class Answer:
+    """What the controller said in one cycle (STEERING_CMD and LATCTL_STATUS)."""
+
+    steer_rad: float
+    active: bool
+    state: int = -1
+    faults: int = 0
+    lat_error_m: float = float("nan")
+    heading_error_rad: float = float("nan")
+    frames_ok: bool = True  # every output frame had a good CRC and counter
+
+
+class Controller(Protocol):
+    def exchange(self, meas: Measurement, inj: Injection, t_s: float) -> Answer | None: ...
+
+
+COLUMNS = ("t", "x", "y", "phi", "vx", "vy", "yaw_rate", "delta_cmd", "active", "delta",
+           "state", "faults", "lat_error", "heading_error", "answered", "frames_ok",
+           "injected")
+
+
+@dataclass
+class Recording:
+    """One row per cycle; columns as in COLUMNS (answered/active/frames_ok/injected 0 or 1;
+    state −1 when no LATCTL_STATUS came)."""
+
+    rows: list[tuple[float, ...]] = field(default_factory=list)
+
+    def add(self, t: float, plant: Plant, ans: Answer | None, inj: Injection,
+            last: Answer) -> None:
+        s = plant.state
+        a = ans if ans is not None else last
+        self.rows.append((t, s.x_m, s.y_m, s.phi_rad, s.vx_m_s, s.vy_m_s, s.yaw_rate_rad_s,
+                          a.steer_rad, float(a.active), plant.delta_rad, float(a.state),
+                          float(a.faults), a.lat_error_m, a.heading_error_rad,
+                          float(ans is not None), float(a.frames_ok), float(inj.any)))
+
+    def array(self) -> dict[str, np.ndarray]:
+        data = np.array(self.rows, dtype=float).reshape(-1, len(COLUMNS))
+        return {c: data[:, i] for i, c in enumerate(COLUMNS)}
+
+
+def _answer(cmd: Reply, status: Reply | None) -> Answer:
+    st = status.signals if status is not None else {}
+    ok = cmd.crc_ok and cmd.counter_ok and (status is None or (status.crc_ok and status.counter_ok))
+    return Answer(steer_rad=float(cmd.signals["STEER_ANGLE"]),
+                  active=int(cmd.signals["ACTIVE"]) == 1,
+                  state=int(st.get("STATE", -1)), faults=int(st.get("FAULTS", 0)),
+                  lat_error_m=float(st.get("LAT_ERROR", float("nan"))),
+                  heading_error_rad=float(st.get("HEADING_ERROR", float("nan"))),
+                  frames_ok=ok)
+
+
+class CanController:
+    """latctld over the bus, lock-step: one sample out, its STEERING_CMD + LATCTL_STATUS back."""
+
+    def __init__(self, bus: VehicleBus, reply_timeout_s: float = 5.0,
+                 no_reply_wait_s: float = 0.1) -> None:
+        self.bus = bus
+        self.reply_timeout_s = reply_timeout_s
+        self.no_reply_wait_s = no_reply_wait_s
+
+    def exchange(self, meas: Measurement, inj: Injection, t_s: float) -> Answer | None:
+        self.bus.send_sample(meas, inj)
+        # POSE_HEADING closes the sample, valid or not; without it no cycle runs
+        closes = "POSE_HEADING" not in inj.drop
+        wait = self.reply_timeout_s if closes else self.no_reply_wait_s
+        got: dict[str, Reply] = {}
+        deadline = time.monotonic() + wait
+        while len(got) < 2:
+            r = self.bus.receive(max(0.0, deadline - time.monotonic()))
+            if r is None:
+                break
+            got[r.name] = r
+            if r.name == "STEERING_CMD":
+                deadline = min(deadline, time.monotonic() + 0.5)  # its status follows at once
+        cmd = got.get("STEERING_CMD")
+        return _answer(cmd, got.get("LATCTL_STATUS")) if cmd is not None else None
+
+
+def run_lockstep(plant: Plant, ctl: Controller, duration_s: float, dt_s: float = 0.01,
+                 injector: Injector | None = None,
+                 progress: Callable[[int, int], None] | None = None) -> Recording:
+    rec = Recording()
+    last = Answer(0.0, False)
+    n = int(round(duration_s / dt_s))
+    for k in range(n):
+        t = k * dt_s
+        inj = injector(k, t) if injector else NO_INJECTION
+        ans = ctl.exchange(plant.measure(), inj, t)
+        if ans is not None:
+            if ans.active:
+                plant.command(ans.steer_rad)
+            last = ans
+        rec.add(t, plant, ans, inj, last)
+        plant.advance(dt_s)
+        if progress and k % 100 == 0:
+            progress(k, n)
+    return rec
+
+
+def run_realtime(plant: Plant, bus: VehicleBus, duration_s: float, dt_s: float = 0.01,
+                 injector: Injector | None = None) -> Recording:
+    """Samples on a wall-clock schedule; the vehicle's time is the wall clock since start. The
+    row of a cycle holds the last STEERING_CMD/LATCTL_STATUS received before the next tick."""
+    rec = Recording()
+    last = Answer(0.0, False)
+    t0 = time.monotonic()
+    n = int(round(duration_s / dt_s))
+    for k in range(n):
+        tick = k * dt_s
+        lag = tick - plant.t_s
+        if lag > 0:
+            plant.advance(lag)
+        inj = injector(k, tick) if injector else NO_INJECTION
+        bus.send_sample(plant.measure(), inj)
+        cmd: Reply | None = None
+        status: Reply | None = None
+        while True:
+            left = t0 + tick + dt_s - time.monotonic()
+            if left <= 0:
+                break
+            r = bus.receive(left)
+            if r is None:
+                break
+            rx = r.rx_time_s - t0
+            if rx > plant.t_s:
+                plant.advance(rx - plant.t_s)
+            if r.name == "STEERING_CMD":
+                cmd = r
+                if int(r.signals["ACTIVE"]) == 1:
+                    plant.command(float(r.signals["STEER_ANGLE"]))
+            else:
+                status = r
+        ans = _answer(cmd, status) if cmd is not None else None
+        if ans is not None:
+            last = ans
+        rec.add(tick, plant, ans, inj, last)
+    return rec

@@ -1,0 +1,64 @@
+"""An in-process stand-in for latctld: the float64 reference controller (latctl.reference)
+behind the same CAN quantisation, for fast offline runs and tuning without a bus.
+
+It is not a second daemon: it has no fault handling, only latctld's engagement rule (inputs
+good for `hold_s`, then ACTIVE while vx ≥ engage speed). Signals pass through the DBC codec
+(pack with counter and CRC, unpack), so the controller sees exactly the resolution latctld sees.
+"""
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+
+from .. import lqr, reference
+from ..vehicle import VehicleFile
+from .canio import INPUTS, FrameCodec, Injection
+from .drive import Answer
+from .sensors import Measurement
+
+
+class ReferenceController:
+    def __init__(self, vf: VehicleFile, map_points: np.ndarray, dt_s: float = 0.01,
+                 hold_s: float = 0.5, codec: FrameCodec | None = None) -> None:
+        self.vf = vf
+        self.traj = reference.Trajectory.from_map(map_points)
+        self.dt_s = dt_s
+        self.hold_cycles = int(round(hold_s / dt_s))
+        self.codec = codec or FrameCodec()
+        self.ctx = reference.Context()
+        self.cycles = 0
+        self.delta_ff: list[float] = []  # per cycle, like latctld's --trace column
+
+        @lru_cache(maxsize=4096)
+        def exact_gain(vx_cm_s: int) -> tuple[float, ...]:
+            v = max(vx_cm_s / 100.0, vf.v_min)
+            return tuple(lqr.gain(vf.chassis, vf.q, vf.r, v, vf.method, vf.ts))
+
+        # VX arrives in 0.01 m/s steps, so caching on the raw value loses nothing
+        self._gain = lambda vx: np.array(exact_gain(int(round(vx * 100.0))))
+
+    def _through_can(self, m: Measurement) -> dict[str, float]:
+        values = {"VX": m.vx_m_s, "VY": m.vy_m_s, "YAW_RATE": m.yaw_rate_rad_s,
+                  "X": m.x_m, "Y": m.y_m, "HEADING": m.heading_rad}
+        out: dict[str, float] = {}
+        for name in INPUTS:
+            sig = {k: values[k] for k in self.codec.by_name[name].signal_tree
+                   if k in values}
+            decoded = self.codec.unpack(self.codec.pack(name, sig, 0))
+            assert decoded is not None
+            out.update({k: v for k, v in decoded[1].items() if k in values})
+        return out
+
+    def exchange(self, meas: Measurement, inj: Injection, t_s: float) -> Answer:
+        s = self._through_can(meas)
+        st = reference.quantise_state(s["X"], s["Y"], s["HEADING"], s["VX"], s["VY"],
+                                      s["YAW_RATE"])
+        res = reference.cycle(self.ctx, self.vf, self._gain, self.traj, st, self.dt_s)
+        self.delta_ff.append(res.delta_ff)
+        self.cycles += 1
+        engaged = self.cycles > self.hold_cycles and not res.flags & reference.HOLD_FLAGS
+        if self.cycles <= self.hold_cycles:
+            self.ctx.last_delta = res.delta = 0.0  # latctld holds 0 before its first ACTIVE
+        return Answer(steer_rad=res.delta, active=engaged, state=2 if engaged else 1,
+                      lat_error_m=float(res.e[0]), heading_error_rad=float(res.e[2]))

@@ -1,0 +1,60 @@
+"""The emulated vehicle as a whole: bicycle model + actuator + sensors, advanced one control
+period at a time with a fixed internal step (default 1 kHz, RK4)."""
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from .actuator import ActuatorModel, ActuatorParams
+from .bicycle import BicycleModel, BicycleParams, BicycleState
+from .sensors import Measurement, SensorNoise, Sensors
+
+SpeedProfile = Callable[[float], float]
+"""v_x (m/s) as a function of the scenario time (s)."""
+
+
+@dataclass
+class PlantConfig:
+    vehicle: BicycleParams = field(default_factory=BicycleParams)
+    actuator: ActuatorParams = field(default_factory=ActuatorParams)
+    noise: SensorNoise = field(default_factory=SensorNoise)
+    step_hz: float = 1000.0
+    seed: int = 1
+
+
+class Plant:
+    def __init__(self, cfg: PlantConfig, initial: BicycleState, speed: SpeedProfile) -> None:
+        if cfg.step_hz < 500.0:
+            raise ValueError("the vehicle model needs at least 500 Hz")
+        self.cfg = cfg
+        self.t_s = 0.0
+        self.speed = speed
+        initial.vx_m_s = speed(0.0)
+        self.bike = BicycleModel(cfg.vehicle, initial)
+        self.act = ActuatorModel(cfg.actuator)
+        self.sensors = Sensors(cfg.noise, cfg.seed)
+
+    @property
+    def state(self) -> BicycleState:
+        return self.bike.state
+
+    @property
+    def delta_rad(self) -> float:
+        return self.act.delta_rad
+
+    def measure(self) -> Measurement:
+        return self.sensors.measure(self.bike.state)
+
+    def command(self, angle_rad: float) -> None:
+        """A steering command received now."""
+        self.act.command(self.t_s, angle_rad)
+
+    def advance(self, dt_s: float) -> None:
+        n = max(1, round(dt_s * self.cfg.step_hz))
+        h = dt_s / n
+        t0 = self.t_s
+        for i in range(n):
+            t = t0 + i * h  # not accumulated: the delay queue compares times
+            delta = self.act.step(t, h)
+            self.bike.step(h, delta, self.speed(t + 0.5 * h))
+        self.t_s = t0 + dt_s

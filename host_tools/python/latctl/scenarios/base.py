@@ -1,0 +1,142 @@
+"""What a scenario is: a path, a speed profile, a start pose, pass criteria, and optionally the
+faults it injects and the reaction it expects.
+
+A scenario is one module in this package defining `SCENARIO = Scenario(...)`; the registry
+(latctl.scenarios.registry) finds it by itself. Figures are computed against the true vehicle
+state of the emulator, not against what latctld reports.
+"""
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..emulator.canio import Injection
+from ..paths import Path2D
+
+SpeedProfile = Callable[[float], float]
+
+
+def constant(v_m_s: float) -> SpeedProfile:
+    return lambda t: v_m_s
+
+
+def ramp(v0_m_s: float, v1_m_s: float, t0_s: float, t1_s: float) -> SpeedProfile:
+    """v0 until t0, linear to v1 at t1, v1 after."""
+    def v(t: float) -> float:
+        u = min(max((t - t0_s) / (t1_s - t0_s), 0.0), 1.0)
+        return v0_m_s + u * (v1_m_s - v0_m_s)
+    return v
+
+
+@dataclass(frozen=True)
+class Criteria:
+    """Pass criteria; None = not checked. Errors are measured from `from_s` on (after the
+    scenario's start transient, if it has one); the steady-state bound from `steady_from_s`."""
+
+    max_abs_e_d_m: float | None = None
+    rms_e_d_m: float | None = None
+    max_abs_e_phi_rad: float | None = None
+    max_steer_rate_rad_s: float | None = 0.41  # the actuator's 0.4 rad/s plus quantisation
+    from_s: float = 0.0
+    steady_from_s: float | None = None
+    steady_max_abs_e_d_m: float | None = None
+    settle_s: float = 2.0            # the last settle_s seconds must be calm (no oscillation)
+    settle_max_abs_e_d_m: float | None = 0.05
+    allowed_faults: int = 0          # FAULTS bits that may appear (all others fail the run)
+    must_engage: bool = True
+
+
+@dataclass(frozen=True)
+class FaultWindow:
+    """Faults injected from cycle `first` to `last` (inclusive) and the reaction expected."""
+
+    first: int
+    last: int
+    injection: Injection
+    fault_bits: int                 # FAULTS bits at least one of which must appear
+    detect_within_cycles: int       # cycles from the first injected one to ACTIVE=0 + bit
+    recover_within_cycles: int      # cycles after `last` until ACTIVE=1 again
+    active_until_detect: bool = False  # must keep steering until the fault is due (the
+                                       # last good trajectory stays in use meanwhile)
+
+
+Event = Callable[["RunContext", int], None]
+"""Called at the start of every cycle with the cycle number (the trajectory-fault scenarios
+use it to act on the publisher)."""
+
+
+@dataclass(frozen=True)
+class Scenario:
+    name: str
+    description: str
+    path: Callable[[], Path2D]
+    speed: SpeedProfile
+    duration_s: float
+    criteria: Criteria
+    start_offset_m: float = 0.0          # start left of the path's first point, m
+    start_heading_rad: float = 0.0       # start heading relative to the path's
+    faults: tuple[FaultWindow, ...] = ()
+    event: Event | None = None
+    expect_no_engage_bits: int = 0       # e.g. TABLE_INVALID: never ACTIVE, this bit shown
+    refusal_exit_status: int | None = None  # or: latctld refuses to start with this status
+    daemon_table: str | None = None      # "corrupt": start latctld on a corrupted table copy
+    realtime_only: bool = False          # needs the timer trigger (a stream stops entirely)
+    offline_ok: bool = True              # meaningful with the in-process reference controller
+    origin: tuple[float, float] = (1200.0, -800.0)  # map position of the path's start, m
+
+    def injector(self) -> Callable[[int, float], Injection] | None:
+        if not self.faults:
+            return None
+        windows = self.faults
+
+        def inj(k: int, t: float) -> Injection:
+            for w in windows:
+                if w.first <= k <= w.last:
+                    return w.injection
+            return Injection()
+        return inj
+
+
+@dataclass
+class RunContext:
+    """What an Event may act on (filled by the runner)."""
+
+    traj_name: str
+    map_points: np.ndarray
+    publish: Callable[[], None]            # a fresh publish (new seq), as a planner's
+    kill_writer_mid_write: Callable[[], None]  # a writer process SIGKILLed with seq left odd
+    stop_heartbeat: Callable[[], None]     # the runner republishes every HEARTBEAT_CYCLES...
+    resume_heartbeat: Callable[[], None]   # ...unless stopped
+    notes: dict[str, float] = field(default_factory=dict)
+
+
+# FAULTS bits (dbc/latctl.dbc VAL_ table)
+TABLE_INVALID, SPEED_TIMEOUT, YAW_RATE_TIMEOUT, POSE_TIMEOUT = 1 << 0, 1 << 1, 1 << 2, 1 << 3
+CHECKSUM_ERROR, COUNTER_ERROR, RANGE_ERROR, TRAJ_INVALID = 1 << 4, 1 << 5, 1 << 6, 1 << 7
+TRAJ_STALE, NO_TRAJ = 1 << 8, 1 << 9
+
+FAULT_SPEED_M_S = 15.0
+ENGAGE_HOLD_CYCLES = 50   # latctld's default --engage-hold-ms 500
+TRAJ_STALE_CYCLES = 100   # latctld's default --traj-stale-ms 1000
+
+
+def fault_course() -> Path2D:
+    """Where the fault scenarios drive: a straight, then a gentle left bend (R = 150 m, 1.5 m/s²
+    at 15 m/s), so a held or wild steering angle shows in the lateral error."""
+    from .. import paths
+    return join(paths.straight(40.0), paths.circle(150.0, turns=0.3))
+
+
+def join(*pieces: Path2D) -> Path2D:
+    """Paths end to start: each piece (starting at its origin heading +x, as every path of
+    latctl.paths does) is moved to the end pose of the previous one; the duplicate joint
+    point is dropped."""
+    out = pieces[0]
+    for p in pieces[1:]:
+        q = p.moved(float(out.x[-1]), float(out.y[-1]), float(out.theta[-1]))
+        out = Path2D(np.concatenate([out.x, q.x[1:]]), np.concatenate([out.y, q.y[1:]]),
+                     np.concatenate([out.theta, q.theta[1:]]),
+                     np.concatenate([out.kappa, q.kappa[1:]]))
+    return out

@@ -1,0 +1,168 @@
+"""latctl-scenario: list and run the HIL scenarios."""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import tempfile
+from pathlib import Path
+
+from ..emulator.actuator import ActuatorParams
+from . import registry, report, runner
+
+EPILOG = """\
+examples:
+  latctl-scenario list
+  build/bin/vcan-run -- latctl-scenario run iso-dlc-60 --out build/hil
+        the real latctld over vcan, lock-step; writes iso-dlc-60.{json,csv,png}
+  build/bin/vcan-run -- latctl-scenario run circle-r50 --realtime
+  build/bin/vcan-run -- latctl-scenario run --all --out build/hil
+        every scenario (lock-step, the real-time-only ones in real time)
+  latctl-scenario run highway-dlc-120 --offline --q 1,0,1,0 --r 20 --preview 0.05
+        no bus, no daemon: the float64 reference controller in-process (for tuning)
+  build/bin/vcan-run -- latctl-scenario run --all circle-r50:realtime --no-plot --out build/hil
+        (NAME:realtime: that one in real time, written as NAME-realtime.*)
+  latctl-scenario plot build/hil && latctl-scenario report build/hil
+        matplotlib takes a minute to import in the TCG VM: plot on the host afterwards
+exit status: 0 all passed, 1 a scenario failed, 2 usage or set-up error
+"""
+
+
+REALTIME_SUFFIX = ":realtime"
+
+
+def _floats(text: str) -> tuple[float, ...]:
+    try:
+        return tuple(float(v) for v in text.split(","))
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(f"expected numbers separated by commas: {text!r}") from e
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="latctl-scenario", description=__doc__, epilog=EPILOG,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = p.add_subparsers(dest="cmd", required=True)
+    sub.add_parser("list", help="name, description and peak lateral acceleration of each")
+    pl = sub.add_parser("plot", help="NAME.png for every NAME.json in the directories")
+    pl.add_argument("dirs", nargs="+", type=Path)
+    rp = sub.add_parser("report", help="the figures table of every NAME.json in the directories")
+    rp.add_argument("dirs", nargs="+", type=Path)
+    r = sub.add_parser("run", help="run scenarios", epilog=EPILOG,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    r.add_argument("names", nargs="*",
+                   help=f"scenario names (see list); NAME{REALTIME_SUFFIX} runs that one in real time")
+    r.add_argument("--all", action="store_true", help="every scenario")
+    mode = r.add_mutually_exclusive_group()
+    mode.add_argument("--realtime", action="store_true",
+                      help="latctld --trigger timer, samples on a 100 Hz wall clock")
+    mode.add_argument("--offline", action="store_true",
+                      help="no CAN: the in-process reference controller (driving scenarios only)")
+    r.add_argument("--out", type=Path, help="directory for NAME.json/.csv/.png (default: a temp dir)")
+    r.add_argument("--no-plot", action="store_true", help="no PNG (make them with `plot`)")
+    r.add_argument("--vehicle", type=Path, help="vehicle file of the controller (tables/sedan.toml)")
+    r.add_argument("--plant-vehicle", type=Path,
+                   help="vehicle file of the emulated car (default: the controller's)")
+    r.add_argument("--table", type=Path, help="gain table (build/tables/sedan.bin)")
+    r.add_argument("--latctld", type=Path, help="daemon binary (build/bin/latctld)")
+    r.add_argument("--can", default="vcan0", help="CAN interface (vcan0)")
+    r.add_argument("--noise", action="store_true", help="typical sensor noise on every signal")
+    r.add_argument("--delay-ms", type=float, default=30.0, help="actuator transport delay (30)")
+    r.add_argument("--lag-ms", type=float, default=100.0, help="actuator time constant (100)")
+    r.add_argument("--rate", type=float, default=0.4, help="actuator rate limit, rad/s (0.4)")
+    r.add_argument("--q", type=_floats, help="offline: Q diagonal, 4 numbers")
+    r.add_argument("--r", type=float, help="offline: R")
+    r.add_argument("--preview", type=float, help="offline: preview_time, s")
+    r.add_argument("--max-steer-rate", type=float, help="offline: controller rate limit, rad/s")
+    return p
+
+
+def _list() -> int:
+    for sc in registry.all_scenarios().values():
+        path = sc.path()
+        v_max = max(sc.speed(t / 10.0) for t in range(int(sc.duration_s * 10) + 1))
+        kind = "real time" if sc.realtime_only else "lock-step"
+        print(f"{sc.name:22s} {kind:9s} peak a_y {path.peak_lateral_accel(v_max):5.2f} m/s2 "
+              f"at {v_max:5.2f} m/s  {sc.description}")
+    return 0
+
+
+def _run(a: argparse.Namespace) -> int:
+    scs = registry.all_scenarios()
+    names = list(scs) if a.all else a.names
+    if not names:
+        print("latctl-scenario run: name a scenario or give --all", file=sys.stderr)
+        return 2
+    unknown = [n for n in names if n.removesuffix(REALTIME_SUFFIX) not in scs]
+    if unknown:
+        print(f"latctl-scenario: unknown scenario(s) {', '.join(unknown)}; see `list`",
+              file=sys.stderr)
+        return 2
+    opts = runner.RunOptions(can=a.can, noise=a.noise,
+                             actuator=ActuatorParams(a.delay_ms / 1000.0, a.lag_ms / 1000.0,
+                                                     a.rate))
+    for attr in ("vehicle", "plant_vehicle", "table", "latctld"):
+        if getattr(a, attr) is not None:
+            setattr(opts, attr, getattr(a, attr).resolve())
+    tuning = {"q": a.q, "r": a.r, "preview_time": a.preview, "max_steer_rate": a.max_steer_rate}
+    opts.tuning = {k: v for k, v in tuning.items() if v is not None}
+    if opts.tuning and not a.offline:
+        print("latctl-scenario: --q/--r/--preview/--max-steer-rate need --offline (latctld "
+              "reads its weights from its table)", file=sys.stderr)
+        return 2
+    if opts.tuning.get("q") is not None and len(opts.tuning["q"]) != 4:
+        print("latctl-scenario: --q needs 4 numbers", file=sys.stderr)
+        return 2
+    out = a.out or Path(tempfile.mkdtemp(prefix="latctl-scenario-"))
+    results = []
+    for n in names:
+        sc = scs[n.removesuffix(REALTIME_SUFFIX)]
+        if a.offline:
+            if not sc.offline_ok:
+                print(f"{n}: skipped offline (it tests latctld's fault handling)")
+                continue
+            opts.mode = "offline"
+            res = runner.run_offline(sc, opts)
+        else:
+            rt = a.realtime or sc.realtime_only or n.endswith(REALTIME_SUFFIX)
+            opts.mode = "realtime" if rt else "lockstep"
+            print(f"{n}: {opts.mode} ...", flush=True)
+            try:
+                res = runner.run_can(sc, opts, out)
+            except runner.DaemonError as e:
+                print(f"latctl-scenario: {n}: {e}", file=sys.stderr)
+                return 2
+        files = runner.write_outputs(res, out, plot=not a.no_plot)
+        print(f"{n}: {'PASS' if res.passed else 'FAIL'}  peak a_y "
+              f"{res.figures.peak_lat_accel_m_s2:.2f} m/s2  "
+              + "  ".join(str(p) for p in files.values()), flush=True)
+        results.append(files["json"])
+    print()
+    docs = report.load(results)
+    print(report.table(docs))
+    return 0 if all(d["passed"] for d in docs) else 1
+
+
+def _jsons(dirs: list[Path]) -> list[Path]:
+    return sorted(p for d in dirs for p in d.glob("*.json"))
+
+
+def _plot(a: argparse.Namespace) -> int:
+    for j in _jsons(a.dirs):
+        if json.loads(j.read_text())["figures"]["cycles"]:
+            print(runner.plot_outputs(j))
+    return 0
+
+
+def _report(a: argparse.Namespace) -> int:
+    docs = report.load(_jsons(a.dirs))
+    print(report.table(docs))
+    return 0 if docs and all(d["passed"] for d in docs) else 1
+
+
+def main(argv: list[str] | None = None) -> int:
+    a = _parser().parse_args(argv)
+    return {"list": lambda _: _list(), "run": _run, "plot": _plot, "report": _report}[a.cmd](a)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,309 @@
+"""Run a scenario: offline (in-process reference controller) or against the real latctld over
+CAN (lock-step or real time), then figures, pass/fail, JSON, CSV and PNG."""
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+import signal
+import subprocess
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+
+from .. import traj_shm, vehicle
+from ..emulator.actuator import ActuatorParams
+from ..emulator.bicycle import BicycleParams, BicycleState
+from ..emulator.canio import NO_INJECTION, Injection, Reply, VehicleBus, repo_root
+from ..emulator.drive import COLUMNS, CanController, run_lockstep, run_realtime
+from ..emulator.plant import Plant, PlantConfig
+from ..emulator.sensors import SensorNoise
+from ..paths import Path2D
+from . import faultcheck, metrics, trajfaults
+from .base import RunContext, Scenario
+
+
+@dataclass
+class RunOptions:
+    vehicle: Path = field(default_factory=lambda: repo_root() / "tables" / "sedan.toml")
+    plant_vehicle: Path | None = None     # the emulated car's file (default: `vehicle`)
+    table: Path = field(default_factory=lambda: repo_root() / "build" / "tables" / "sedan.bin")
+    latctld: Path = field(default_factory=lambda: repo_root() / "build" / "bin" / "latctld")
+    can: str = "vcan0"
+    mode: str = "lockstep"                # "lockstep", "realtime" or "offline"
+    actuator: ActuatorParams = field(default_factory=ActuatorParams)
+    noise: bool = False
+    tuning: dict[str, object] = field(default_factory=dict)  # offline: VehicleFile overrides
+
+
+@dataclass
+class RunResult:
+    scenario: Scenario
+    mode: str
+    path: Path2D
+    rec: dict[str, np.ndarray]
+    figures: metrics.Figures
+    failures: list[str]
+    e_d: np.ndarray
+    e_phi: np.ndarray
+    delta_ff: np.ndarray | None
+    notes: dict[str, object] = field(default_factory=dict)
+
+    @property
+    def passed(self) -> bool:
+        return not self.failures
+
+
+def prepare(sc: Scenario) -> tuple[Path2D, BicycleState]:
+    """The path in the map frame and the vehicle's start state."""
+    path = sc.path().moved(*sc.origin)
+    th = float(path.theta[0])
+    x0 = float(path.x[0]) - math.sin(th) * sc.start_offset_m
+    y0 = float(path.y[0]) + math.cos(th) * sc.start_offset_m
+    return path, BicycleState(x_m=x0, y_m=y0, phi_rad=th + sc.start_heading_rad)
+
+
+def make_plant(sc: Scenario, opts: RunOptions, initial: BicycleState) -> Plant:
+    params = BicycleParams.from_vehicle_file(opts.plant_vehicle or opts.vehicle)
+    noise = SensorNoise.typical() if opts.noise else SensorNoise()
+    return Plant(PlantConfig(vehicle=params, actuator=opts.actuator, noise=noise), initial,
+                 sc.speed)
+
+
+def finish(sc: Scenario, mode: str, path: Path2D, rec: dict[str, np.ndarray],
+           delta_ff: np.ndarray | None, extra_failures: list[str] | None = None,
+           notes: dict[str, object] | None = None) -> RunResult:
+    fig, e_d, e_phi = metrics.figures(sc, path, rec)
+    fails = metrics.check(sc.criteria, fig) + list(extra_failures or [])
+    return RunResult(sc, mode, path, rec, fig, fails, e_d, e_phi, delta_ff, dict(notes or {}))
+
+
+def run_offline(sc: Scenario, opts: RunOptions) -> RunResult:
+    from ..emulator.offline import ReferenceController  # scipy: slow to import in the VM
+
+    path, init = prepare(sc)
+    vf = replace(vehicle.load(opts.vehicle), **opts.tuning)  # type: ignore[arg-type]
+    ctl = ReferenceController(vf, path.as_array())
+    rec = run_lockstep(make_plant(sc, opts, init), ctl, sc.duration_s).array()
+    return finish(sc, "offline", path, rec, np.array(ctl.delta_ff))
+
+
+CSV_EXTRA = ("e_d_true", "e_phi_true", "delta_ff")
+
+
+def result_stem(sc: Scenario, mode: str) -> str:
+    """NAME, or NAME-realtime for a lock-step scenario run in real time."""
+    return f"{sc.name}-realtime" if mode == "realtime" and not sc.realtime_only else sc.name
+
+
+def write_outputs(res: RunResult, out_dir: Path, plot: bool = True) -> dict[str, Path]:
+    """<name>.json (figures, criteria, pass/fail), <name>.csv (every cycle) and, with `plot`,
+    <name>.png (matplotlib is slow to import in the VM: `plot_outputs` makes it later)."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    files = {k: out_dir / f"{result_stem(res.scenario, res.mode)}.{k}" for k in ("json", "csv")}
+    name = res.scenario.name
+    doc = {"scenario": name, "description": res.scenario.description, "mode": res.mode,
+           "passed": res.passed, "failures": res.failures,
+           "figures": res.figures.as_dict(), "notes": res.notes,
+           "criteria": dict(vars(res.scenario.criteria))}
+    files["json"].write_text(json.dumps(doc, indent=2) + "\n")
+    n = len(res.rec["t"])
+    ff = np.full(n, np.nan)
+    if res.delta_ff is not None:
+        ff[:min(n, len(res.delta_ff))] = res.delta_ff[:n]
+    with files["csv"].open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(list(COLUMNS) + list(CSV_EXTRA))
+        for i in range(n):
+            w.writerow([f"{res.rec[c][i]:.9g}" for c in COLUMNS]
+                       + [f"{v:.9g}" for v in (res.e_d[i], res.e_phi[i], ff[i])])
+    if plot and n:
+        files["png"] = plot_outputs(files["json"])
+    return files
+
+
+def plot_outputs(json_path: Path) -> Path:
+    """NAME.png from NAME.json + NAME.csv (the path is regenerated from the scenario)."""
+    from .plot import plot_run  # matplotlib
+    from .registry import get
+
+    doc = json.loads(json_path.read_text())
+    sc = get(doc["scenario"])
+    path, _ = prepare(sc)
+    rec = _read_csv_columns(json_path.with_suffix(".csv"))
+    png = json_path.with_suffix(".png")
+    plot_run(png, f"{sc.name} ({doc['mode']})", path, rec, rec["e_d_true"], rec["e_phi_true"],
+             rec["delta_ff"] if np.isfinite(rec["delta_ff"]).any() else None)
+    return png
+
+
+HEARTBEAT_CYCLES = 20   # republish the trajectory every 200 ms (latctld's stale age is 1 s)
+WARMUP_TIMEOUT_S = 30.0
+
+
+class DaemonError(RuntimeError):
+    """latctld did not start, died, or did not answer."""
+
+
+def corrupt_table_copy(table: Path, out_dir: Path) -> Path:
+    """A copy of the table with one byte of the gains flipped (its CRC no longer matches)."""
+    data = bytearray(table.read_bytes())
+    data[len(data) // 2] ^= 0x40
+    bad = out_dir / "corrupt-table.bin"
+    bad.write_bytes(bytes(data))
+    return bad
+
+
+def _read_csv_columns(path: Path) -> dict[str, np.ndarray]:
+    with path.open(newline="") as f:
+        rows = list(csv.reader(f))
+    if not rows:
+        return {}
+    head = rows[0]
+    data = np.array([[float(v) for v in r] for r in rows[1:] if r], dtype=float)
+    data = data.reshape(-1, len(head))
+    return {h: data[:, i] for i, h in enumerate(head)}
+
+
+def run_can(sc: Scenario, opts: RunOptions, work_dir: Path,
+            progress: Callable[[int, int], None] | None = None) -> RunResult:
+    """Publish the path, start latctld on opts.can, drive the emulator against it, stop it."""
+    realtime = opts.mode == "realtime"
+    path, init = prepare(sc)
+    work_dir.mkdir(parents=True, exist_ok=True)
+    traj_name = f"/latctl_hil_{os.getpid()}"
+    stem = result_stem(sc, opts.mode)
+    trace = work_dir / f"{stem}.trace.csv"
+    table = corrupt_table_copy(opts.table, work_dir) if sc.daemon_table == "corrupt" \
+        else opts.table
+    writer = traj_shm.TrajShmWriter(traj_name, capacity=len(path) + 16)
+    writer.publish(path.as_array())
+    cmd = [str(opts.latctld), "--can", opts.can, "--vehicle", str(opts.vehicle),
+           "--table", str(table), "--traj", traj_name,
+           "--trigger", "timer" if realtime else "frame", "--trace", str(trace)]
+    log_path = work_dir / f"{stem}.latctld.log"
+    notes: dict[str, object] = {"latctld": " ".join(cmd)}
+    extra: list[str] = []
+    with log_path.open("w") as log, VehicleBus(opts.can) as bus:
+        t_start = time.monotonic()
+        daemon = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT)
+        try:
+            heartbeat = {"on": True}
+            ctx = RunContext(
+                traj_name=traj_name, map_points=path.as_array(),
+                publish=lambda: writer.publish(path.as_array()),
+                kill_writer_mid_write=lambda: trajfaults.kill_writer_mid_write(traj_name),
+                stop_heartbeat=lambda: heartbeat.update(on=False),
+                resume_heartbeat=lambda: heartbeat.update(on=True))
+            plant = make_plant(sc, opts, init)
+            try:
+                warm = _warm_up(bus, plant, daemon, realtime)
+            except DaemonError:
+                if sc.refusal_exit_status is None or daemon.poll() is None:
+                    raise
+                return _refused(sc, opts.mode, path, daemon.returncode, log_path, table, bus)
+            notes["warmup_answers"] = warm
+            user_inj = sc.injector()
+
+            def injector(k: int, t: float) -> Injection:
+                if sc.event is not None:
+                    sc.event(ctx, k)
+                if heartbeat["on"] and k % HEARTBEAT_CYCLES == 0 and k > 0:
+                    writer.touch()
+                return user_inj(k, t) if user_inj else NO_INJECTION
+
+            t_run = time.monotonic()
+            if realtime:
+                rec = run_realtime(plant, bus, sc.duration_s, injector=injector)
+            else:
+                rec = run_lockstep(plant, CanController(bus), sc.duration_s,
+                                   injector=injector, progress=progress)
+            notes["wall_s"] = round(time.monotonic() - t_run, 2)
+            if daemon.poll() is not None:
+                raise DaemonError(f"latctld exited with {daemon.returncode} during the run "
+                                  f"(log: {log_path})")
+            daemon.send_signal(signal.SIGTERM)
+            final = _final_frame(bus)
+            rc = daemon.wait(timeout=10)
+            notes["latctld_exit"] = rc
+            if rc != 0:
+                extra.append(f"latctld exit status {rc} after SIGTERM (expected 0)")
+            if final is None or int(final.signals["ACTIVE"]) != 0:
+                extra.append("no final STEERING_CMD with ACTIVE=0 after SIGTERM")
+        finally:
+            if daemon.poll() is None:
+                daemon.kill()
+                daemon.wait()
+            writer.close()
+            traj_shm.unlink(traj_name)
+    data = rec.array()
+    tr = _read_csv_columns(trace) if trace.exists() else {}
+    delta_ff = None
+    if "delta_ff" in tr:
+        # frame mode: trace row i is the daemon's i-th closed sample, the warm-up ones first;
+        # timer mode: rows are 10 ms apart from the daemon's start
+        skip = warm if not realtime else int(round((t_run - t_start) / 0.01))
+        delta_ff = tr["delta_ff"][skip:skip + len(data["t"])]
+    extra += faultcheck.check(sc, data, vehicle.load(opts.vehicle).max_steer_rate, notes)
+    return finish(sc, opts.mode, path, data, delta_ff, extra, notes)
+
+
+def _refused(sc: Scenario, mode: str, path: Path2D, rc: int, log_path: Path, table: Path,
+             bus: VehicleBus) -> RunResult:
+    """latctld exited at start: right if with the expected status, a message naming the
+    table, and no ACTIVE=1 frame on the bus."""
+    message = log_path.read_text(errors="replace").strip()
+    fails = []
+    if rc != sc.refusal_exit_status:
+        fails.append(f"latctld exit status {rc}, expected {sc.refusal_exit_status}")
+    if table.name not in message:
+        fails.append(f"latctld's message does not name the table: {message!r}")
+    while (r := bus.receive(0.2)) is not None:
+        if r.name == "STEERING_CMD" and int(r.signals["ACTIVE"]) == 1:
+            fails.append("a STEERING_CMD with ACTIVE=1 was sent")
+            break
+    empty = {c: np.zeros(0) for c in COLUMNS}
+    return finish(sc, mode, path, empty, None, fails,
+                  {"latctld_exit": rc, "latctld_message": message.splitlines()[-1:]})
+
+
+def _warm_up(bus: VehicleBus, plant: Plant, daemon: subprocess.Popen, realtime: bool) -> int:
+    """Until latctld answers: frame mode, offer the start sample every 0.1 s (the vehicle does
+    not move) and count the answered ones; timer mode, wait for its first LATCTL_STATUS."""
+    deadline = time.monotonic() + WARMUP_TIMEOUT_S
+    answered = 0
+    while time.monotonic() < deadline:
+        if daemon.poll() is not None:
+            raise DaemonError(f"latctld exited with {daemon.returncode} at start")
+        if realtime:
+            r = bus.receive(0.1)
+            if r is not None and r.name == "LATCTL_STATUS":
+                return 0
+            continue
+        bus.send_sample(plant.measure())
+        r = bus.receive(0.1)
+        if r is not None:
+            answered += 1
+            while bus.receive(0.05) is not None:  # its companion frame
+                pass
+            return answered
+    raise DaemonError(f"latctld did not answer within {WARMUP_TIMEOUT_S:g} s")
+
+
+def _final_frame(bus: VehicleBus, timeout_s: float = 5.0) -> Reply | None:
+    """The last STEERING_CMD latctld sends before it exits."""
+    last = None
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        r = bus.receive(0.3)
+        if r is None:
+            if last is not None:
+                break
+            continue
+        if r.name == "STEERING_CMD":
+            last = r
+    return last

@@ -1,0 +1,56 @@
+"""One VM boot runs every HIL scenario against the real latctld (test_scenarios.py and
+test_faults.py read its results): booting the TCG VM and importing numpy inside it costs about a
+minute, so it is paid once.
+
+The results directory is build/hil/ (kept after the run: NAME.json, .csv, .trace.csv,
+.latctld.log, and NAME.png made on the host afterwards).
+"""
+from __future__ import annotations
+
+import json
+import subprocess
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+VCAN_RUN = REPO / "build" / "bin" / "vcan-run"
+SCENARIO_CLI = REPO / ".venv" / "bin" / "latctl-scenario"
+OUT = REPO / "build" / "hil"
+VM_TIMEOUT_S = 1500
+
+# lock-step unless the scenario itself needs the timer (fault-pose-stop); plus one driving
+# scenario in real time, so the timer trigger and a wall-clock vehicle are covered too
+DRIVING = ["straight-offset", "circle-r50", "iso-dlc-60", "highway-dlc-100", "highway-dlc-120",
+           "s-curve", "speed-ramp", "creep"]
+REALTIME_DRIVING = ["highway-dlc-100"]
+FAULTS = ["fault-pose-stop", "fault-bad-checksum", "fault-frozen-counter", "fault-speed-range",
+          "fault-traj-killed", "fault-traj-stale", "fault-table-invalid"]
+
+
+def result_name(name: str, realtime: bool = False) -> str:
+    return f"{name}-realtime" if realtime else name
+
+
+@pytest.fixture(scope="session")
+def hil_results() -> Path:
+    OUT.mkdir(parents=True, exist_ok=True)
+    for old in OUT.glob("*.json"):
+        old.unlink()
+    names = DRIVING + [f"{n}:realtime" for n in REALTIME_DRIVING] + FAULTS
+    proc = subprocess.run([str(VCAN_RUN), "--timeout", str(VM_TIMEOUT_S), "--",
+                           str(SCENARIO_CLI), "run", *names, "--no-plot", "--out", str(OUT)],
+                          cwd=REPO, capture_output=True, text=True, timeout=VM_TIMEOUT_S + 120)
+    (OUT / "vm-run.log").write_text(proc.stdout + proc.stderr)
+    # 0: all passed, 1: some failed (the tests say which); anything else is a broken set-up
+    assert proc.returncode in (0, 1), f"HIL run failed ({proc.returncode}):\n{proc.stderr[-3000:]}"
+    subprocess.run([str(SCENARIO_CLI), "plot", str(OUT)], cwd=REPO, check=True,
+                   capture_output=True)
+    print(proc.stdout[-4000:])
+    return OUT
+
+
+def load_result(out: Path, name: str) -> dict:
+    path = out / f"{name}.json"
+    assert path.exists(), f"{name}: no result (see {out / 'vm-run.log'})"
+    return json.loads(path.read_text())
