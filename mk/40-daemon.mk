@@ -37,14 +37,15 @@ $(LATCTLD): $(DAEMON_OBJ) $(DAEMON_CONFIG_OBJ) $(CAN_LIB) $(SHM_LIB) $$(FLASH_LI
 # ---- tests ----------------------------------------------------------------------------------
 # Each test links the daemon's pure modules (no main, loop, sockets) and the sources of the
 # layers under them, so the ASan flavour instruments everything it runs.
-DAEMON_TEST_NAMES := test_inputs test_faults test_frame_rx test_cycle test_traj_input
+DAEMON_TEST_NAMES := test_faults test_inputs test_frame_rx test_cycle test_traj_input
 DAEMON_TEST_UNITS := $(addprefix firmware/daemon/,fault_bits.c faults.c inputs.c frame_rx.c \
                      output.c cycle.c traj_input.c cycle_stats.c)
-DAEMON_TEST_SRC = $(DAEMON_TEST_UNITS) $(CAN_SRC) $(CAN_GEN_SRC) $(SHM_SRC) $(CORE_SRC)
+DAEMON_TEST_SRC = $(DAEMON_TEST_UNITS) $(DAEMON_CONFIG_SRC) $(CAN_SRC) $(CAN_GEN_SRC) $(SHM_SRC) \
+                  $(CORE_SRC)
 DAEMON_TEST_DIR := $(BUILD)/tests/daemon
 DAEMON_ASAN_DIR := $(BUILD)/tests/daemon-asan
 DAEMON_ASAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
-DAEMON_TEST_DEPS = tests/unit/daemon/daemon_test_frames.h $(DAEMON_TEST_SRC) $(DAEMON_HDRS) \
+DAEMON_TEST_DEPS = $(wildcard tests/unit/daemon/*.h) $(DAEMON_TEST_SRC) $(DAEMON_HDRS) \
                    $(CAN_GEN_HDRS)
 
 $(DAEMON_TEST_DIR)/test_%: tests/unit/daemon/test_%.c $$(DAEMON_TEST_DEPS)
@@ -62,7 +63,7 @@ test-unit-daemon-asan: $(addprefix $(DAEMON_ASAN_DIR)/,$(DAEMON_TEST_NAMES))
 	@set -e; for t in $^; do echo "-- $$t"; ASAN_OPTIONS=detect_leaks=1 $$t; done
 
 BINS += $(LATCTLD)
-# TESTS += test-unit-daemon test-unit-daemon-asan  (enabled with the tests)
+TESTS += test-unit-daemon test-unit-daemon-asan
 HELP_LINES += $(LATCTLD):the-CAN-daemon-(latctld---help) \
               test-unit-daemon:cmocka-inputs,faults,frame-checks,cycle,trajectory-input \
               test-unit-daemon-asan:the-same-under-ASan+UBSan

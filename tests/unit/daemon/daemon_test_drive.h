@@ -1,0 +1,110 @@
+/*
+ * daemon_test_drive.h — drive cycle_t (firmware/daemon/cycle.h) sample by sample, as the loop
+ * does in frame mode, with the default vehicle and table and a straight trajectory along +x;
+ * the car runs 0.5 m left of it at 10 m/s. A per-sample injection says what to do wrong.
+ * Header-only, for test_cycle.c.
+ */
+#ifndef DAEMON_TEST_DRIVE_H
+#define DAEMON_TEST_DRIVE_H
+
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "cycle.h"
+#include "daemon_test_frames.h"
+#include "vehicle_file.h"
+
+#define DRIVE_T_NS 10000000ll
+#define DRIVE_HOLD_NS 500000000ll
+#define DRIVE_HOLD_CYCLES 50
+#define DRIVE_POINTS 2000
+
+typedef struct {
+    bool drop_speed, drop_yaw, drop_pose;
+    bool corrupt_xy;         /* bad CHECKSUM on POSE_XY */
+    bool speed_counter_skip; /* VEHICLE_SPEED counter jumps by 2 */
+    bool set_vx;             /* send vx instead of the nominal 10 m/s */
+    double vx;
+    bool no_traj;            /* the loop has no trajectory to give */
+    uint16_t loop_faults;    /* what the loop found (bus, overrun, tx, trajectory) */
+} drive_injection_t;
+
+typedef struct {
+    vehicle_file_t vf;
+    lat_table_t table;
+    uint32_t *table_bytes;
+    lat_traj_point_t points[DRIVE_POINTS];
+    lat_traj_t traj;
+    cycle_t cycle;
+    int64_t k;
+    uint8_t speed_counter;
+} drive_t;
+
+typedef struct {
+    cycle_output_t out;
+    test_steering_t cmd;
+    test_status_t status;
+} drive_result_t;
+
+static inline bool drive_setup(drive_t *d)
+{
+    memset(d, 0, sizeof *d);
+    char err[256];
+    if (!vehicle_file_load("tables/sedan.toml", &d->vf, err, sizeof err)) {
+        fprintf(stderr, "%s\n", err);
+        return false;
+    }
+    FILE *f = fopen("tables/sedan.bin", "rb");
+    if (f == NULL) {
+        return false;
+    }
+    d->table_bytes = calloc(65536, 1);
+    const size_t n = fread(d->table_bytes, 1, 65536, f);
+    fclose(f);
+    if (lat_table_open(&d->table, d->table_bytes, n) != LAT_TABLE_OK) {
+        return false;
+    }
+    for (unsigned i = 0; i < DRIVE_POINTS; i++) {
+        d->points[i] = (lat_traj_point_t){0.5f * (float)i, 0.0f, 0.0f, 0.0f};
+    }
+    d->traj = (lat_traj_t){d->points, DRIVE_POINTS, 0, 0, 2};
+    cycle_init(&d->cycle, &d->vf.vehicle, &d->table, DRIVE_T_NS, DRIVE_HOLD_NS);
+    return true;
+}
+
+static inline void drive_teardown(drive_t *d)
+{
+    free(d->table_bytes);
+}
+
+static inline void drive_frame(drive_t *d, test_frame_t f, int64_t t)
+{
+    (void)frame_rx_handle(&d->cycle.rx, &d->cycle.inputs, f.id, f.data, f.len, t);
+}
+
+/** One sample: the frames (as injected), then the cycle. */
+static inline drive_result_t drive_step(drive_t *d, const drive_injection_t *inj)
+{
+    const int64_t t = d->k * DRIVE_T_NS;
+    const uint8_t c = (uint8_t)(d->k % 16);
+    d->speed_counter = (uint8_t)((d->speed_counter + (inj->speed_counter_skip ? 2u : 1u)) % 16u);
+    if (!inj->drop_speed) {
+        drive_frame(d, test_vehicle_speed(inj->set_vx ? inj->vx : 10.0, 0.0, d->speed_counter,
+                                          false), t);
+    }
+    if (!inj->drop_yaw) {
+        drive_frame(d, test_yaw_rate(0.0, c, false), t);
+    }
+    if (!inj->drop_pose) {
+        drive_frame(d, test_pose_xy(0.1 * (double)d->k, 0.5, c, inj->corrupt_xy), t);
+        drive_frame(d, test_pose_heading(0.0, c, false), t);
+    }
+    drive_result_t r;
+    cycle_run(&d->cycle, t, inj->no_traj ? NULL : &d->traj, inj->loop_faults, &r.out);
+    r.cmd = test_unpack_steering(r.out.steering.data);
+    r.status = test_unpack_status(r.out.status.data);
+    d->k++;
+    return r;
+}
+
+#endif /* DAEMON_TEST_DRIVE_H */
