@@ -1,0 +1,51 @@
+# mk/88-robustness.mk — memcheck of every C unit test, and latctld end to end under faults, bus
+# load and a long run (tests/robustness/, pytest inside one vcan-run VM boot).
+#   test-valgrind      every cmocka binary of can, shm, daemon, config and flash under valgrind
+#                      memcheck: any error or definitely lost block fails (the core's binary has
+#                      its own target, test-unit-core-valgrind, not run twice)
+#   test-robustness    tests/robustness/ in one VM boot: every fault bit provoked on vcan, a
+#                      foreign-frame flood, and a ROBUSTNESS_SOAK_S (default 120 s) soak
+#   soak               the soak alone for SOAK_MINUTES (default 30): RSS curve in
+#                      $(BUILD)/robustness/soak_rss.csv
+# The flash tests are built with ASan in mk/45-flash.mk, and ASan and valgrind cannot share a
+# process, so plain builds of the same sources are made here.
+
+VALGRIND := valgrind --quiet --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite \
+            --fair-sched=yes
+VG_DIR := $(BUILD)/tests/valgrind
+
+$(VG_DIR)/test_flash_slots: tests/unit/flash/test_flash_slots.c tests/unit/flash/nor_sim.c \
+                            tests/unit/flash/nor_sim.h firmware/flash/flash_slots.c \
+                            $(FLASH_HDRS) $(CORE_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(FLASH_INC) $(CORE_INC) -Itests/unit/flash $< tests/unit/flash/nor_sim.c \
+	    firmware/flash/flash_slots.c $(FLASH_TEST_LIBS) -o $@
+
+$(VG_DIR)/test_table_source: tests/unit/flash/test_table_source.c $(FLASH_SRC) \
+                             $(FLASH_BUILTIN_OBJ) $(FLASH_HDRS) $(CORE_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(FLASH_INC) $(CORE_INC) $< $(FLASH_SRC) $(FLASH_BUILTIN_OBJ) \
+	    $(FLASH_TEST_LIBS) -o $@
+
+# The built-in section swapped for the variant table, as test-unit-flash does it.
+$(VG_DIR)/test_table_source_swapped: $(VG_DIR)/test_table_source $(FLASH_VARIANT_TABLE)
+	cp $(FLASH_VARIANT_TABLE) $@.section && truncate -s $(FLASH_SECTION_BYTES) $@.section
+	objcopy --update-section .latctl_gain_table=$@.section $< $@
+
+VG_PLAIN_BINS := $(CAN_TEST_BINS) $(addprefix $(DAEMON_TEST_DIR)/,$(DAEMON_TEST_NAMES)) \
+                 $(CONFIG_TEST) $(VG_DIR)/test_flash_slots
+
+.PHONY: test-valgrind
+test-valgrind: $(VG_PLAIN_BINS) $(VG_DIR)/test_table_source $(VG_DIR)/test_table_source_swapped \
+               $(FLASH_VARIANT_TABLE)
+	@set -e; for t in $(VG_PLAIN_BINS); do echo "-- valgrind $$t"; $(VALGRIND) $$t; done
+	@mkdir -p $(VG_DIR)/scratch $(VG_DIR)/scratch-swapped
+	@echo "-- valgrind $(VG_DIR)/test_table_source"
+	@$(VALGRIND) $(VG_DIR)/test_table_source $(FLASH_BUILTIN_TABLE) $(FLASH_VARIANT_TABLE) $(VG_DIR)/scratch
+	@echo "-- valgrind $(VG_DIR)/test_table_source_swapped"
+	@$(VALGRIND) $(VG_DIR)/test_table_source_swapped $(FLASH_VARIANT_TABLE) $(FLASH_BUILTIN_TABLE) \
+	    $(VG_DIR)/scratch-swapped
+	@echo "test-valgrind: every binary ran under memcheck with no error and nothing definitely lost"
+
+TESTS += test-valgrind
+HELP_LINES += test-valgrind:every-C-unit-test-(can,shm,daemon,config,flash)-under-valgrind-memcheck
