@@ -69,9 +69,12 @@ can_open_status_t can_socket_open(can_socket_t *s, const char *iface, const uint
         return fail(s, CAN_OPEN_SYSTEM, err, err_len, "SIOCGIFFLAGS");
     }
     if ((ifr.ifr_flags & IFF_UP) == 0) {
-        errno = ENETDOWN;
-        return fail(s, CAN_OPEN_DOWN, err, err_len,
-                    "interface is down (ip link set IFACE up type can bitrate 500000)");
+        snprintf(err, err_len,
+                 "CAN interface '%s' is down (ip link set %s up type can bitrate 500000)",
+                 iface, iface);
+        close(s->fd);
+        s->fd = -1;
+        return CAN_OPEN_DOWN;
     }
 
     struct can_filter filters[CAN_SOCKET_MAX_FILTERS];
