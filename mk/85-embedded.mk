@@ -70,3 +70,108 @@ test-unit-core-q: $(COREQ_TEST_BIN)
 
 TESTS += test-unit-core-q
 HELP_LINES += test-unit-core-q:cmocka-tests-of-the-fixed-point-core-under-ASan+UBSan
+
+# --- Cortex-M builds: the float and fixed cores for a Cortex-M4F (mps2-an386), the fixed core
+# for a Cortex-M0 (microbit: no FPU), each linked with firmware/arm/ (vectors, reset, semihosting)
+# and the test vectors (tests/arm/, expected values from the float64 reference), run under
+# qemu-system-arm. The vector runner also builds for the host: the fixed core's results CRC must
+# be the same on all three. Objects mirror their source paths under $(OBJ)/m4f and $(OBJ)/m0.
+ARM_SIZE := arm-none-eabi-size
+QEMU_ARM := qemu-system-arm -nographic -monitor none -serial none -chardev stdio,id=semi \
+            -semihosting-config enable=on,target=native,chardev=semi
+M4F_FLAGS := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
+M0_FLAGS := -mcpu=cortex-m0 -mthumb -mfloat-abi=soft
+ARM_CFLAGS := $(CFLAGS) -ffunction-sections -fdata-sections
+ARM_INC := $(CORE_INC) $(COREQ_INC) -Ifirmware/arm -Itests/arm
+ARM_LDFLAGS := -nostartfiles --specs=nano.specs -Wl,--gc-sections -Lfirmware/arm
+ARM_VECTORS_C := $(GEN)/arm_vectors.c
+ARM_RUNNER_SRC := tests/arm/run_vectors.c $(ARM_VECTORS_C)
+ARM_RT_SRC := $(sort $(wildcard firmware/arm/*.c)) tests/arm/report_semihost.c
+ARM_HDRS := $(COREQ_HDRS) $(wildcard firmware/arm/*.h) $(wildcard tests/arm/*.h)
+
+$(ARM_VECTORS_C): tests/arm/make_vectors.py host_tools/python/latctl/fixed_vectors.py \
+                  $(BUILD)/tables/sedan.bin tables/sedan.toml $(DEPS_STAMP)
+	@mkdir -p $(@D)
+	$(PY) tests/arm/make_vectors.py --vehicle tables/sedan.toml --table $(BUILD)/tables/sedan.bin -o $@
+
+$(OBJ)/m4f/%.o: %.c $(ARM_HDRS)
+	@mkdir -p $(@D)
+	$(ARM_CC) $(ARM_CFLAGS) $(M4F_FLAGS) -DARM_VECTORS_FLOAT $(ARM_INC) -c $< -o $@
+
+$(OBJ)/m0/%.o: %.c $(ARM_HDRS)
+	@mkdir -p $(@D)
+	$(ARM_CC) $(ARM_CFLAGS) $(M0_FLAGS) $(ARM_INC) -c $< -o $@
+
+M4F_CORE_OBJ := $(patsubst %.c,$(OBJ)/m4f/%.o,$(CORE_SRC))
+M4F_COREQ_OBJ := $(patsubst %.c,$(OBJ)/m4f/%.o,$(COREQ_SRC))
+M0_CORE_OBJ := $(patsubst %.c,$(OBJ)/m0/%.o,$(CORE_SRC))
+M0_COREQ_OBJ := $(patsubst %.c,$(OBJ)/m0/%.o,$(COREQ_SRC))
+M4F_ELF := $(BUILD)/arm/vectors-m4f.elf
+M0_ELF := $(BUILD)/arm/vectors-m0.elf
+ARM_HOST_RUNNER := $(BIN)/arm-vectors-host
+
+# The M0 image links the float core only for lat_table_open, lat_crc32 and lat_vehicle_valid
+# (start-up); --gc-sections drops the float cycle.
+$(M4F_ELF): $(patsubst %.c,$(OBJ)/m4f/%.o,$(ARM_RUNNER_SRC) $(ARM_RT_SRC)) $(M4F_COREQ_OBJ) \
+            $(M4F_CORE_OBJ) firmware/arm/mps2-an386.ld firmware/arm/sections.ld
+	@mkdir -p $(@D)
+	$(ARM_CC) $(M4F_FLAGS) $(ARM_LDFLAGS) -T firmware/arm/mps2-an386.ld $(filter %.o,$^) -o $@ -lm
+
+$(M0_ELF): $(patsubst %.c,$(OBJ)/m0/%.o,$(ARM_RUNNER_SRC) $(ARM_RT_SRC)) $(M0_COREQ_OBJ) \
+           $(M0_CORE_OBJ) firmware/arm/microbit.ld firmware/arm/sections.ld
+	@mkdir -p $(@D)
+	$(ARM_CC) $(M0_FLAGS) $(ARM_LDFLAGS) -T firmware/arm/microbit.ld $(filter %.o,$^) -o $@ -lm
+
+$(ARM_HOST_RUNNER): $(ARM_RUNNER_SRC) tests/arm/report_host.c $(COREQ_LIB) $(CORE_LIB) $(ARM_HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -DARM_VECTORS_FLOAT $(ARM_INC) $(ARM_RUNNER_SRC) tests/arm/report_host.c \
+	    $(COREQ_LIB) $(CORE_LIB) -o $@ $(LDLIBS)
+
+# Integer only: on the M0 (no FPU, so every float operation would be a libgcc call) the fixed
+# core's objects may need nothing but these; latq_vehicle.o alone (start-up conversion) may use
+# soft-float.
+M0_INT_ALLOWED := memcpy memset __aeabi_lmul __aeabi_ldivmod __aeabi_uldivmod __aeabi_uidiv \
+                  __aeabi_uidivmod __aeabi_idiv __aeabi_idivmod __aeabi_llsl __aeabi_llsr \
+                  __aeabi_lasr
+M0_INT_OBJ := $(filter-out %/latq_vehicle.o,$(M0_COREQ_OBJ))
+
+# one row of the size report: label, then objects; sums .text*, .rodata*, .data*, .bss* sections
+define arm_size_row
+$(ARM_SIZE) -A -d $(2) | awk -v label='$(1)' '$$2 ~ /^[0-9]+$$/ { \
+    if ($$1 ~ /^\.text/) t += $$2; else if ($$1 ~ /^\.rodata/) r += $$2; \
+    else if ($$1 ~ /^\.data/) d += $$2; else if ($$1 ~ /^\.bss/) b += $$2 } \
+    END { printf "  %-44s %7d %7d %7d %7d\n", label, t, r, d, b }'
+endef
+
+.PHONY: arm-size test-arm-int-only test-arm
+arm-size: $(M4F_CORE_OBJ) $(M4F_COREQ_OBJ) $(M0_COREQ_OBJ) $(M4F_ELF) $(M0_ELF)
+	@echo "Cortex-M sizes in bytes ($(ARM_CC) -O2, sum over the objects / linked images):"
+	@printf "  %-44s %7s %7s %7s %7s\n" "" .text .rodata .data .bss
+	@$(call arm_size_row,float core (firmware/core) Cortex-M4F,$(M4F_CORE_OBJ))
+	@$(call arm_size_row,fixed core (firmware/core_q) Cortex-M4F,$(M4F_COREQ_OBJ))
+	@$(call arm_size_row,fixed core (firmware/core_q) Cortex-M0,$(M0_COREQ_OBJ))
+	@$(call arm_size_row,vectors image M4F (both cores + newlib),$(M4F_ELF))
+	@$(call arm_size_row,vectors image M0 (fixed core + newlib),$(M0_ELF))
+
+test-arm-int-only: $(M0_INT_OBJ)
+	@extra=$$($(ARM_NM) -u $^ | awk 'NF == 2 {print $$2}' | sort -u | grep -v '^latq\?_' \
+	         | grep -vxF $(addprefix -e ,$(M0_INT_ALLOWED)) || true); \
+	if [ -n "$$extra" ]; then echo "fixed-core cycle objects need non-integer symbols:" $$extra; exit 1; fi; \
+	echo "fixed core on Cortex-M0: integer only; external symbols:" \
+	     $$($(ARM_NM) -u $^ | awk 'NF == 2 {print $$2}' | sort -u | grep -v '^latq\?_' | tr '\n' ' ')
+
+# Each image must pass its vectors (qemu exit status), and the fixed core's results CRC must be
+# the host's on both targets.
+test-arm: $(M4F_ELF) $(M0_ELF) $(ARM_HOST_RUNNER) arm-size test-arm-int-only
+	@set -e; host=$$($(ARM_HOST_RUNNER)); echo "$$host" | sed 's/^/  host: /'; \
+	crc=$$(echo "$$host" | grep 'results crc32'); \
+	for run in "mps2-an386 $(M4F_ELF)" "microbit $(M0_ELF)"; do \
+	    set -- $$run; \
+	    out=$$(timeout 120 $(QEMU_ARM) -M $$1 -kernel $$2) || { echo "$$out"; echo "$$2 failed under qemu -M $$1"; exit 1; }; \
+	    echo "$$out" | sed "s/^/  qemu -M $$1: /"; \
+	    [ "$$(echo "$$out" | grep 'results crc32')" = "$$crc" ] || { echo "fixed-core results differ from the host's on $$1"; exit 1; }; \
+	done; echo "test-arm: vectors pass on the host, Cortex-M4F and Cortex-M0; fixed-core results identical"
+
+TESTS += test-arm
+HELP_LINES += arm-size:Cortex-M-size-report-of-the-cores \
+              test-arm:test-vectors-under-qemu-mps2-an386-(M4F)-and-microbit-(M0)

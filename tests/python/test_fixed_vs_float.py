@@ -17,15 +17,14 @@ limits is within rounding of a limit), same matched index (unless the two candid
 equidistant to within rounding: then that row is skipped, and such rows must stay under 1 %),
 and zero saturations.
 
-Inputs: five standard paths placed far from the map origin (a 1 234 km / −987 km local-frame
-origin: the mm → local step matters), driven along at 1 … 40 m/s with noisy pose and velocities
+Inputs (latctl.fixed_vectors): five standard paths placed far from the map origin (a 1 234 km /
+−987 km local-frame origin: the mm → local step matters), driven along at 1 … 40 m/s with noisy pose and velocities
 (windowed search, rate limit), and independent random states (fresh context, full search
 each time), with
 preview time on and off and both θ_r modes.
 """
 
 import io
-import math
 import re
 import subprocess
 import zlib
@@ -34,7 +33,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from latctl import paths, reference as ref, table_file, vehicle
+from latctl import fixed_vectors as fv, paths, reference as ref, table_file, vehicle
 
 ROOT = Path(__file__).resolve().parents[2]
 COMPARE = ROOT / "build" / "bin" / "latq-compare"
@@ -42,7 +41,6 @@ TABLE = ROOT / "build" / "tables" / "sedan.bin"
 SEDAN = ROOT / "tables" / "sedan.toml"
 DT = float(np.float32(0.01))
 DELTA_BOUND = 5e-5  # rad
-ORIGIN = (1_234_567.891, -987_654.321)  # map metres of the path's start
 LIMIT_BITS = ref.FLAG_ANGLE_LIMIT | ref.FLAG_RATE_LIMIT
 COLUMNS = ("delta,delta_ff,e_d,e_d_dot,e_phi,e_phi_dot,k_r,k1,k2,k3,k4,index,flags,"
            "delta_unlimited").split(",")
@@ -65,46 +63,9 @@ def vehicle_file(tmp_path: Path, **values) -> Path:
     return path
 
 
-def map_points(p: paths.Path2D) -> np.ndarray:
-    return p.moved(ORIGIN[0], ORIGIN[1], heading=0.7).as_array()
-
-
 def write_traj(path: Path, pts: np.ndarray) -> None:
     lines = ["x,y,theta,kappa"] + [",".join(f"{v:.17g}" for v in row) for row in pts]
     path.write_text("\n".join(lines) + "\n")
-
-
-def drive_states(pts: np.ndarray, rng: np.random.Generator, n: int) -> list[ref.State]:
-    """Consecutive samples moving along the path at a random speed, with noise."""
-    speed = rng.uniform(1.0, 40.0)
-    ds = np.hypot(np.diff(pts[:, 0]), np.diff(pts[:, 1]))
-    s_of = np.concatenate([[0.0], np.cumsum(ds)])
-    s = rng.uniform(0.0, 0.2 * s_of[-1])
-    out = []
-    for _ in range(n):
-        s = min(s + speed * DT, s_of[-1])
-        i = int(np.searchsorted(s_of, s))
-        i = min(i, len(pts) - 1)
-        x, y, th, kap = pts[i]
-        off = rng.normal(0.0, 0.4)
-        he = rng.normal(0.0, 0.05)
-        out.append(ref.quantise_state(x - math.sin(th) * off, y + math.cos(th) * off, th + he,
-                                      speed + rng.normal(0.0, 0.2), rng.normal(0.0, 0.2),
-                                      kap * speed + rng.normal(0.0, 0.05)))
-    return out
-
-
-def random_states(pts: np.ndarray, rng: np.random.Generator, n: int) -> list[ref.State]:
-    """Independent states anywhere near the path: larger errors, any speed up to 50 m/s."""
-    out = []
-    for _ in range(n):
-        x, y, th, kap = pts[rng.integers(len(pts))]
-        off = rng.normal(0.0, 1.5)
-        vx = rng.uniform(0.0, 50.0)
-        out.append(ref.quantise_state(x - math.sin(th) * off, y + math.cos(th) * off,
-                                      th + rng.normal(0.0, 0.3), vx, rng.normal(0.0, 0.5),
-                                      kap * vx + rng.normal(0.0, 0.2)))
-    return out
 
 
 def states_csv(states: list[ref.State]) -> str:
@@ -179,13 +140,13 @@ def test_fixed_matches_float_and_reference(tmp_path: Path, name: str, variant: d
     toml = vehicle_file(tmp_path, **variant) if variant else SEDAN
     vf = vehicle.load(toml)
     table = table_file.load(require(TABLE))
-    pts = map_points(PATHS[name]())
+    pts = fv.far_away(PATHS[name]())
     traj_csv = tmp_path / f"{name}.csv"
     write_traj(traj_csv, pts)
     traj = ref.Trajectory.from_map(pts)
     rng = np.random.default_rng(zlib.crc32(f"{name} {variant}".encode()))
-    drive = [s for _ in range(3) for s in drive_states(pts, rng, 300)]
-    jumps = random_states(pts, rng, 300)
+    drive = [s for _ in range(3) for s in fv.drive_states(pts, rng, 300, DT)]
+    jumps = fv.random_states(pts, rng, 300)
     for label, states, independent in (("drive", drive, False), ("random", jumps, True)):
         cols = run_compare(toml, traj_csv, states, independent)
         worst = check(cols, states, vf, traj, table, f"{name} {label}", independent)
@@ -195,7 +156,7 @@ def test_fixed_matches_float_and_reference(tmp_path: Path, name: str, variant: d
 def test_far_and_extreme_inputs_are_refused_not_saturated(tmp_path: Path) -> None:
     """Inputs outside the Q formats (a speed of 3000 m/s, a pose 40 km from the trajectory
     origin) get BAD_INPUT with the output held and no saturation; the float core takes them."""
-    pts = map_points(paths.straight(100.0, 0.5))
+    pts = fv.far_away(paths.straight(100.0, 0.5))
     traj_csv = tmp_path / "straight.csv"
     write_traj(traj_csv, pts)
     x0, y0 = pts[10, 0], pts[10, 1]
