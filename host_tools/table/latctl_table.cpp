@@ -1,6 +1,7 @@
 // latctl-table — solve, inspect and query LQR gain tables (format: tables/README.md).
 //
-//   latctl-table gen VEHICLE.toml -o OUT.bin    solve K(v) over the file's grid, write the table
+//   latctl-table gen VEHICLE.toml -o OUT.bin [--tolerance T] [--max-bytes N]
+//                                               solve K(v) over the file's grid, write the table
 //   latctl-table dump TABLE.bin --csv           grid rows: v,k1,k2,k3,k4
 //   latctl-table dump TABLE.bin --at 0.5,7.3    the core's interpolated K at those speeds
 //   latctl-table info TABLE.bin                 the header
@@ -23,16 +24,24 @@ using namespace latctl;
 constexpr int kExitUsage = 1;
 constexpr int kExitInput = 2;
 constexpr double kAutoTolerance = 1e-4;    // issue 2: within 1e-4 of the exact gains
-// The auto grid is designed to 90 % of the bound: the check speeds are a dense sample, not every
-// speed, and a margin keeps an independent check at other speeds inside the bound.
-constexpr double kAutoDesignTolerance = 0.9 * kAutoTolerance;
 constexpr size_t kAutoMaxBytes = 8192;     // issue 2: in at most 8 KiB
+// The auto grid is designed to 90 % of its bound: the check speeds are a dense sample, not every
+// speed, and a margin keeps an independent check at other speeds inside the bound.
+constexpr double kDesignMargin = 0.9;
+
+/** The auto grid's bounds (the defaults are issue 2's; the options exist to measure trade-offs). */
+struct AutoBounds {
+    double tolerance = kAutoTolerance;
+    size_t max_bytes = kAutoMaxBytes;
+};
 
 const char kUsage[] =
-    "usage: latctl-table gen VEHICLE.toml -o OUT.bin\n"
+    "usage: latctl-table gen VEHICLE.toml -o OUT.bin [--tolerance T] [--max-bytes N]\n"
     "       latctl-table dump TABLE.bin --csv\n"
     "       latctl-table dump TABLE.bin --at V1,V2,...\n"
     "       latctl-table info TABLE.bin\n"
+    "  --tolerance, --max-bytes: the auto grid's bounds (default 1e-4 of each gain's max |k|,\n"
+    "  8192 bytes); a uniform grid ignores them\n"
     "examples:\n"
     "  latctl-table gen tables/sedan.toml -o build/tables/sedan.bin\n"
     "  latctl-table dump tables/sedan.bin --csv > k.csv\n"
@@ -52,7 +61,7 @@ int input_error(const std::string &why)
 
 const char *method_name(lat_method_t m) { return m == LAT_METHOD_DARE ? "dare" : "care"; }
 
-int cmd_gen(const std::string &in, const std::string &out)
+int cmd_gen(const std::string &in, const std::string &out, const AutoBounds &bounds)
 {
     vehicle_file_t vf;
     char err[256];
@@ -66,9 +75,9 @@ int cmd_gen(const std::string &in, const std::string &out)
     if (!gain_scale(gp, &scale, &bad, &why)) {
         return input_error(in + ": v = " + std::to_string(bad) + " m/s: " + why);
     }
-    const size_t max_rows = (kAutoMaxBytes - table_bytes(0)) / 16u;
+    const size_t max_rows = (bounds.max_bytes - table_bytes(0)) / 16u;
     const GridDesign grid = vf.grid == VEHICLE_GRID_AUTO
-                                ? auto_grid(vf, gp, scale, kAutoDesignTolerance, max_rows)
+                                ? auto_grid(vf, gp, scale, kDesignMargin * bounds.tolerance, max_rows)
                                 : uniform_grid(gp.v_min_m_s, gp.v_max_m_s, double(vf.grid_step_m_s));
     if (!grid.ok) {
         return input_error(in + ": grid: " + grid.error);
@@ -88,7 +97,8 @@ int cmd_gen(const std::string &in, const std::string &out)
     if (!e.ok) {
         return input_error(in + ": v = " + std::to_string(e.bad_speed) + " m/s: " + e.why);
     }
-    if (vf.grid == VEHICLE_GRID_AUTO && (e.max_error > kAutoTolerance || img.bytes > kAutoMaxBytes)) {
+    if (vf.grid == VEHICLE_GRID_AUTO &&
+        (e.max_error > bounds.tolerance || img.bytes > bounds.max_bytes)) {
         return input_error(in + ": internal: auto grid misses its bound");
     }
     if (!write_table_file(out, img, &why)) {
@@ -143,6 +153,31 @@ bool parse_speeds(const std::string &list, std::vector<float> *out)
         pos = comma + 1u;
     }
     return !out->empty();
+}
+
+// gen's options after index `from`: --tolerance in (0, 1), --max-bytes ≥ one row's table.
+bool parse_bounds(const std::vector<std::string> &a, size_t from, AutoBounds *b)
+{
+    for (size_t i = from; i < a.size(); i += 2) {
+        if (i + 1 >= a.size()) {
+            return false;
+        }
+        char *end = nullptr;
+        errno = 0;
+        const double v = std::strtod(a[i + 1].c_str(), &end);
+        if (end == a[i + 1].c_str() || *end != '\0' || errno != 0) {
+            return false;
+        }
+        if (a[i] == "--tolerance" && v > 0.0 && v < 1.0) {
+            b->tolerance = v;
+        } else if (a[i] == "--max-bytes" && v >= double(table_bytes(2)) && v <= 1e9 &&
+                   v == std::floor(v)) {
+            b->max_bytes = size_t(v);
+        } else {
+            return false;
+        }
+    }
+    return true;
 }
 
 int cmd_dump(const std::string &path, const std::string &mode, const std::string &arg)
@@ -211,10 +246,11 @@ int main(int argc, char **argv)
         return a.empty() ? kExitUsage : 0;
     }
     if (a[0] == "gen") {
-        if (a.size() == 4 && a[2] == "-o") {
-            return cmd_gen(a[1], a[3]);
+        AutoBounds bounds;
+        if (a.size() < 4 || a[2] != "-o" || !parse_bounds(a, 4, &bounds)) {
+            return usage("gen wants VEHICLE.toml -o OUT.bin [--tolerance T] [--max-bytes N]");
         }
-        return usage("gen wants VEHICLE.toml -o OUT.bin");
+        return cmd_gen(a[1], a[3], bounds);
     }
     if (a[0] == "dump") {
         if (a.size() == 3 && a[2] == "--csv") {

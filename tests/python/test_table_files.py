@@ -29,8 +29,8 @@ def run(*args: object, stdin: str | None = None) -> subprocess.CompletedProcess[
                           cwd=ROOT, timeout=120)
 
 
-def gen(toml: Path, out: Path) -> dict[str, str]:
-    p = run(TABLE_TOOL, "gen", toml, "-o", out)
+def gen(toml: Path, out: Path, *options: str) -> dict[str, str]:
+    p = run(TABLE_TOOL, "gen", toml, "-o", out, *options)
     assert p.returncode == 0, p.stderr
     return dict(line.split(": ", 1) for line in p.stdout.splitlines())
 
@@ -66,6 +66,17 @@ def test_auto_grid_tables_meet_size_and_report_bounds(name, tmp_path):
     t = table_file.load(out)
     assert 1 <= len(t.segments) <= 8
     assert t.total_bytes == 204 + 16 * len(t.rows) + 4
+
+
+def test_auto_grid_bounds_trade_rows_for_error(tmp_path):
+    loose = gen(TABLES / "sedan.toml", tmp_path / "loose.bin", "--tolerance", "1e-3")
+    assert float(loose["max_interp_error"].split()[0]) <= 1e-3
+    strict = gen(TABLES / "sedan.toml", tmp_path / "strict.bin", "--tolerance", "1e-5")
+    assert float(strict["max_interp_error"].split()[0]) <= 1e-5
+    assert int(loose["rows"]) < int(strict["rows"])
+    p = run(TABLE_TOOL, "gen", TABLES / "sedan.toml", "-o", tmp_path / "o.bin", "--max-bytes",
+            "1024")
+    assert p.returncode == 2 and "more than the 51 the size limit allows" in p.stderr
 
 
 @pytest.mark.parametrize("name", ["sedan", "sedan-lecture", "sedan-lecture-uniform"])
@@ -140,7 +151,9 @@ def test_info_prints_the_header(fresh_sedan):
 @pytest.mark.parametrize("args", [[], ["frobnicate"], ["gen", "tables/sedan.toml"],
                                   ["gen", "tables/sedan.toml", "-x", "o.bin"], ["dump", "t.bin"],
                                   ["dump", "tables/sedan.bin", "--at", "1,,2"],
-                                  ["dump", "tables/sedan.bin", "--at", "fast"], ["info"]])
+                                  ["dump", "tables/sedan.bin", "--at", "fast"], ["info"],
+                                  ["gen", "tables/sedan.toml", "-o", "o.bin", "--tolerance", "0"],
+                                  ["gen", "tables/sedan.toml", "-o", "o.bin", "--max-bytes"]])
 def test_bad_use_exits_1_with_usage(args):
     p = run(TABLE_TOOL, *args)
     assert p.returncode == 1
