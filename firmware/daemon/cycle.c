@@ -26,7 +26,11 @@ void cycle_init(cycle_t *c, const lat_vehicle_t *vehicle, const lat_table_t *tab
 void cycle_set_table(cycle_t *c, const lat_table_t *table)
 {
     c->table = table;
+    /* forget the search state, but keep the last output: the rate limit goes on from the
+     * angle actually commanded, so a reload while steering moves the wheel no faster */
+    const float last_delta_rad = c->core.last_delta_rad;
     lat_cycle_reset(&c->core);
+    c->core.last_delta_rad = last_delta_rad;
 }
 
 void cycle_run(cycle_t *c, int64_t now_ns, const lat_traj_t *traj, uint16_t loop_faults,

@@ -55,7 +55,10 @@ typedef struct {
 void cycle_init(cycle_t *c, const lat_vehicle_t *vehicle, const lat_table_t *table,
                 int64_t cycle_ns, int64_t hold_ns);
 
-/** Use another table from the next cycle on (NULL: TABLE_INVALID). The core is reset. */
+/**
+ * Use another table from the next cycle on (NULL: TABLE_INVALID). The core's search state is
+ * reset; its last output is kept, so the rate limit carries on across the swap.
+ */
 void cycle_set_table(cycle_t *c, const lat_table_t *table);
 
 /**

@@ -12,7 +12,9 @@ trajectory; every output frame is recorded (with its kernel time) and it is stop
 
 usage: python latctld_vcan_session.py PLAN.json OUT.json LATCTLD [ARGS...]
   PLAN.json: {"shm_name": "/x", "shm_file": PATH, "samples": [[[id, hex], ...], ...],
-              "timer_cmd": [...], "timer_s": S}
+              "timer_cmd": [...], "timer_s": S,
+              "table": PATH, "hup_at": [k, ...], "hup_files": [PATH, ...]}
+  Before sample hup_at[i], hup_files[i] is copied over `table` and latctld gets SIGHUP.
 """
 
 from __future__ import annotations
@@ -82,7 +84,12 @@ def main() -> int:
     # frame mode sends nothing before the first sample: wait for the start-up line
     startup = proc.stderr.readline()
     replies = []
-    for frames in plan["samples"]:
+    hup = dict(zip(plan["hup_at"], plan["hup_files"]))
+    for k, frames in enumerate(plan["samples"]):
+        if k in hup:  # swap the table file and ask for a reload between two samples
+            shutil.copyfile(hup[k], plan["table"])
+            proc.send_signal(signal.SIGHUP)
+            time.sleep(0.5)
         for fid, data in frames:
             bus.send(can.Message(arbitration_id=fid, data=bytes.fromhex(data),
                                  is_extended_id=False))

@@ -178,6 +178,7 @@ BAD_CHECKSUM_AT = 100
 SPEED_M_S = 10.0
 OFFSET_Y_M = 0.5        # the car runs 0.5 m left of a straight path along +x
 HOLD_CYCLES = 50        # --engage-hold-ms 500 at 100 Hz
+HUP_AT = (70, 80)       # SIGHUP before these samples: first a corrupt table file, then a good one
 MAX_STEER_RATE = 0.4    # tables/sedan.toml, rad/s
 DT = 0.01
 
@@ -222,18 +223,28 @@ def session(tmp_path_factory):
     shutil.copyfile(shm_path(name), tmp / "traj.shm")
     unlink(name)
     trace = tmp / "trace.csv"
+    table = tmp / "table.bin"  # the daemon's table file, swapped under it before each SIGHUP
+    shutil.copyfile(TABLE, table)
+    shutil.copyfile(TABLE, tmp / "good.bin")
+    corrupt = bytearray(TABLE.read_bytes())
+    corrupt[len(corrupt) // 2] ^= 0x01
+    (tmp / "corrupt.bin").write_bytes(bytes(corrupt))
     plan = {"shm_name": name, "shm_file": str(tmp / "traj.shm"),
             "samples": [sample_frames(k) for k in range(SAMPLES)],
-            "timer_cmd": [str(LATCTLD), "--no-rt", "--traj", "/latctl_absent"], "timer_s": 1.5}
+            "timer_cmd": [str(LATCTLD), "--no-rt", "--traj", "/latctl_absent"], "timer_s": 1.5,
+            "table": str(table), "hup_at": list(HUP_AT),
+            "hup_files": [str(tmp / "corrupt.bin"), str(tmp / "good.bin")]}
     (tmp / "plan.json").write_text(json.dumps(plan))
     cmd = [str(VCAN_RUN), "--timeout", "400", "--",
            str(ROOT / ".venv" / "bin" / "python"), str(SESSION), str(tmp / "plan.json"),
            str(tmp / "out.json"), str(LATCTLD), "--no-rt", "--trigger", "frame",
+           "--table", str(table),
            "--engage-hold-ms", "500", "--traj-stale-ms", "0", "--trace", str(trace)]
     r = subprocess.run(cmd, capture_output=True, text=True, timeout=500, cwd=ROOT)
     assert r.returncode == 0, r.stdout + r.stderr
     out = json.loads((tmp / "out.json").read_text())
     out["trace"] = np.genfromtxt(trace, delimiter=",", names=True)
+    out["table"] = str(table)
     return out
 
 
@@ -279,6 +290,16 @@ def test_session_bad_checksum_disengages_in_that_cycle_and_reengages_after_the_h
     assert all(stats[k]["FAULTS"] == 0 for k in ready)
     assert all(stats[k]["STATE"] == STATE["ACTIVE"] and cmds[k]["ACTIVE"] == 1
                for k in range(f + 1 + HOLD_CYCLES, SAMPLES))
+
+
+def test_session_sighup_reload_keeps_steering(session):
+    # the engage test checks 50..99 stay ACTIVE and within the rate limit across both reloads
+    log = session["stderr"]
+    assert (f"latctld: SIGHUP: table reload failed, keeping the table in use: "
+            f"table: {session['table']}: ") in log
+    assert "CRC" in log.split("table reload failed", 1)[1].splitlines()[0].upper()
+    assert f"latctld: SIGHUP: table '{session['table']}' reloaded" in log
+    assert log.index("reload failed") < log.index("reloaded")
 
 
 def test_session_sigterm_sends_inactive_final_frame_and_exits_0(session):
