@@ -37,12 +37,13 @@ Eigen::Matrix<double, 16, 1> vec(const Mat4 &m)
 
 // ---- CARE -----------------------------------------------------------------------------------
 
-struct CareTerms {
+// A Riccati residual and the size of the terms that cancel in it.
+struct ResidualTerms {
     Mat4 residual;
     double scale;
 };
 
-CareTerms care_terms(const ContinuousModel &c, const LqrWeights &w, const Mat4 &p)
+ResidualTerms care_terms(const ContinuousModel &c, const LqrWeights &w, const Mat4 &p)
 {
     const Mat4 q = w.q.asDiagonal();
     const Mat4 atp = c.a.transpose() * p;
@@ -54,7 +55,7 @@ CareTerms care_terms(const ContinuousModel &c, const LqrWeights &w, const Mat4 &
 
 double care_relative_residual(const ContinuousModel &c, const LqrWeights &w, const Mat4 &p)
 {
-    const CareTerms t = care_terms(c, w, p);
+    const ResidualTerms t = care_terms(c, w, p);
     return t.residual.norm() / t.scale;
 }
 
@@ -106,12 +107,7 @@ Mat4 care_newton_step(const ContinuousModel &c, const LqrWeights &w, const Mat4 
 
 // ---- DARE -----------------------------------------------------------------------------------
 
-struct DareTerms {
-    Mat4 residual;
-    double scale;
-};
-
-DareTerms dare_terms(const DiscreteModel &d, const LqrWeights &w, const Mat4 &p)
+ResidualTerms dare_terms(const DiscreteModel &d, const LqrWeights &w, const Mat4 &p)
 {
     const Mat4 q = w.q.asDiagonal();
     const Mat4 atpa = d.ad.transpose() * p * d.ad;
@@ -123,7 +119,7 @@ DareTerms dare_terms(const DiscreteModel &d, const LqrWeights &w, const Mat4 &p)
 
 double dare_relative_residual(const DiscreteModel &d, const LqrWeights &w, const Mat4 &p)
 {
-    const DareTerms t = dare_terms(d, w, p);
+    const ResidualTerms t = dare_terms(d, w, p);
     return t.residual.norm() / t.scale;
 }
 
@@ -208,40 +204,48 @@ void finish(RiccatiSolution *s, const Eigen::Vector4cd &closed_loop_eigs, bool d
     s->ok = true;
 }
 
+// From a first solution p0 (when `started`): Newton-refine, take K, check the closed loop.
+template <typename Step, typename Residual, typename Gain, typename ClosedLoop>
+RiccatiSolution refined_solution(bool started, const Mat4 &p0, const char *no_start,
+                                 bool discrete, Step step, Residual residual, Gain gain,
+                                 ClosedLoop closed_loop)
+{
+    RiccatiSolution s;
+    if (!started) {
+        s.error = no_start;
+        return s;
+    }
+    s.p = refine(p0, step, residual);
+    s.k = gain(s.p);
+    s.relative_residual = residual(s.p);
+    finish(&s, closed_loop(s.k).eigenvalues(), discrete);
+    return s;
+}
+
 }  // namespace
 
 RiccatiSolution solve_care(const ContinuousModel &c, const LqrWeights &w)
 {
-    RiccatiSolution s;
     Mat4 p0;
-    if (!care_by_sign_function(c, w, &p0)) {
-        s.error = "no stabilising solution (Hamiltonian sign iteration failed)";
-        return s;
-    }
-    s.p = refine(
-        p0, [&](const Mat4 &p) { return care_newton_step(c, w, p); },
-        [&](const Mat4 &p) { return care_relative_residual(c, w, p); });
-    s.k = c.b.transpose() * s.p / w.r;
-    s.relative_residual = care_relative_residual(c, w, s.p);
-    finish(&s, Mat4(c.a - c.b * s.k).eigenvalues(), false);
-    return s;
+    const bool started = care_by_sign_function(c, w, &p0);
+    return refined_solution(
+        started, p0, "no stabilising solution (Hamiltonian sign iteration failed)", false,
+        [&](const Mat4 &p) { return care_newton_step(c, w, p); },
+        [&](const Mat4 &p) { return care_relative_residual(c, w, p); },
+        [&](const Mat4 &p) -> Eigen::RowVector4d { return c.b.transpose() * p / w.r; },
+        [&](const Eigen::RowVector4d &k) -> Mat4 { return c.a - c.b * k; });
 }
 
 RiccatiSolution solve_dare(const DiscreteModel &d, const LqrWeights &w)
 {
-    RiccatiSolution s;
     Mat4 p0;
-    if (!dare_by_doubling(d, w, &p0)) {
-        s.error = "no stabilising solution (doubling iteration did not converge)";
-        return s;
-    }
-    s.p = refine(
-        p0, [&](const Mat4 &p) { return dare_newton_step(d, w, p); },
-        [&](const Mat4 &p) { return dare_relative_residual(d, w, p); });
-    s.k = dare_gain(d, w, s.p);
-    s.relative_residual = dare_relative_residual(d, w, s.p);
-    finish(&s, Mat4(d.ad - d.bd * s.k).eigenvalues(), true);
-    return s;
+    const bool started = dare_by_doubling(d, w, &p0);
+    return refined_solution(
+        started, p0, "no stabilising solution (doubling iteration did not converge)", true,
+        [&](const Mat4 &p) { return dare_newton_step(d, w, p); },
+        [&](const Mat4 &p) { return dare_relative_residual(d, w, p); },
+        [&](const Mat4 &p) { return dare_gain(d, w, p); },
+        [&](const Eigen::RowVector4d &k) -> Mat4 { return d.ad - d.bd * k; });
 }
 
 }  // namespace latctl
