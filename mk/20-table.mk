@@ -4,7 +4,7 @@
 #   $(BIN)/latctl-step       the core over CSV rows (host_tools/step/)
 #   $(BUILD)/tables/NAME.bin every tables/NAME.toml solved (`make tables`); tables-update copies
 #                            the regenerated tables/sedan.bin over the committed one
-# Tests: test-unit-config (cmocka, the parser), test-table-files (committed table == regenerated,
+# Tests: test-unit-config (cmocka, the parser; -asan: under ASan+UBSan), test-table-files (committed table == regenerated,
 # size bound, CLI errors; tests/python/test_table_files.py).
 
 EIGEN_INC := -isystem /usr/include/eigen3
@@ -55,7 +55,7 @@ $(BUILD)/tables/%.bin: tables/%.toml $(TABLE_TOOL)
 	@mkdir -p $(@D)
 	$(TABLE_TOOL) gen $< -o $@
 
-.PHONY: tables tables-update test-unit-config test-table-files
+.PHONY: tables tables-update test-unit-config test-unit-config-asan test-table-files
 tables: $(TABLE_BINS)
 
 tables-update: $(BUILD)/tables/sedan.bin
@@ -69,14 +69,26 @@ $(CONFIG_TEST): tests/unit/config/test_vehicle_file.c $(CONFIG_LIB) $(CORE_LIB) 
 test-unit-config: $(CONFIG_TEST)
 	$(CONFIG_TEST)
 
+# The same tests, parser and table lookup under ASan+UBSan (SAN_FLAGS from mk/10-core.mk).
+CONFIG_ASAN_TEST := $(BUILD)/tests/test_vehicle_file_asan
+$(CONFIG_ASAN_TEST): tests/unit/config/test_vehicle_file.c firmware/config/vehicle_file.c \
+                     $(CORE_SRC) $(CONFIG_HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(SAN_FLAGS) $(CORE_INC) $(CONFIG_INC) $< firmware/config/vehicle_file.c \
+	    $(CORE_SRC) -o $@ -lcmocka $(LDLIBS)
+
+test-unit-config-asan: $(CONFIG_ASAN_TEST)
+	$(CONFIG_ASAN_TEST)
+
 test-table-files: $(TABLE_TOOL) $(TABLE_BINS) $(DEPS_STAMP)
 	$(VENV)/bin/pytest -q tests/python/test_table_files.py
 
 BINS += $(CONFIG_LIB) $(TABLE_TOOL) $(STEP_TOOL) $(TABLE_BINS)
-TESTS += test-unit-config test-table-files
+TESTS += test-unit-config test-unit-config-asan test-table-files
 HELP_LINES += latctl-table:gen/dump/info-gain-tables-(build/bin/latctl-table) \
               latctl-step:run-the-core-over-CSV-rows-(build/bin/latctl-step) \
               tables:solve-every-tables/NAME.toml-into-build/tables/NAME.bin \
               tables-update:copy-the-regenerated-sedan.bin-over-tables/sedan.bin \
               test-unit-config:cmocka-tests-of-the-vehicle-file-parser \
+              test-unit-config-asan:the-same-under-ASan+UBSan \
               test-table-files:committed-table-equals-regenerated,-size,-CLI-errors
