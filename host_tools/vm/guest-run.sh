@@ -8,7 +8,7 @@ job=$1
 
 fail() {
     echo "vcan-vm: $*" >/dev/console
-    poweroff -f
+    reboot -f
 }
 
 for p in /sys/class/virtio-ports/*; do
@@ -29,4 +29,4 @@ echo ready >&9
 
 setsid env -i /bin/busybox sh "$job/job.sh" >"$port_stdout" 2>"$port_stderr" 9>&-
 echo "status $?" >&9
-poweroff -f
+reboot -f

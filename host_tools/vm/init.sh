@@ -14,7 +14,7 @@ root=/newroot
 
 fail() {
     echo "vcan-vm init: $*" >/dev/console
-    $bb poweroff -f
+    $bb reboot -f
 }
 
 $bb mount -t proc proc /proc || fail "mount /proc"
@@ -63,7 +63,7 @@ $bb ln -s /proc/self/fd $root/dev/fd
 $bb ln -s /proc/self/fd/0 $root/dev/stdin
 $bb ln -s /proc/self/fd/1 $root/dev/stdout
 $bb ln -s /proc/self/fd/2 $root/dev/stderr
-echo "$hostname" >/proc/sys/kernel/hostname 2>/dev/null
+echo "$hostname" >$root/proc/sys/kernel/hostname
 
 # Loopback with a multicast route, so LCM's UDP multicast stays inside the VM.
 $bb ip link set lo up multicast on || fail "ip link set lo up"

@@ -6,7 +6,8 @@ modules the VM needs, and writes a gzip'd newc initramfs holding busybox-static,
 and the stage-1 init (init.sh next to this file).
 
 Cache layout (under the cache root, by default `.cache/vcan-vm/` at the repository root):
-    <kernel-release>/vmlinuz               the kernel image
+    <kernel-release>/vmlinuz               the kernel image (bzImage)
+    <kernel-release>/vmlinux               the same, uncompressed, when it can boot by PVH
     <kernel-release>/modules/<name>.ko     the needed modules (dependency closure)
     <kernel-release>/initramfs-<key>.gz    initramfs; <key> hashes every input of the build
 The initramfs is rebuilt when its key changes (new init.sh, builder, busybox or module set).
@@ -42,6 +43,10 @@ BASE_MODULES = (
 # Loaded only for --mtdram (mtdchar is part of mtd.ko in this kernel).
 MTD_MODULES = ("mtd", "mtdram")
 SIG_MAGIC = b"~Module signature appended~\n"
+XZ_MAGIC = b"\xfd7zXZ\x00"
+# Bumped when what _extract_kernel keeps changes, so older caches are refetched.
+CACHE_LAYOUT = "4"
+STALE_AFTER_S = 600
 
 
 class CacheError(Exception):
@@ -113,6 +118,25 @@ def _unsigned(ko: bytes) -> bytes:
     return ko[:info_end - 12 - sig_len]
 
 
+def _uncompressed_kernel(bzimage: bytes):
+    """The ELF vmlinux inside a bzImage with an xz payload, if it has a PVH entry note.
+
+    qemu starts such an ELF directly (PVH boot): this skips the kernel's self-decompression,
+    which costs about 2.5 s of CPU under TCG, half of a boot. None if not applicable."""
+    start = bzimage.find(XZ_MAGIC)
+    if start < 0:
+        return None
+    try:
+        elf = lzma.LZMADecompressor(format=lzma.FORMAT_XZ).decompress(bzimage[start:])
+    except lzma.LZMAError:
+        return None
+    # The PVH entry is an ELF note of owner "Xen", type XEN_ELFNOTE_PHYS32_ENTRY (18).
+    pvh_note = b"\x04\x00\x00\x00" + b"\x08\x00\x00\x00" + b"\x12\x00\x00\x00Xen\x00"
+    if not elf.startswith(b"\x7fELF") or pvh_note not in elf:
+        return None
+    return elf
+
+
 def _extract_kernel(package: str, dest: Path) -> None:
     """Download `package`, keep its vmlinuz and the closure of the needed modules in dest."""
     release = PACKAGE_RE.match(package).group(1)
@@ -146,7 +170,11 @@ def _extract_kernel(package: str, dest: Path) -> None:
             (staging / "modules" / f"{name}.ko").write_bytes(data)
             todo.extend(_norm(d) for d in _modinfo_depends(data))
         shutil.copy2(tree / "boot" / f"vmlinuz-{release}", staging / "vmlinuz")
+        vmlinux = _uncompressed_kernel((staging / "vmlinuz").read_bytes())
+        if vmlinux:
+            (staging / "vmlinux").write_bytes(vmlinux)
         (staging / "package").write_text(package + "\n")
+        (staging / "layout").write_text(CACHE_LAYOUT + "\n")
         if dest.exists():
             shutil.rmtree(dest)
         staging.rename(dest)
@@ -255,7 +283,8 @@ def prepare(cache_root: Path = None, log=sys.stderr):
                 raise
             package = cached[-1].read_text().strip()
         kdir = root / PACKAGE_RE.match(package).group(1)
-        if not (kdir / "package").exists():
+        layout = kdir / "layout"
+        if not layout.exists() or layout.read_text().strip() != CACHE_LAYOUT:
             print(f"vcan-run: first use: fetching {package} and building the VM initramfs "
                   f"into {root} ...", file=log, flush=True)
             built = True
@@ -265,13 +294,16 @@ def prepare(cache_root: Path = None, log=sys.stderr):
             if not built:
                 print(f"vcan-run: inputs changed: rebuilding {initramfs.name}", file=log, flush=True)
                 built = True
+            # Older builds go once no starting VM can still be about to read them.
             for old in kdir.glob("initramfs-*.gz"):
-                old.unlink()
+                if time.time() - old.stat().st_mtime > STALE_AFTER_S:
+                    old.unlink()
             _write_initramfs(kdir, initramfs)
         if built:
             print(f"vcan-run: VM cache ready in {time.monotonic() - started:.1f} s", file=log,
                   flush=True)
-        return kdir / "vmlinuz", initramfs
+        vmlinux = kdir / "vmlinux"
+        return (vmlinux if vmlinux.exists() else kdir / "vmlinuz"), initramfs
 
 
 if __name__ == "__main__":

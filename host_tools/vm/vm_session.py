@@ -30,6 +30,8 @@ GUEST_SCRIPT = HERE / "guest-run.sh"
 PORTS = ("stdin", "stdout", "stderr", "ctl")
 EXIT_TIMEOUT = 124      # like timeout(1)
 EXIT_VM_FAILED = 125    # the VM could not run the command or ended without its status
+# Two vCPUs let a daemon and an emulator run at once; VCAN_RUN_SMP=1 boots faster (~3 s CPU).
+SMP = os.environ.get("VCAN_RUN_SMP", "2")
 SAFE_PATH = re.compile(r"^[A-Za-z0-9/._-]+$")
 SHELL_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 # Host limits the command keeps in the VM (the guest kernel's defaults differ), as busybox
@@ -85,15 +87,19 @@ def _write_job(job: Path, cmd, ifaces) -> None:
 
 
 def _qemu_argv(job: Path, kernel: Path, initrd: Path, mtdram, debug: bool) -> list:
-    append = ["console=ttyS0", "panic=-1", "random.trust_cpu=on", "mitigations=off", f"vcanrun.job={job}"]
+    # tsc=reliable: TCG's TSC is steady (checked: guest and host clocks agree to 0.3 %), and
+    # the boot-time TSC checks of a second vCPU cost seconds under TCG.
+    append = ["console=ttyS0", "panic=-1", "random.trust_cpu=on", "mitigations=off",
+              "tsc=reliable", f"vcanrun.job={job}"]
     append += ["loglevel=7"] if debug else ["quiet", "loglevel=0"]
     if mtdram:
         append.append(f"vcanrun.mtdram={mtdram[0]}:{mtdram[1]}")
-    argv = ["qemu-system-x86_64", "-accel", "tcg", "-cpu", "max", "-m", "2048", "-smp", "2",
+    argv = ["qemu-system-x86_64", "-accel", "tcg", "-cpu", "max", "-m", "2048", "-smp", SMP,
             "-nodefaults", "-no-user-config", "-display", "none", "-no-reboot", "-net", "none",
-            "-monitor", "none", *os.environ.get("VCAN_RUN_QEMU_EXTRA", "").split(), "-serial", f"file:{job}/console.log",
+            "-monitor", "none", "-serial", f"file:{job}/console.log",
             "-kernel", str(kernel), "-initrd", str(initrd), "-append", " ".join(append),
-            "-virtfs", "local,path=/,mount_tag=hostroot,security_model=passthrough,multidevs=remap",
+            "-fsdev", "local,id=hostroot,path=/,security_model=passthrough,multidevs=remap",
+            "-device", "virtio-9p-pci,fsdev=hostroot,mount_tag=hostroot",
             "-device", "virtio-serial-pci,id=vser"]
     for nr, name in enumerate(PORTS, start=1):
         argv += ["-chardev", f"socket,id=c{nr},path={job}/{name}.sock",
