@@ -83,13 +83,14 @@ static bool parse_uint(const char *s, unsigned long lo, unsigned long hi, uint32
     return true;
 }
 
+/** "NAME" or "/NAME" (one path component, as shm_open wants it) into "/NAME". */
 static bool set_traj_name(daemon_config_t *cfg, const char *name)
 {
-    const char *slash = name[0] == '/' ? "" : "/";
-    if (name[0] == '\0' || strchr(name + (name[0] == '/'), '/') != NULL) {
+    const char *base = name[0] == '/' ? name + 1 : name;
+    if (base[0] == '\0' || strchr(base, '/') != NULL) {
         return false;
     }
-    const int n = snprintf(cfg->traj_name, sizeof cfg->traj_name, "%s%s", slash, name);
+    const int n = snprintf(cfg->traj_name, sizeof cfg->traj_name, "/%s", base);
     return n > 0 && (size_t)n < sizeof cfg->traj_name;
 }
 

@@ -78,6 +78,7 @@ def test_version():
     (["--rate", "100x"], "--rate: '100x' is not an integer 1..1000 Hz"),
     (["--trigger", "sometimes"], "--trigger: 'sometimes' is neither timer nor frame"),
     (["--traj", "a/b"], "--traj: bad shm name 'a/b'"),
+    (["--traj", "/"], "--traj: bad shm name '/'"),
     (["--rate"], "option '--rate' needs an argument"),
     (["stray"], "unexpected argument 'stray'"),
 ])
@@ -123,26 +124,36 @@ def test_corrupt_table_fails_its_crc(tmp_path):
     assert "corrupt.bin" in line and "CRC" in line.upper()
 
 
+def vehicle_value(key: str) -> float:
+    """A number of the default vehicle file (what the committed table was solved for)."""
+    m = re.search(rf"^{key}\s*=\s*([-+0-9.eE]+)", VEHICLE.read_text(), flags=re.M)
+    assert m, key
+    return float(m.group(1))
+
+
 def test_table_for_other_weights_is_refused(tmp_path):
-    r = latctld("--vehicle", str(vehicle_variant(tmp_path, r="20")))
+    r_table = vehicle_value("r")
+    r = latctld("--vehicle", str(vehicle_variant(tmp_path, r=f"{2 * r_table:g}")))
     assert r.returncode == 2
     line = one_line(r.stderr)
     assert "solved for another vehicle or Q/R" in line
-    assert re.search(r"\br: table 10, vehicle file 20\b", line), line
+    assert re.search(rf"\br: table {r_table:g}, vehicle file {2 * r_table:g}\b", line), line
 
 
 def test_table_for_other_vehicle_is_refused(tmp_path):
-    r = latctld("--vehicle", str(vehicle_variant(tmp_path, m="1500")))
+    m_table = vehicle_value("m")
+    r = latctld("--vehicle", str(vehicle_variant(tmp_path, m=f"{m_table + 88:g}")))
     assert r.returncode == 2
-    assert "m: table 1412, vehicle file 1500" in one_line(r.stderr)
+    assert f"m: table {m_table:g}, vehicle file {m_table + 88:g}" in one_line(r.stderr)
 
 
 def test_dare_gains_need_their_rate(tmp_path):
-    vf = vehicle_variant(tmp_path, method='"dare"')
-    r = latctld("--vehicle", str(vf), "--rate", "50")
+    ts = vehicle_value("ts")
+    rate = int(round(2.0 / ts))  # twice the rate the gains were solved for
+    r = latctld("--vehicle", str(vehicle_variant(tmp_path, method='"dare"')), "--rate", str(rate))
     assert r.returncode == 2
     line = one_line(r.stderr)
-    assert "DARE" in line and "ts = 0.01 s" in line and "--rate 50 Hz" in line
+    assert "DARE" in line and f"ts = {ts:g} s" in line and f"--rate {rate} Hz" in line
 
 
 def test_steer_limit_beyond_the_dbc_is_refused(tmp_path):
@@ -179,7 +190,6 @@ SPEED_M_S = 10.0
 OFFSET_Y_M = 0.5        # the car runs 0.5 m left of a straight path along +x
 HOLD_CYCLES = 50        # --engage-hold-ms 500 at 100 Hz
 HUP_AT = (70, 80)       # SIGHUP before these samples: first a corrupt table file, then a good one
-MAX_STEER_RATE = 0.4    # tables/sedan.toml, rad/s
 DT = 0.01
 
 
@@ -274,7 +284,8 @@ def test_session_engages_after_the_hold_and_steers_towards_the_path(session):
     # steering right (negative), bumpless from the held 0 rad, within the rate limit
     angles = [0.0] + [cmds[k]["STEER_ANGLE"] for k in active]
     assert all(a < 0 for a in angles[1:])
-    assert np.all(np.abs(np.diff(angles)) <= MAX_STEER_RATE * DT + 1.5e-4)
+    max_rate = vehicle_value("max_steer_rate")
+    assert np.all(np.abs(np.diff(angles)) <= max_rate * DT + 1.5e-4)
 
 
 def test_session_bad_checksum_disengages_in_that_cycle_and_reengages_after_the_hold(session):
