@@ -68,6 +68,28 @@ $(FLASH_SWAPPED_TEST): $(FLASH_TEST_DIR)/test_table_source $(FLASH_VARIANT_TABLE
 	cp $(FLASH_VARIANT_TABLE) $@.section && truncate -s $(FLASH_SECTION_BYTES) $@.section
 	objcopy --update-section .latctl_gain_table=$@.section $< $@
 
+# The slot logic and the built-in section for a Cortex-M4F (the core's flags): they must build
+# with the strict flags and need nothing from outside but mem* and the core's CRC.
+FLASH_ARM_OBJ := $(OBJ)/arm/flash/flash_slots.o $(OBJ)/arm/flash/builtin_table.o
+FLASH_ARM_ALLOWED := memcpy memset memcmp lat_crc32_update
+
+$(OBJ)/arm/flash/flash_slots.o: firmware/flash/flash_slots.c $(FLASH_HDRS)
+	@mkdir -p $(@D)
+	$(ARM_CC) $(CFLAGS) $(CORE_ARM_FLAGS) $(FLASH_INC) $(CORE_INC) -c $< -o $@
+
+$(OBJ)/arm/flash/builtin_table.o: firmware/flash/builtin_table.S firmware/flash/builtin_table.h $(FLASH_BUILTIN_TABLE)
+	@mkdir -p $(@D)
+	$(ARM_CC) $(CORE_ARM_FLAGS) $(FLASH_INC) -DLATCTL_BUILTIN_TABLE_PATH='"$(FLASH_BUILTIN_TABLE)"' -c $< -o $@
+
+.PHONY: test-flash-arm
+test-flash-arm: $(FLASH_ARM_OBJ)
+	@extra=$$($(ARM_NM) -u $^ | awk 'NF == 2 {print $$2}' | sort -u \
+	         | grep -vxF $(addprefix -e ,$(FLASH_ARM_ALLOWED)) || true); \
+	if [ -n "$$extra" ]; then echo "flash objects need symbols outside the allowed set:" $$extra; exit 1; fi
+	@arm-none-eabi-objdump -h $(OBJ)/arm/flash/builtin_table.o | grep -A1 ' .latctl_gain_table ' \
+	    | grep -q 'ALLOC, LOAD, READONLY, DATA' || { echo "no read-only .latctl_gain_table"; exit 1; }
+	@echo "flash slots + built-in table build for Cortex-M4F; section .latctl_gain_table read-only"
+
 .PHONY: test-unit-flash test-hil-flash
 test-unit-flash: $(FLASH_TEST_DIR)/test_flash_slots $(FLASH_TEST_DIR)/test_table_source \
                  $(FLASH_SWAPPED_TEST) $(LATCTL_FLASH) $(DEPS_STAMP)
@@ -76,12 +98,13 @@ test-unit-flash: $(FLASH_TEST_DIR)/test_flash_slots $(FLASH_TEST_DIR)/test_table
 	$(FLASH_SWAPPED_TEST) $(FLASH_VARIANT_TABLE) $(FLASH_BUILTIN_TABLE) $(FLASH_TEST_DIR)
 	$(VENV)/bin/pytest -q tests/unit/flash/test_latctl_flash_cli.py
 
-test-hil-flash: $(LATCTL_FLASH) $(FLASH_VARIANT_TABLE) $(DEPS_STAMP)
-	$(BIN)/vcan-run --timeout 600 --mtdram 1024:64 -- $(VENV)/bin/pytest -q tests/hil/test_flash_mtd.py
+test-hil-flash: $(LATCTL_FLASH) $(LATCTLD) $(FLASH_VARIANT_TABLE) $(BIN)/vcan-run $(DEPS_STAMP)
+	$(BIN)/vcan-run --timeout 1800 --mtdram 1024:64 -- $(VENV)/bin/pytest -q tests/hil/test_flash_mtd.py
 
 BINS += $(FLASH_LIB) $(FLASH_BUILTIN_OBJ) $(LATCTL_FLASH)
-TESTS += test-unit-flash test-hil-flash
+TESTS += test-unit-flash test-flash-arm test-hil-flash
 HELP_LINES += $(LATCTL_FLASH):write/verify/info-gain-tables-in-A/B-flash-slots \
               $(FLASH_LIB):slots,MTD/image-backend,table-source \
               test-unit-flash:cmocka-slots+power-cuts,table-sources,builtin-section-swap \
-              test-hil-flash:latctl-flash-on-mtdram-in-the-vcan-VM,SIGKILL-during-writes
+              test-flash-arm:slots+builtin-section-compile-for-Cortex-M4F \
+              test-hil-flash:latctl-flash+latctld-on-mtdram-in-the-vcan-VM,SIGKILL-during-writes

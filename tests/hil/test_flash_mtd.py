@@ -78,14 +78,16 @@ def erase_bytes() -> int:
     return mtd_info()["erasesize"]
 
 
-def flip_one_bit(offset: int) -> None:
-    """Clear one set bit of the byte at offset, as a stray NOR program would."""
+def flip_one_bit(offset: int) -> int:
+    """Clear one set bit of the first non-zero byte at or after `offset`, as a stray NOR
+    program would; returns the offset of that byte."""
     with open(MTD, "r+b", buffering=0) as f:
         f.seek(offset)
-        old = f.read(1)[0]
-        assert old != 0, "pick a byte with a bit to clear"
-        f.seek(offset)
-        f.write(bytes([old & (old - 1)]))
+        data = f.read(4096)
+        i = next(i for i, b in enumerate(data) if b != 0)
+        f.seek(offset + i)
+        f.write(bytes([data[i] & (data[i] - 1)]))
+    return offset + i
 
 
 def test_geometry_matches_mtd_debug(erase_bytes: int):
@@ -189,13 +191,11 @@ def test_corrupt_active_slot_falls_back_then_none_valid(tmp_path: Path, erase_by
     assert run_flash("write", MTD, TABLE).returncode == 0
     assert run_flash("write", MTD, VARIANT).returncode == 0
     slot_bytes = mtd_info()["size"] // 2
-    image = dump(tmp_path)
-    pos = next(i for i in range(slot_bytes + 32 + 200, slot_bytes * 2) if image[i] != 0)
-    flip_one_bit(pos)  # one byte of B's payload
+    flip_one_bit(slot_bytes + 32 + 200)  # one byte of B's payload
     assert info_active(MTD) == ("A", 1)
     assert run_flash("verify", MTD, TABLE).returncode == 0
     assert active_slot(dump(tmp_path), erase_bytes).name == "A"
-    flip_one_bit(8 if image[8] != 0 else 12)  # A's header (sequence or length)
+    assert flip_one_bit(8) == 8  # A's sequence number 1 → 0: its header CRC fails
     assert info_active(MTD) is None
     r = run_flash("verify", MTD)
     assert r.returncode == 3 and "no valid slot" in r.stderr
@@ -216,3 +216,42 @@ def test_refusals_leave_the_partition_untouched(tmp_path: Path):
     r = run_flash("write", MTD, TABLE, "--vehicle", other)
     assert r.returncode == 2 and "was not solved for" in r.stderr
     assert dump(tmp_path) == before
+
+
+def run_lane_change(table: Path, out: Path) -> tuple[list[str], list[list[str]]]:
+    """latctl-scenario's ISO lane change against the real latctld with --table `table`;
+    returns the emulator's CSV and the daemon's trace (minus its clock column) as text."""
+    r = subprocess.run([str(REPO / ".venv" / "bin" / "latctl-scenario"), "run", "iso-dlc-60",
+                        "--table", str(table), "--no-plot", "--out", str(out)],
+                       capture_output=True, text=True, timeout=1200)
+    assert r.returncode in (0, 1), r.stdout + r.stderr  # 1: ran, the scenario's figures failed
+    emulator = (out / "iso-dlc-60.csv").read_text().splitlines()
+    trace = [row.split(",")[1:] for row in (out / "iso-dlc-60.trace.csv").read_text().splitlines()]
+    assert len(emulator) > 900 and len(trace) > 900
+    return emulator, trace
+
+
+def test_daemon_on_the_partition_steers_exactly_as_with_the_file_table(tmp_path: Path):
+    # A: the default table, B: the variant (every gain × 1.25) with one payload bit flipped, so
+    # the daemon must fall back from the newer slot B to A
+    assert run_flash("write", MTD, TABLE).returncode == 0
+    assert run_flash("write", MTD, VARIANT).returncode == 0
+    slot_bytes = mtd_info()["size"] // 2
+    flip_one_bit(slot_bytes + 32 + 300)
+    assert info_active(MTD) == ("A", 1)
+    file_csv, file_trace = run_lane_change(TABLE, tmp_path / "file")
+    mtd_csv, mtd_trace = run_lane_change(MTD, tmp_path / "mtd")
+    k = file_trace[0].index("k1")
+    assert any(float(row[k]) != 0.0 for row in file_trace[1:])  # gains were looked up
+    assert mtd_trace == file_trace  # same gains, errors, δ, state and faults every cycle
+    assert mtd_csv == file_csv      # hence the same steering and the same vehicle path
+
+
+def test_daemon_refuses_a_partition_without_a_valid_slot():
+    assert run_flash("write", MTD, TABLE).returncode == 0
+    flip_one_bit(32 + 100)  # A's payload; B is erased
+    r = subprocess.run([str(REPO / "build" / "bin" / "latctld"), "--table", str(MTD),
+                        "--vehicle", str(VEHICLE), "--can", "vcan0", "--no-rt"],
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2  # bad gain table: never started, never sent ACTIVE=1
+    assert str(MTD) in r.stderr and "no valid slot" in r.stderr, r.stderr

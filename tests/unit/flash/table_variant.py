@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
-"""Write a second valid gain table: the input with its last row's gains scaled, CRC resealed.
+"""Write a second valid gain table: the input with every gain scaled by 1.25, CRC resealed.
 
 Used where a test needs two different tables that both pass validation (A/B slots, swapping the
-built-in section). The header (vehicle, Q/R, grid) is unchanged, so it still matches the same
-vehicle file; only the bytes of the last row and the trailing CRC-32 (zlib) differ.
+built-in section, telling from the steering which slot the daemon used). The header (vehicle,
+Q/R, grid) is unchanged, so it still matches the same vehicle file; the rows and the trailing
+CRC-32 (zlib) differ.
 
 usage: table_variant.py IN.bin OUT.bin
 """
@@ -20,9 +21,10 @@ def variant(table: bytes) -> bytes:
     body = bytearray(table[:-CRC_BYTES])
     if zlib.crc32(bytes(body)) != struct.unpack_from("<I", table, len(body))[0]:
         raise ValueError("input table fails its own CRC")
-    row = len(body) - ROW_BYTES
-    gains = struct.unpack_from("<4f", body, row)
-    struct.pack_into("<4f", body, row, *(g * SCALE for g in gains))
+    header_bytes, _, n_rows = struct.unpack_from("<HII", body, 6)
+    for row in range(header_bytes, header_bytes + n_rows * ROW_BYTES, ROW_BYTES):
+        gains = struct.unpack_from("<4f", body, row)
+        struct.pack_into("<4f", body, row, *(g * SCALE for g in gains))
     return bytes(body) + struct.pack("<I", zlib.crc32(bytes(body)))
 
 
@@ -34,7 +36,7 @@ def main() -> int:
         data = f.read()
     out = variant(data)
     if out == data:
-        print("table_variant: the last row is all zero, nothing to change", file=sys.stderr)
+        print("table_variant: every gain is zero, nothing to change", file=sys.stderr)
         return 1
     with open(sys.argv[2], "wb") as f:
         f.write(out)
