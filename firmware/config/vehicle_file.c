@@ -236,14 +236,13 @@ static bool parse_array(cursor_t *c, const key_spec_t *k, float dst[ARRAY_LEN],
 static bool parse_choice(cursor_t *c, const key_spec_t *k, unsigned *dst, const char *where,
                          char *err, size_t err_len)
 {
-    const char *s = c->p + 1;
+    const bool opened = c->p < c->end && *c->p == '"';
+    const char *s = opened ? c->p + 1 : c->p;
     const char *q = s;
-    if (c->p < c->end && *c->p == '"') {
-        while (q < c->end && *q != '"' && *q != '\\' && (unsigned char)*q >= 0x20u) {
-            q++;
-        }
+    while (opened && q < c->end && *q != '"' && *q != '\\' && (unsigned char)*q >= 0x20u) {
+        q++;
     }
-    if (c->p == c->end || *c->p != '"' || q == c->end || *q != '"') {
+    if (!opened || q == c->end || *q != '"') {
         report(err, err_len, "%s key '%s': expected \"%s\" or \"%s\"", where, k->name,
                k->choices[0], k->choices[1]);
         return false;
