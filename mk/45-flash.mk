@@ -4,8 +4,9 @@
 #                          $(FLASH_INC) $(CORE_INC) (table_source.h, flash_slots.h, ...)
 #   FLASH_BUILTIN_OBJ:     tables/sedan.bin in section .latctl_gain_table (builtin_table.h)
 # Tests: test-unit-flash (cmocka: slot logic with power cuts, table sources, the built-in section
-# and swapping it with objcopy); test-hil-flash (latctl-flash on a real MTD partition, mtdram
-# in the vcan VM).
+# and swapping it with objcopy; pytest: latctl-flash on image files, latctld's built-in section);
+# test-flash-arm (Cortex-M4F build); test-hil-flash (latctl-flash and latctld on a real MTD
+# partition, mtdram in the vcan VM).
 
 FLASH_INC := -Ifirmware/flash
 FLASH_HDRS := $(wildcard firmware/flash/*.h) firmware/core/lat_table.h firmware/core/lat_crc32.h
@@ -92,11 +93,11 @@ test-flash-arm: $(FLASH_ARM_OBJ)
 
 .PHONY: test-unit-flash test-hil-flash
 test-unit-flash: $(FLASH_TEST_DIR)/test_flash_slots $(FLASH_TEST_DIR)/test_table_source \
-                 $(FLASH_SWAPPED_TEST) $(LATCTL_FLASH) $(DEPS_STAMP)
+                 $(FLASH_SWAPPED_TEST) $(LATCTL_FLASH) $(LATCTLD) $(TABLE_TOOL) $(DEPS_STAMP)
 	$(FLASH_TEST_DIR)/test_flash_slots
 	$(FLASH_TEST_DIR)/test_table_source $(FLASH_BUILTIN_TABLE) $(FLASH_VARIANT_TABLE) $(FLASH_TEST_DIR)
 	$(FLASH_SWAPPED_TEST) $(FLASH_VARIANT_TABLE) $(FLASH_BUILTIN_TABLE) $(FLASH_TEST_DIR)
-	$(VENV)/bin/pytest -q tests/unit/flash/test_latctl_flash_cli.py
+	$(VENV)/bin/pytest -q tests/unit/flash/test_latctl_flash_cli.py tests/unit/flash/test_builtin_section.py
 
 test-hil-flash: $(LATCTL_FLASH) $(LATCTLD) $(FLASH_VARIANT_TABLE) $(BIN)/vcan-run $(DEPS_STAMP)
 	$(BIN)/vcan-run --timeout 1800 --mtdram 1024:64 -- $(VENV)/bin/pytest -q tests/hil/test_flash_mtd.py

@@ -66,12 +66,13 @@ def run_flash(*args: str | Path, check: bool = False) -> subprocess.CompletedPro
                           check=check, timeout=120)
 
 
-def vehicle_variant(vehicle: Path, key: str, value: str, out: Path) -> Path:
-    """A copy of a vehicle file with one `key = value` line changed (a table for the original
-    no longer matches it)."""
-    text, n = re.subn(rf"^{key}\s*=\s*[^#\n]*", f"{key} = {value} ", vehicle.read_text(),
-                      flags=re.M)
-    assert n == 1, f"{vehicle} has no single '{key} =' line"
+def vehicle_variant(vehicle: Path, key: str, out: Path) -> Path:
+    """A copy of a vehicle file with the number `key = x` changed to 1.5·x, so a table solved
+    for the original no longer matches it, whatever the original's values are."""
+    def scaled(m: re.Match) -> str:
+        return f"{key} = {float(m.group(1)) * 1.5!r} "
+    text, n = re.subn(rf"^{key}\s*=\s*([-+0-9.eE]+)", scaled, vehicle.read_text(), flags=re.M)
+    assert n == 1, f"{vehicle} has no single numeric '{key} =' line"
     out.write_text(text)
     return out
 

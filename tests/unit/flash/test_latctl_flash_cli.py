@@ -92,15 +92,14 @@ def test_refuses_a_table_larger_than_a_slot(tmp_path: Path):
     assert small.read_bytes() == b"\xff" * 2048
 
 
-@pytest.mark.parametrize("key,value,field", [("cf", "-100000", "cf"), ("r", "3", "r"),
-                                             ("m", "1500", "m")])
-def test_vehicle_file_must_match_the_table(image: Path, tmp_path: Path, key, value, field):
+@pytest.mark.parametrize("key", ["cf", "r", "m"])
+def test_vehicle_file_must_match_the_table(image: Path, tmp_path: Path, key: str):
     assert write(image, TABLE, "--vehicle", str(VEHICLE)).returncode == 0
     before = image.read_bytes()
-    other = vehicle_variant(VEHICLE, key, value, tmp_path / "other.toml")
+    other = vehicle_variant(VEHICLE, key, tmp_path / "other.toml")
     r = write(image, TABLE, "--vehicle", str(other))
     assert r.returncode == 2
-    assert "refusing" in r.stderr and f"was not solved for {other}: {field}" in r.stderr
+    assert "refusing" in r.stderr and f"was not solved for {other}: {key}" in r.stderr
     assert image.read_bytes() == before
     v = run_flash("verify", image, "--vehicle", other)
     assert v.returncode == 2 and "verify failed" in v.stderr
