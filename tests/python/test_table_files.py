@@ -171,7 +171,7 @@ def write_vehicle(tmp_path: Path, **changes: str) -> Path:
 
 
 @pytest.mark.parametrize("changes,needle", [
-    ({"cf": "110000"}, "v.toml:9: key 'cf': must be < 0"),
+    ({"cf": "110000"}, "v.toml:{line}: key 'cf': must be < 0"),
     ({"q": "[1, 1, 1]"}, "key 'q'"),
     ({"method": '"lqr"'}, "key 'method'"),
     ({"grid": '"uniform"'}, "missing key 'grid_step'"),
@@ -179,7 +179,10 @@ def write_vehicle(tmp_path: Path, **changes: str) -> Path:
 def test_bad_vehicle_file_exits_2_naming_the_key(tmp_path, changes, needle):
     p = run(TABLE_TOOL, "gen", write_vehicle(tmp_path, **changes), "-o", tmp_path / "o.bin")
     assert p.returncode == 2
-    assert needle in p.stderr and p.stderr.count("\n") == 1
+    key = next(iter(changes))
+    lines = (TABLES / "sedan.toml").read_text().splitlines()
+    line = 1 + next(i for i, text in enumerate(lines) if re.match(rf"{key}\s*=", text))
+    assert needle.format(line=line) in p.stderr and p.stderr.count("\n") == 1
     assert not (tmp_path / "o.bin").exists()
 
 
@@ -227,18 +230,20 @@ def straight_path(tmp_path: Path) -> Path:
 
 
 def test_step_refuses_a_table_for_another_vehicle(tmp_path, straight_path):
-    other = write_vehicle(tmp_path, r="20")
+    r = vehicle.load(TABLES / "sedan.toml").r
+    other = write_vehicle(tmp_path, r=f"{2 * r:.9g}")
     p = run(STEP_TOOL, "--vehicle", other, "--table", TABLES / "sedan.bin", "--traj",
             straight_path, stdin="x,y,phi,vx,vy,yaw_rate\n")
     assert p.returncode == 2
-    assert "was not solved for" in p.stderr and "r: table 10, vehicle file 20" in p.stderr
+    assert "was not solved for" in p.stderr
+    assert f"r: table {r:.9g}, vehicle file {2 * r:.9g}" in p.stderr
 
 
 def test_step_one_output_row_per_state_with_the_tables_gains(fresh_sedan, straight_path):
     out, _ = fresh_sedan
     speeds = [1.0, 5.0, 12.5, 30.0]
     states = "x,y,phi,vx,vy,yaw_rate\n" + "".join(
-        f"{400010.0 + i},{1200000.25},0.01,{v},0,0\n" for i, v in enumerate(speeds))
+        f"{400010.0 + i},{1200000.25},0,{v},0,0\n" for i, v in enumerate(speeds))
     p = run(STEP_TOOL, "--vehicle", TABLES / "sedan.toml", "--table", out, "--traj",
             straight_path, stdin=states)
     assert p.returncode == 0, p.stderr
@@ -250,7 +255,8 @@ def test_step_one_output_row_per_state_with_the_tables_gains(fresh_sedan, straig
     scale = np.max(np.abs(t.rows), axis=0)
     for v, row in zip(speeds, rows):
         assert np.all(np.abs(row[7:11] - t.gain_at(v)) <= 1e-6 * scale), row
-        assert row[2] == pytest.approx(0.25, abs=1e-6)  # e_d: 0.25 m left of a straight path
+        # e_d: 0.25 m left of a straight path, heading along it (so preview keeps it)
+        assert row[2] == pytest.approx(0.25, abs=1e-6)
 
 
 @pytest.mark.parametrize("args,stdin,code", [
