@@ -89,23 +89,3 @@ test-core-arm: $(CORE_ARM_OBJ)
 
 TESTS += test-core-arm
 HELP_LINES += test-core-arm:core-compiles-for-Cortex-M4F-single-precision-only
-
-# --- benchmark: ns per cycle, windowed vs full search (figures only) ---
-CORE_BENCH_BIN := $(BIN)/bench-core-cycle
-CORE_BENCH_OBJ := $(OBJ)/tests/core/bench/bench_cycle.o $(OBJ)/tests/core/test_support.o \
-                  $(OBJ)/tests/core/test_paths.o
-
-$(OBJ)/tests/core/bench/%.o: tests/unit/core/bench/%.c tests/unit/core/core_test.h $(wildcard firmware/core/*.h)
-	@mkdir -p $(@D)
-	$(CC) $(CORE_TEST_CFLAGS) -c $< -o $@
-
-$(CORE_BENCH_BIN): $(CORE_BENCH_OBJ) $(CORE_LIB)
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) -o $@ $^ $(CORE_TEST_LIBS)
-
-.PHONY: bench-core
-bench-core: $(CORE_BENCH_BIN)
-	$(CORE_BENCH_BIN)
-
-BENCHES += bench-core
-HELP_LINES += bench-core:ns-per-core-cycle-windowed-vs-full-search
