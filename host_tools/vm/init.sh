@@ -44,9 +44,12 @@ if [ -n "$mtdram" ]; then
     done
 fi
 
-# cache=mmap: reads and writes go straight to the host (files the command writes are there
-# at once and after the VM ends), the page cache serves only mmap and executables.
-$bb mount -t 9p -o trans=virtio,version=9p2000.L,msize=512000,cache=mmap \
+# cache=loose: the guest keeps what it read in its page cache; a file read twice (Python's
+# modules, every exec) costs the 9p trip under TCG once (numpy's import: 10 s, then 2 s).
+# The price: a host-side change to a file the guest already read is not seen until the next
+# boot, and the guest's writes reach the host by write-back (at the latest, the sync of the
+# final reboot -f; a VM killed by --timeout may lose its last writes).
+$bb mount -t 9p -o trans=virtio,version=9p2000.L,msize=512000,cache=loose \
     hostroot $root || fail "mount of the host root over 9p"
 . "$root$job/vm.conf" || fail "cannot read $job/vm.conf"
 

@@ -34,6 +34,13 @@ def vcan_run(*args, **kwargs) -> subprocess.CompletedProcess:
                           timeout=BOOT_TIMEOUT, **kwargs)
 
 
+@pytest.fixture(scope="module", autouse=True)
+def vm_cache():
+    """Build the VM cache first: a first use reports its progress on vcan-run's stderr."""
+    subprocess.run([sys.executable, str(REPO / "host_tools" / "vm" / "kernel_cache.py")],
+                   check=True, capture_output=True, timeout=BOOT_TIMEOUT)
+
+
 @pytest.fixture(scope="module")
 def probe(tmp_path_factory):
     """One boot of the probe, run from a cwd under /tmp with a variable of our own."""
