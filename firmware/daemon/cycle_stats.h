@@ -1,8 +1,9 @@
 /*
- * cycle_stats.h — how late each timer-mode cycle started: the wake-up latency after the tick.
+ * cycle_stats.h — a latency histogram of the cycles: how late each timer-mode cycle started
+ * after its tick (wake-up latency), and how long a cycle took from wake-up to its frames sent.
  *
- * A histogram of 5 µs bins up to 10 ms (beyond: the last bin), so mean, p99 and max can be
- * reported at exit without storing every cycle. O(1) per cycle, 8 KiB.
+ * 5 µs bins up to 10 ms (beyond: the last bin), so mean, p99 and max can be reported at exit
+ * without storing every cycle. O(1) per cycle, 8 KiB.
  */
 #ifndef CYCLE_STATS_H
 #define CYCLE_STATS_H
@@ -20,13 +21,13 @@ typedef struct {
     uint32_t bins[CYCLE_STATS_BINS];
 } cycle_stats_t;
 
-/** Record one cycle that started latency_ns after its tick (negative counts as 0). */
+/** Record one latency (negative counts as 0). */
 void cycle_stats_add(cycle_stats_t *st, int64_t latency_ns);
 
 /** The smallest latency bound (bin upper edge, ns) below which `fraction` of cycles started. */
 int64_t cycle_stats_quantile_ns(const cycle_stats_t *st, double fraction);
 
-/** One summary line: "wake latency over N cycles: mean X us, p99 Y us, max Z us". */
-void cycle_stats_print(const cycle_stats_t *st, FILE *f);
+/** One summary line: "latctld: WHAT over N cycles: mean X us, p99 < Y us, max Z us". */
+void cycle_stats_print(const cycle_stats_t *st, const char *what, FILE *f);
 
 #endif /* CYCLE_STATS_H */

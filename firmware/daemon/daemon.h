@@ -26,7 +26,8 @@ typedef struct {
     traj_input_t traj;
     trace_t trace;
     cycle_t cycle;
-    cycle_stats_t stats;
+    cycle_stats_t wake_stats;    /**< timer mode: tick → wake-up */
+    cycle_stats_t compute_stats; /**< cycle start (shm poll) → both frames sent */
     int64_t cycle_ns;
     int epoll_fd, timer_fd, signal_fd; /**< loop.c's descriptors, -1 when closed */
 } daemon_t;

@@ -184,6 +184,7 @@ static void send_frame(daemon_t *d, loop_state_t *ls, const struct can_frame *f)
 /** One control cycle at daemon time now_ns, with the bits the loop found. */
 static void run_cycle(daemon_t *d, loop_state_t *ls, int64_t now_ns, uint16_t found)
 {
+    const int64_t start_ns = daemon_clock_ns(CLOCK_MONOTONIC);
     traj_input_poll(&d->traj, now_ns);
     uint16_t loop_faults = (uint16_t)(found | ls->pending | traj_input_faults(&d->traj, now_ns));
     if (ls->bus_degraded) {
@@ -194,6 +195,7 @@ static void run_cycle(daemon_t *d, loop_state_t *ls, int64_t now_ns, uint16_t fo
     cycle_run(&d->cycle, now_ns, traj_input_view(&d->traj, now_ns), loop_faults, &out);
     send_frame(d, ls, &out.steering);
     send_frame(d, ls, &out.status);
+    cycle_stats_add(&d->compute_stats, daemon_clock_ns(CLOCK_MONOTONIC) - start_ns);
     ls->cycles++;
     const double t_s = (double)(now_ns - ls->first_tick_ns) * 1e-9;
     const float vx = d->cycle.inputs.seen[INPUT_STREAM_SPEED] ? inputs_sample(&d->cycle.inputs)->vx_m_s
@@ -294,7 +296,7 @@ static void on_timer(daemon_t *d, loop_state_t *ls)
     }
     ls->ticks += expirations;
     const int64_t tick_ns = ls->first_tick_ns + (int64_t)(ls->ticks - 1u) * d->cycle_ns;
-    cycle_stats_add(&d->stats, daemon_clock_ns(CLOCK_MONOTONIC) - tick_ns);
+    cycle_stats_add(&d->wake_stats, daemon_clock_ns(CLOCK_MONOTONIC) - tick_ns);
     run_cycle(d, ls, tick_ns, expirations > 1u ? FAULT_CYCLE_OVERRUN : 0);
 }
 
@@ -354,6 +356,7 @@ int loop_run(daemon_t *d)
             (unsigned)ls.cycles, (unsigned)d->cycle.rx.frames_ok,
             (unsigned)d->cycle.rx.frames_rejected, (unsigned)d->cycle.inputs.unpaired_halves,
             (unsigned)d->can.rx_dropped, (unsigned)ls.tx_errors);
-    cycle_stats_print(&d->stats, d->log);
+    cycle_stats_print(&d->wake_stats, "wake latency", d->log);
+    cycle_stats_print(&d->compute_stats, "cycle compute (shm poll to frames sent)", d->log);
     return status;
 }
