@@ -35,8 +35,8 @@ from latctl.emulator.bicycle import BicycleModel, BicycleParams, BicycleState
 
 ROOT = Path(__file__).resolve().parents[2]
 STEP = ROOT / "build" / "bin" / "latctl-step"
-TABLE = ROOT / "build" / "tables" / "sedan.bin"
-SEDAN = ROOT / "tables" / "sedan.toml"
+TABLE = ROOT / "build" / "tables" / "sedan-lecture.bin"  # the lecture vehicle: preview 0, Q=I, R=10
+SEDAN = ROOT / "tables" / "sedan-lecture.toml"
 U = 2.0 ** -24
 C = 8.0
 DT = float(np.float32(0.01))  # latctl-step's default --dt, as the float the core gets

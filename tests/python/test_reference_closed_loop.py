@@ -19,14 +19,14 @@ from latctl import lqr, paths, reference as ref, vehicle
 from latctl.emulator.bicycle import BicycleModel, BicycleParams, BicycleState
 
 ROOT = Path(__file__).resolve().parents[2]
-SEDAN_TOML = ROOT / "tables" / "sedan.toml"
+SEDAN_TOML = ROOT / "tables" / "sedan-lecture.toml"  # preview 0: the pure algorithm
 VF = vehicle.load(SEDAN_TOML)
 DT = 0.01      # controller period (s)
 SUBSTEPS = 5   # plant RK4 steps per controller period
 
 
 STEP = ROOT / "build" / "bin" / "latctl-step"
-TABLE = ROOT / "build" / "tables" / "sedan.bin"
+TABLE = ROOT / "build" / "tables" / "sedan-lecture.bin"
 
 
 def drive_circle(radius: float, speed: float, use_ff: bool, controller=None) -> np.ndarray:

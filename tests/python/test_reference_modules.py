@@ -10,7 +10,7 @@ import pytest
 from latctl import lqr, paths, reference as ref, vehicle
 
 ROOT = Path(__file__).resolve().parents[2]
-VF = vehicle.load(ROOT / "tables" / "sedan.toml")
+VF = vehicle.load(ROOT / "tables" / "sedan-lecture.toml")  # preview 0: poses are not moved
 
 
 def exact_gain(vx):
@@ -146,7 +146,7 @@ def test_cycle_path_end_flag():
 
 def test_vehicle_file_values_and_errors(tmp_path):
     vf = vehicle.load(ROOT / "tables" / "sedan.toml")
-    assert vf.chassis.m == 1412 and vf.chassis.cf == -110000 and vf.q == (1, 1, 1, 1)
+    assert vf.chassis.m == 1412 and vf.chassis.cf == -110000 and vf.q == (1, 1, 10, 0)
     assert vf.chassis.iz == float(np.float32(1536.7))  # stored as float32, as the C does
     assert vehicle.load(ROOT / "tables" / "sedan.toml", as_float32=False).chassis.iz == 1536.7
     text = (ROOT / "tables" / "sedan.toml").read_text()

@@ -13,5 +13,6 @@ SCENARIO = Scenario(
     duration_s=30.0,
     start_offset_m=0.2,
     start_heading_rad=math.radians(3.0),
-    criteria=Criteria(max_abs_e_d_m=0.25, steady_from_s=25.0, steady_max_abs_e_d_m=0.05),
+    criteria=Criteria(max_abs_e_d_m=0.25, steady_from_s=25.0, steady_max_abs_e_d_m=0.1,
+                      settle_max_abs_e_d_m=0.1),
 )

@@ -47,10 +47,13 @@ def path_errors(path: Path2D, x: np.ndarray, y: np.ndarray, phi: np.ndarray
             dx, dy = xj - (px[a] + u * sx), yj - (py[a] + u * sy)
             dist = math.hypot(dx, dy)
             if dist < best[0]:
-                th = math.atan2(sy, sx)
-                side = math.copysign(1.0, -math.sin(th) * dx + math.cos(th) * dy)
+                chord = math.atan2(sy, sx)
+                side = math.copysign(1.0, -math.sin(chord) * dx + math.cos(chord) * dy)
+                # the path's own heading, interpolated: a chord's heading is piecewise
+                # constant and would add a sawtooth of half the heading change per point
+                dth = math.remainder(path.theta[a + 1] - path.theta[a], 2 * math.pi)
                 k = path.kappa[a] + u * (path.kappa[a + 1] - path.kappa[a])
-                best = (dist, side * dist, th, k)
+                best = (dist, side * dist, path.theta[a] + u * dth, k)
         e_d[j] = best[1]
         e_phi[j] = math.remainder(phi[j] - best[2], 2 * math.pi)
         kap[j] = best[3]
