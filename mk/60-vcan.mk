@@ -18,6 +18,6 @@ test-vcan: $(VCAN_RUN) $(DEPS_STAMP)
 
 BINS += $(VCAN_RUN)
 TESTS += test-vcan
-HELP_LINES += vcan-run:run-CMD-with-vcan-up:build/bin/vcan-run-[--ifaces-..]-[--mtdram-..]-[--timeout-S]---CMD \
-              vcan-cache:fetch-the-VM-kernel-and-build-its-initramfs \
-              test-vcan:vcan-run-tests-(a-few-VM-boots)
+HELP_LINES += vcan-run:build/bin/vcan-run--ifaces=vcan0,vcan1--mtdram=T:E--timeout=S--CMD:CMD-with-vcan-up \
+              vcan-cache:fetch-the-VM-kernel-and-build-its-initramfs-into-.cache/vcan-vm \
+              test-vcan:vcan-run-tests,-four-VM-boots

@@ -7,7 +7,6 @@ side, so they stay separate and live; a fourth port, "ctl", carries "ready" and 
 from the guest and signal names (INT, TERM, HUP, PIPE) to it. Stdlib only.
 """
 
-import errno
 import os
 import re
 import resource
