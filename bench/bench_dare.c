@@ -17,6 +17,7 @@
 #include <valgrind/callgrind.h>
 
 #include "bench_clock.h"
+#include "bench_path.h"
 #include "dare_online.h"
 #include "lat_cycle.h"
 #include "latq_cycle.h"
@@ -35,7 +36,8 @@
 
 static const float SPEEDS[] = { 1.0f, 5.0f, 10.0f, 30.0f };
 #define N_SPEEDS (sizeof SPEEDS / sizeof SPEEDS[0])
-/* a typical error state for the "steering difference" figure: 0.5 m, 0.1 m/s, 0.05 rad, 0.01 rad/s */
+/* a typical error state for the "steering difference" figure: 0.5 m, 0.1 m/s, 0.05 rad,
+ * 0.01 rad/s */
 static const double E_TYPICAL[LAT_N_STATES] = { 0.5, 0.1, 0.05, 0.01 };
 
 typedef struct {
@@ -53,23 +55,16 @@ static lat_traj_point_t points[N_PTS];
 static latq_traj_point_t qpoints[N_PTS];
 static latq_gain_row_t qrows[1024];
 
-/* y = 1.75·(1 − cos(2πx/120)): a 3.5 m lane change every 60 m */
-static void lane_change(double x, double *y, double *th, double *kap)
-{
-    const double w = 2.0 * M_PI / 120.0, dy = 1.75 * w * sin(w * x);
-    *y = 1.75 * (1.0 - cos(w * x));
-    *th = atan(dy);
-    *kap = 1.75 * w * w * cos(w * x) / pow(1.0 + dy * dy, 1.5);
-}
-
 static void make_drive(bench_t *b, float speed)
 {
     for (uint32_t i = 0; i < N_STATES; i++) {
         double y, th, kap;
         const double x = 5.0 + (double)speed * 0.01 * (double)i;
-        lane_change(x, &y, &th, &kap);
-        b->states[i] = (lat_state_t){ (int32_t)lround(x * 1000.0), (int32_t)lround(y * 1000.0 + 200.0),
-                                      (float)(th + 0.02), speed, 0.0f, (float)(kap * (double)speed) };
+        bench_lane_change(x, &y, &th, &kap);
+        /* 0.2 m left of the path, heading 0.02 rad off */
+        b->states[i] = (lat_state_t){ (int32_t)lround(x * 1000.0),
+                                      (int32_t)lround(y * 1000.0 + 200.0), (float)(th + 0.02),
+                                      speed, 0.0f, (float)(kap * (double)speed) };
     }
 }
 
@@ -210,7 +205,7 @@ static int setup(bench_t *b, const char *veh_path, const char *table_path, vehic
     b->ts = (double)src->table.params.ts_s;
     for (uint32_t i = 0; i < N_PTS; i++) {
         double y, th, kap;
-        lane_change(0.25 * i, &y, &th, &kap);
+        bench_lane_change(0.25 * i, &y, &th, &kap);
         points[i] = (lat_traj_point_t){ (float)(0.25 * i), (float)y, (float)th, (float)kap };
     }
     b->traj = (lat_traj_t){ points, N_PTS, 0, 0, 1 };

@@ -14,6 +14,7 @@
 #include <stdlib.h>
 
 #include "bench_clock.h"
+#include "bench_path.h"
 #include "lat_cycle.h"
 #include "lat_nearest.h"
 #include "latq_cycle.h"
@@ -39,20 +40,12 @@ typedef struct {
     uint32_t cycles;
 } drive_t;
 
-static void lane_change(double x, double *y, double *th, double *kap)
-{
-    const double w = 2.0 * M_PI / 120.0, dy = 1.75 * w * sin(w * x);
-    *y = 1.75 * (1.0 - cos(w * x));
-    *th = atan(dy);
-    *kap = 1.75 * w * w * cos(w * x) / pow(1.0 + dy * dy, 1.5);
-}
-
 /* the cycles cover the path once (up to MAX_CYCLES), so the full search sees every position */
 static bool make_drive(uint32_t n, drive_t *d, lat_traj_point_t *pts, latq_traj_point_t *qpts)
 {
     for (uint32_t i = 0; i < n; i++) {
         double y, th, kap;
-        lane_change(SPACING_M * i, &y, &th, &kap);
+        bench_lane_change(SPACING_M * i, &y, &th, &kap);
         pts[i] = (lat_traj_point_t){ (float)(SPACING_M * i), (float)y, (float)th, (float)kap };
     }
     d->traj = (lat_traj_t){ pts, n, 0, 0, 1 };
@@ -64,9 +57,10 @@ static bool make_drive(uint32_t n, drive_t *d, lat_traj_point_t *pts, latq_traj_
     for (uint32_t c = 0; c < d->cycles; c++) {
         double y, th, kap;
         const double x = STEP_M * c * (length / (STEP_M * d->cycles));
-        lane_change(x, &y, &th, &kap);
-        d->states[c] = (lat_state_t){ (int32_t)lround(x * 1000.0), (int32_t)lround(y * 1000.0 + 300.0),
-                                      (float)th, 10.0f, 0.0f, 0.0f };
+        bench_lane_change(x, &y, &th, &kap);
+        d->states[c] = (lat_state_t){ (int32_t)lround(x * 1000.0),
+                                      (int32_t)lround(y * 1000.0 + 300.0), (float)th, 10.0f,
+                                      0.0f, 0.0f };
         d->qx[c] = (int32_t)lround(ldexp(x, LATQ_POS_FRAC));
         d->qy[c] = (int32_t)lround(ldexp(y + 0.3, LATQ_POS_FRAC));
     }

@@ -14,15 +14,21 @@ BENCH_LIBS = $(COREQ_LIB) $(CONFIG_LIB) $(FLASH_LIB) $(FLASH_BUILTIN_OBJ) $(CORE
 BENCH_DARE := $(BIN)/bench-dare
 BENCH_NEAREST := $(BIN)/bench-nearest
 
-$(BENCH_DARE): bench/bench_dare.c bench/dare_online.c bench/bench_clock.c bench/dare_online.h \
-               bench/bench_clock.h $(BENCH_LIBS) $(COREQ_HDRS)
+BENCH_COMMON := bench/bench_clock.c bench/bench_path.c bench/bench_clock.h bench/bench_path.h
+
+$(BENCH_DARE): bench/bench_dare.c bench/dare_online.c bench/dare_online.h $(BENCH_COMMON) \
+               $(BENCH_LIBS) $(COREQ_HDRS)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(BENCH_INC) $(filter %.c,$^) $(BENCH_LIBS) -o $@ $(LDLIBS)
 
-$(BENCH_NEAREST): bench/bench_nearest.c bench/bench_clock.c bench/bench_clock.h $(BENCH_LIBS) \
-                  $(COREQ_HDRS)
+$(BENCH_NEAREST): bench/bench_nearest.c $(BENCH_COMMON) $(BENCH_LIBS) $(COREQ_HDRS)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(BENCH_INC) $(filter %.c,$^) $(BENCH_LIBS) -o $@ $(LDLIBS)
+
+BENCH_CAN_PROBE := $(BIN)/bench-can-probe
+$(BENCH_CAN_PROBE): bench/can_probe.c
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $< -o $@
 
 .PHONY: bench-cycle-cost bench-nearest bench-table bench-e2e bench-results
 bench-cycle-cost: $(BENCH_DARE) $(BENCH_TABLE) $(DEPS_STAMP)
@@ -34,11 +40,28 @@ bench-nearest: $(BENCH_NEAREST) $(BENCH_TABLE) $(DEPS_STAMP)
 bench-table: $(TABLE_TOOL) $(DEPS_STAMP)
 	$(PY) bench/table_error.py $(TABLE_TOOL) tables/sedan-lecture.toml $(BENCH_DIR)/tables
 
+# Needs latctld and vcan-run (the VM, since this kernel has no CAN); when either is missing or
+# the run fails, 4-e2e.md says so and `make bench` goes on (figures, not tests).
+E2E_CYCLES := 10000
+bench-e2e: $(BENCH_CAN_PROBE) $(BENCH_TABLE) $(DEPS_STAMP)
+	@mkdir -p $(BENCH_DIR)
+	@if [ ! -x $(BIN)/latctld ] || [ ! -x $(BIN)/vcan-run ]; then \
+	    $(PY) bench/e2e_vcan.py skipped "build/bin/latctld or build/bin/vcan-run is missing"; \
+	elif ! $(PY) bench/e2e_vcan.py frames --cycles $(E2E_CYCLES) --out $(BENCH_DIR)/e2e-frames.bin || \
+	     ! $(BIN)/vcan-run --timeout 900 -- $(PY) bench/e2e_vcan.py measure \
+	         --frames $(BENCH_DIR)/e2e-frames.bin --table $(BENCH_TABLE) \
+	         --out $(BENCH_DIR)/e2e.json; then \
+	    $(PY) bench/e2e_vcan.py skipped "the vcan run failed (see the output of make bench-e2e)"; \
+	else \
+	    $(PY) bench/e2e_vcan.py report $(BENCH_DIR)/e2e.json; \
+	fi
+
 bench-results: $(DEPS_STAMP)
 	$(PY) bench/results.py bench/RESULTS.md
 
-BENCHES += bench-cycle-cost bench-nearest bench-table bench-results
+BENCHES += bench-cycle-cost bench-nearest bench-table bench-e2e bench-results
 HELP_LINES += bench-cycle-cost:cycle-with-table-vs-online-DARE-(ns,-instructions) \
               bench-nearest:nearest-point-search-vs-trajectory-length \
               bench-table:table-bytes-vs-interpolation-error \
+              bench-e2e:latctld-on-vcan:rx-stamp-to-STEERING_CMD-latency,-timer-jitter \
               bench-results:join-build/bench/*.md-into-bench/RESULTS.md

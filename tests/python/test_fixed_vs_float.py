@@ -25,7 +25,6 @@ preview time on and off and both θ_r modes.
 """
 
 import io
-import re
 import subprocess
 import zlib
 from pathlib import Path
@@ -34,6 +33,7 @@ import numpy as np
 import pytest
 
 from latctl import fixed_vectors as fv, paths, reference as ref, table_file, vehicle
+from test_core_vs_reference import vehicle_variant  # sedan.toml with controller keys replaced
 
 ROOT = Path(__file__).resolve().parents[2]
 COMPARE = ROOT / "build" / "bin" / "latq-compare"
@@ -49,17 +49,6 @@ COLUMNS = ("delta,delta_ff,e_d,e_d_dot,e_phi,e_phi_dot,k_r,k1,k2,k3,k4,index,fla
 def require(path: Path) -> Path:
     if not path.exists():
         pytest.fail(f"{path.relative_to(ROOT)} is missing: run `make` first")
-    return path
-
-
-def vehicle_file(tmp_path: Path, **values) -> Path:
-    text = SEDAN.read_text()
-    for key, v in values.items():
-        literal = f'"{v}"' if isinstance(v, str) else repr(v)
-        text, n = re.subn(rf"(?m)^{key}\s*=\s*\S+", f"{key} = {literal}", text)
-        assert n == 1, key
-    path = tmp_path / ("vehicle-" + "-".join(f"{k}{v}" for k, v in values.items()) + ".toml")
-    path.write_text(text)
     return path
 
 
@@ -137,7 +126,7 @@ def check(cols: dict, states: list[ref.State], vf: vehicle.VehicleFile, traj: re
                                                                       v.items()) or "default")
 @pytest.mark.parametrize("name", sorted(PATHS))
 def test_fixed_matches_float_and_reference(tmp_path: Path, name: str, variant: dict) -> None:
-    toml = vehicle_file(tmp_path, **variant) if variant else SEDAN
+    toml = vehicle_variant(tmp_path, **variant) if variant else SEDAN
     vf = vehicle.load(toml)
     table = table_file.load(require(TABLE))
     pts = fv.far_away(PATHS[name]())

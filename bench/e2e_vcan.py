@@ -1,0 +1,206 @@
+"""Benchmark 4: latctld end to end on vcan — from the kernel receive timestamp of the frame that
+closes a sample (POSE_HEADING) to the transmit of STEERING_CMD, and the timer's cycle jitter.
+
+  e2e_vcan.py frames --cycles N --out FRAMES.bin      (the vehicle's frames, encoded beforehand)
+  e2e_vcan.py measure --frames FRAMES.bin --out R.json (inside build/bin/vcan-run: needs vcan0)
+  e2e_vcan.py report R.json                            (formats build/bench/4-e2e.md)
+  e2e_vcan.py skipped WHY                              (says in 4-e2e.md why it did not run)
+
+`measure` publishes a straight trajectory to shared memory, starts build/bin/latctld twice —
+`--trigger frame` (each POSE_HEADING runs a cycle at once: the latency figure) and
+`--trigger timer` (the 100 Hz timerfd: the jitter figure) — and plays the vehicle at 100 Hz
+(VEHICLE_SPEED, YAW_RATE, POSE_XY, POSE_HEADING with COUNTER and CRC, encoded beforehand from
+the DBC with cantools and replayed by build/bin/bench-can-probe, bench/can_probe.c), driving
+along 0.2 m off the path at 10 m/s so the daemon engages. The probe's second raw CAN socket
+with SO_TIMESTAMPNS sees every frame on the bus with its kernel receive stamp: on vcan
+the frame a sender transmits is stamped once, as it is looped back, so the stamp of
+POSE_HEADING is the one latctld's socket gets, and the stamp of STEERING_CMD is its transmit
+time. Latency = stamp(first STEERING_CMD after a POSE_HEADING) − stamp(that POSE_HEADING).
+Jitter = the intervals between STEERING_CMD stamps in timer mode minus the 10 ms period; the
+daemon's own wake-latency histogram (printed at exit) is reported beside it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import signal
+import socket
+import struct
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "host_tools" / "python"))
+
+PERIOD_S = 0.01
+SPEED = 10.0
+OFFSET_M = 0.2
+POSE_HEADING_ID, STEERING_CMD_ID = 0x103, 0x200
+CAN_FRAME = struct.Struct("=IB3x8s")
+TRAJ_NAME = "/latctl_bench"
+WARMUP = 100  # cycles left out: start-up and the engage hold
+
+
+def vehicle_frames(samples: int) -> bytes:
+    """`samples` groups of VEHICLE_SPEED, YAW_RATE, POSE_XY, POSE_HEADING (struct can_frame
+    records), encoded from the DBC with cantools and sealed (COUNTER, CRC), moving along +x at
+    SPEED, OFFSET_M to the left of the path."""
+    import cantools
+
+    from latctl.can_checksum import seal
+    db = cantools.database.load_file(str(ROOT / "dbc" / "latctl.dbc"))
+    out = bytearray()
+    for k in range(samples):
+        x = 5.0 + SPEED * PERIOD_S * k
+        for name, sig in (("VEHICLE_SPEED", {"VX": SPEED, "VY": 0.0}),
+                          ("YAW_RATE", {"YAW_RATE": 0.0}),
+                          ("POSE_XY", {"X": round(x, 3), "Y": OFFSET_M}),
+                          ("POSE_HEADING", {"HEADING": 0.0})):
+            msg = db.get_message_by_name(name)
+            payload = msg.encode({**sig, "COUNTER": k % 16, "CHECKSUM": 0})
+            out += CAN_FRAME.pack(msg.frame_id, 8, seal(msg.frame_id, payload))
+    return bytes(out)
+
+
+def publish_trajectory(length_m: float) -> None:
+    from latctl.traj_shm import TrajShmWriter
+    xs = np.arange(0.0, length_m, 1.0)
+    pts = np.column_stack([xs, np.zeros_like(xs), np.zeros_like(xs), np.zeros_like(xs)])
+    with TrajShmWriter(TRAJ_NAME, capacity=len(pts)) as w:
+        w.publish(pts)
+
+
+def run_daemon(trigger: str, frames: Path, table: str) -> tuple[list, str]:
+    """latctld in one trigger mode while bench-can-probe plays the frames at 100 Hz and
+    records POSE_HEADING and STEERING_CMD with their kernel stamps."""
+    log = Path(f"/tmp/latctld-bench-{trigger}.log")
+    stamps = Path(f"/tmp/latctld-bench-{trigger}.csv")
+    with open(log, "w") as f:
+        daemon = subprocess.Popen(
+            [str(ROOT / "build" / "bin" / "latctld"), "--can", "vcan0", "--vehicle",
+             str(ROOT / "tables" / "sedan.toml"), "--table", table, "--traj", TRAJ_NAME,
+             "--trigger", trigger, "--rate", "100", "--traj-stale-ms", "0"],
+            stdout=f, stderr=subprocess.STDOUT)
+    time.sleep(0.5)  # the daemon's socket is bound
+    subprocess.run([str(ROOT / "build" / "bin" / "bench-can-probe"), "vcan0", str(frames), "4",
+                    str(int(PERIOD_S * 1e6)), str(stamps),
+                    f"{POSE_HEADING_ID:#x},{STEERING_CMD_ID:#x}"], check=True)
+    daemon.send_signal(signal.SIGTERM)
+    daemon.wait(timeout=10)
+    rows = np.loadtxt(stamps, delimiter=",", skiprows=1, dtype=np.int64, ndmin=2)
+    events = [(int(i), int(t), bool(b & 1)) for i, t, b in rows]
+    return events, log.read_text()
+
+
+def latencies(events: list) -> tuple[np.ndarray, int]:
+    """In frame mode every POSE_HEADING runs exactly one cycle, which sends exactly one
+    STEERING_CMD: the k-th command answers the k-th POSE_HEADING. Returns the delays (after the
+    warm-up) and how many of those commands had ACTIVE = 1; refuses unequal counts (a lost
+    frame would misalign the pairs)."""
+    heading = [t for i, t, _ in events if i == POSE_HEADING_ID]
+    cmds = [(t, a) for i, t, a in events if i == STEERING_CMD_ID]
+    if len(heading) != len(cmds):
+        raise SystemExit(f"e2e: {len(heading)} POSE_HEADING but {len(cmds)} STEERING_CMD")
+    lat = [c - h for h, (c, _) in zip(heading, cmds)][WARMUP:]
+    return np.array(lat, dtype=float), sum(a for _, a in cmds[WARMUP:])
+
+
+def measure(args: argparse.Namespace) -> int:
+    frames = Path(args.frames)
+    samples = frames.stat().st_size // (4 * CAN_FRAME.size)
+    publish_trajectory(SPEED * PERIOD_S * samples + 200.0)
+    frame_events, frame_log = run_daemon("frame", frames, args.table)
+    timer_events, timer_log = run_daemon("timer", frames, args.table)
+    lat, active = latencies(frame_events)
+    cmd = np.array([s for i, s, _ in timer_events if i == STEERING_CMD_ID], dtype=float)
+    intervals = np.diff(cmd)[WARMUP:]
+    wake = [ln for ln in timer_log.splitlines() if "wake latency" in ln]
+    cpu_flags = Path("/proc/cpuinfo").read_text()
+    result = {
+        "kernel": platform.release(),
+        "in_vm": " hypervisor" in cpu_flags,
+        "cycles": samples - WARMUP,
+        "latency_ns": lat.tolist(),
+        "active_commands": active,
+        "intervals_ns": intervals.tolist(),
+        "daemon_wake": wake[-1] if wake else "",
+        "frame_log_tail": frame_log.splitlines()[-5:],
+        "timer_log_tail": timer_log.splitlines()[-5:],
+    }
+    Path(args.out).write_text(json.dumps(result))
+    return 0
+
+
+def report(args: argparse.Namespace) -> int:
+    sys.path.insert(0, str(ROOT / "bench"))
+    from report import table, write_fragment
+    r = json.loads(Path(args.result).read_text())
+    lat = np.array(r["latency_ns"]) / 1000.0
+    dev = (np.array(r["intervals_ns"]) - PERIOD_S * 1e9) / 1000.0
+    where = (f"in the qemu VM of build/bin/vcan-run (guest kernel {r['kernel']}, TCG software "
+             "emulation: the figures include the emulator's overhead, a real CPU is faster)"
+             if r["in_vm"] else f"natively (kernel {r['kernel']})")
+    if len(lat) == 0 or len(dev) == 0:
+        write_fragment("4-e2e", "## 4. End to end on vcan\n\nNo measurement: latctld sent no "
+                       f"STEERING_CMD ({where}). Daemon log: {r['frame_log_tail']}")
+        return 1
+    q = lambda v, p: f"{np.percentile(v, p):.1f}"  # noqa: E731
+    rows = [
+        ["POSE_HEADING rx stamp → STEERING_CMD tx (frame trigger)", f"{len(lat):,}",
+         q(lat, 50), q(lat, 99), f"{lat.max():.1f}"],
+        ["timer period − 10 ms (STEERING_CMD tx stamps, timer trigger)", f"{len(dev):,}",
+         q(dev, 50), q(dev, 99), f"{dev.max():.1f} (min {dev.min():.1f})"],
+        ["|timer period − 10 ms|", f"{len(dev):,}", q(np.abs(dev), 50), q(np.abs(dev), 99),
+         f"{np.abs(dev).max():.1f}"],
+    ]
+    missed = int(np.sum(dev > 0.5 * PERIOD_S * 1e6))
+    text = "\n\n".join([
+        "## 4. End to end on vcan",
+        f"latctld, measured {where}. The vehicle side (bench/can_probe.c replaying frames encoded "
+        "from the DBC at 100 Hz) and a sniffer socket with kernel receive stamps "
+        "(SO_TIMESTAMPNS) run beside the daemon on vcan0; "
+        f"the first {WARMUP} cycles of each run are left out; {r['active_commands']:,} of the "
+        "frame-trigger commands had ACTIVE = 1. Microseconds:",
+        table(["figure", "cycles", "p50", "p99", "max"], rows),
+        f"Timer periods longer than 1.5 × 10 ms (a tick the daemon could not serve in time, "
+        f"CYCLE_OVERRUN): {missed:,} of {len(dev):,}. The daemon's own wake-up latency after "
+        f"each timer tick: `{r['daemon_wake']}`",
+    ])
+    write_fragment("4-e2e", text)
+    return 0
+
+
+def skipped(args: argparse.Namespace) -> int:
+    sys.path.insert(0, str(ROOT / "bench"))
+    from report import write_fragment
+    write_fragment("4-e2e", f"## 4. End to end on vcan\n\nNot measured: {args.why}")
+    return 0
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    f = sub.add_parser("frames")
+    f.add_argument("--cycles", type=int, default=10000)
+    f.add_argument("--out", required=True)
+    m = sub.add_parser("measure")
+    m.add_argument("--frames", required=True)
+    m.add_argument("--table", default=str(ROOT / "build" / "tables" / "sedan.bin"))
+    m.add_argument("--out", required=True)
+    sub.add_parser("report").add_argument("result")
+    sub.add_parser("skipped").add_argument("why")
+    args = ap.parse_args()
+    if args.cmd == "frames":
+        Path(args.out).write_bytes(vehicle_frames(args.cycles + WARMUP))
+        return 0
+    return {"measure": measure, "report": report, "skipped": skipped}[args.cmd](args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
