@@ -154,8 +154,11 @@ static void log_change(daemon_t *d, loop_state_t *ls, const cycle_output_t *out,
     }
     ls->logged_faults = out->faults;
     char up[256], down[256];
-    fprintf(d->log, "latctld: t=%.3f s %s -> %s", (double)(now_ns - ls->first_tick_ns) * 1e-9,
-            latctl_state_name(was), latctl_state_name(out->state));
+    fprintf(d->log, "latctld: t=%.3f s %s", (double)(now_ns - ls->first_tick_ns) * 1e-9,
+            latctl_state_name(was));
+    if (out->state != was) {
+        fprintf(d->log, " -> %s", latctl_state_name(out->state));
+    }
     if (raised != 0) {
         fprintf(d->log, ", fault +%s", fault_bits_format(raised, up, sizeof up));
     }
