@@ -49,3 +49,24 @@ test-valgrind: $(VG_PLAIN_BINS) $(VG_DIR)/test_table_source $(VG_DIR)/test_table
 
 TESTS += test-valgrind
 HELP_LINES += test-valgrind:every-C-unit-test-(can,shm,daemon,config,flash)-under-valgrind-memcheck
+
+# ---- end to end on vcan: one VM boot runs the whole directory (booting costs up to a minute) --
+ROBUSTNESS_DIR := $(BUILD)/robustness
+SOAK_MINUTES ?= 30
+ROBUSTNESS_SOAK_S ?= 120
+ROBUSTNESS_PYTEST = PYTHONPATH=$(CURDIR)/host_tools/python ROBUSTNESS_OUT=$(CURDIR)/$(ROBUSTNESS_DIR) \
+    $(VCAN_RUN) --timeout $(1) -- $(VENV)/bin/pytest -q -p no:cacheprovider --durations=8
+
+.PHONY: test-robustness soak
+test-robustness: $(LATCTLD) $(VCAN_RUN) $(DEPS_STAMP)
+	@mkdir -p $(ROBUSTNESS_DIR)
+	ROBUSTNESS_SOAK_S=$(ROBUSTNESS_SOAK_S) $(call ROBUSTNESS_PYTEST,1500) tests/robustness
+
+soak: $(LATCTLD) $(VCAN_RUN) $(DEPS_STAMP)
+	@mkdir -p $(ROBUSTNESS_DIR)
+	ROBUSTNESS_SOAK_S=$$(( $(SOAK_MINUTES) * 60 )) \
+	    $(call ROBUSTNESS_PYTEST,$$(( $(SOAK_MINUTES) * 60 + 900 ))) tests/robustness/test_soak.py
+
+TESTS += test-robustness
+HELP_LINES += test-robustness:every-fault-bit-on-vcan,bus-flood,2-min-soak-(one-VM-boot) \
+              soak:latctld-against-the-emulator-for-SOAK_MINUTES-(30):RSS,fds,faults,timing
