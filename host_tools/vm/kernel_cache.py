@@ -80,6 +80,13 @@ def newest_kernel_package(root: Path) -> str:
     return package
 
 
+def _apt_update() -> None:
+    cmd = ["apt-get", "update", "-qq"]
+    if os.geteuid() != 0:
+        cmd.insert(0, "sudo")
+    subprocess.run(cmd, stdout=subprocess.DEVNULL)
+
+
 def _ask_apt() -> str:
     try:
         out = subprocess.run(["apt-cache", "depends", META_PACKAGE], check=True,
@@ -267,28 +274,36 @@ def prepare(cache_root: Path = None, log=sys.stderr):
     """Return (vmlinuz, initramfs) paths, downloading/building whatever is missing or stale.
 
     Safe to call from several processes at once (a lock file serialises the builders). Prints
-    one progress line to `log` when it has to build something.
+    one progress line to `log` when it has to build something; runs `apt-get update` if apt
+    does not know or can no longer fetch the kernel package.
     """
     root = Path(cache_root) if cache_root else default_cache_root()
     root.mkdir(parents=True, exist_ok=True)
     with open(root / ".lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
-        started = time.monotonic()
         built = False
         try:
             package = newest_kernel_package(root)
         except CacheError:
             cached = sorted(root.glob("6.1.0-*-amd64/package"))
-            if not cached:
-                raise
-            package = cached[-1].read_text().strip()
+            if cached:
+                package = cached[-1].read_text().strip()
+            else:
+                _apt_update()  # a fresh machine may have no package lists yet
+                package = newest_kernel_package(root)
         kdir = root / PACKAGE_RE.match(package).group(1)
         layout = kdir / "layout"
         if not layout.exists() or layout.read_text().strip() != CACHE_LAYOUT:
             print(f"vcan-run: first use: fetching {package} and building the VM initramfs "
-                  f"into {root} ...", file=log, flush=True)
+                  f"into {root} (about 20 s, once) ...", file=log, flush=True)
             built = True
-            _extract_kernel(package, kdir)
+            try:
+                _extract_kernel(package, kdir)
+            except CacheError:
+                _apt_update()  # stale lists name a package the mirror no longer has
+                package = newest_kernel_package(root)
+                kdir = root / PACKAGE_RE.match(package).group(1)
+                _extract_kernel(package, kdir)
         initramfs = kdir / f"initramfs-{_initramfs_key(kdir)}.gz"
         if not initramfs.exists():
             if not built:
@@ -299,17 +314,14 @@ def prepare(cache_root: Path = None, log=sys.stderr):
                 if time.time() - old.stat().st_mtime > STALE_AFTER_S:
                     old.unlink()
             _write_initramfs(kdir, initramfs)
-        if built:
-            print(f"vcan-run: VM cache ready in {time.monotonic() - started:.1f} s", file=log,
-                  flush=True)
         vmlinux = kdir / "vmlinux"
         return (vmlinux if vmlinux.exists() else kdir / "vmlinuz"), initramfs
 
 
 if __name__ == "__main__":
+    t0 = time.monotonic()
     try:
         kernel, initrd = prepare()
     except CacheError as exc:
         sys.exit(f"vcan-vm cache: {exc}")
-    print(kernel)
-    print(initrd)
+    print(f"vcan-vm cache: {kernel} and {initrd} ready ({time.monotonic() - t0:.1f} s)")

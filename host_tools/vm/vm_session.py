@@ -65,7 +65,7 @@ def _resolve(cmd0: str):
     return shutil.which(cmd0, path=os.environ.get("PATH", os.defpath))
 
 
-def _write_job(job: Path, cmd, ifaces) -> None:
+def _write_job(job: Path, cmd, path: str, ifaces) -> None:
     """job.sh, run by busybox ash under `env -i`: limits, cwd, the caller's env, then exec."""
     shutil.copy2(GUEST_SCRIPT, job / "guest-run.sh")
     (job / "vm.conf").write_text(f"ifaces={shlex.quote(' '.join(ifaces))}\n"
@@ -77,11 +77,7 @@ def _write_job(job: Path, cmd, ifaces) -> None:
     # exported functions) are left out.
     lines.append("unset PATH PWD OLDPWD SHLVL")
     lines += [f"export {k}={q(v)}" for k, v in os.environ.items() if SHELL_NAME.match(k)]
-    path = _resolve(cmd[0])
-    if path is None:
-        lines += [f"echo {q('vcan-run: ' + cmd[0] + ': command not found')} >&2", "exit 127"]
-    else:
-        lines.append(f"exec -a {q(cmd[0])} {q(path)} " + " ".join(q(a) for a in cmd[1:]))
+    lines.append(f"exec -a {q(cmd[0])} {q(path)} " + " ".join(q(a) for a in cmd[1:]))
     (job / "job.sh").write_text("\n".join(lines) + "\n")
 
 
@@ -254,6 +250,10 @@ class _Session:
 
 def run(cmd, ifaces, mtdram=None, timeout=None, debug=False) -> int:
     """Run `cmd` in the VM with `ifaces` (vcan) up; return its exit status (124 on timeout)."""
+    path = _resolve(cmd[0])
+    if path is None:  # no boot needed to say so
+        print(f"vcan-run: {cmd[0]}: command not found", file=sys.stderr)
+        return 127
     try:
         kernel, initrd = kernel_cache.prepare()
     except kernel_cache.CacheError as exc:
@@ -270,7 +270,7 @@ def run(cmd, ifaces, mtdram=None, timeout=None, debug=False) -> int:
             session.kill()
 
     try:
-        _write_job(job, cmd, ifaces)
+        _write_job(job, cmd, path, ifaces)
         session.listen()
         for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
             signal.signal(s, on_signal)
