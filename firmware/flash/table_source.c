@@ -180,6 +180,13 @@ bool table_source_load(const char *spec, table_source_t *out, char *err, size_t 
         }
         if (ok && !is_table_file) {
             ok = load_slots(out, spec, err, err_len);
+            if (!ok && S_ISREG(st.st_mode)) {
+                /* a table file with a damaged start would otherwise read as a bad slot image */
+                char as_image[256];
+                snprintf(as_image, sizeof as_image, "%s", err);
+                snprintf(err, err_len, "%s: not a gain table (no \"%s\" magic) nor a slot image "
+                         "(%s)", spec, LAT_TABLE_MAGIC, as_image);
+            }
         }
     }
     if (!ok) {

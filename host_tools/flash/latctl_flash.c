@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "flash_posix_dev.h"
 #include "flash_slots.h"
@@ -173,12 +174,20 @@ static int write_table(flash_posix_t *dev, const char *path, const table_source_
     };
     const flash_dev_t *const use = o->pause ? &pausing_dev : &dev->dev;
     flash_slots_t after;
+    struct timespec t0, t1;
+    const bool timed = clock_gettime(CLOCK_MONOTONIC, &t0) == 0;
     const flash_status_t st = flash_slots_write(use, t->bytes, (uint32_t)t->len, &after);
     if (st != FLASH_OK) {
         return device_error(path, dev, st);
     }
-    printf("wrote %zu bytes to slot %c of %s, sequence %u, verified\n", t->len,
+    printf("wrote %zu bytes to slot %c of %s, sequence %u, verified", t->len,
            SLOT_NAMES[after.active], path, after.slot[after.active].sequence);
+    if (timed && clock_gettime(CLOCK_MONOTONIC, &t1) == 0) {
+        const double ms = (double)(t1.tv_sec - t0.tv_sec) * 1e3 +
+                          (double)(t1.tv_nsec - t0.tv_nsec) * 1e-6;
+        printf(" (erase, program, read back: %.1f ms)", ms);
+    }
+    printf("\n");
     return 0;
 }
 

@@ -127,10 +127,13 @@ def test_write_verify_and_cross_check_with_mtd_debug(tmp_path: Path, erase_bytes
     # the dump, as an image file, reads the same through latctl-flash
     (tmp_path / "dump.img").write_bytes(image2)
     assert info_active(tmp_path / "dump.img") == ("B", 2)
+    in_process = re.search(r"read back: ([0-9.]+) ms", w.stdout)
+    assert in_process, w.stdout
     with capsys.disabled():
-        print(f"\n  mtdram 1 MiB / 64 KiB: write {len(table)} B {1e3 * (t1 - t0):.0f} ms, "
-              f"verify {1e3 * (t2 - t1):.0f} ms (wall; starting the process alone: "
-              f"{1e3 * (t0 - ts):.0f} ms)")
+        print(f"\n  mtdram 1 MiB / 64 KiB: write {len(table)} B {in_process.group(1)} ms in "
+              f"latctl-flash; wall: write {1e3 * (t1 - t0):.0f} ms, "
+              f"verify {1e3 * (t2 - t1):.0f} ms, starting the process alone "
+              f"{1e3 * (t0 - ts):.0f} ms")
 
 
 def kill_write_at(table: Path, target: int) -> int:
@@ -218,9 +221,11 @@ def test_refusals_leave_the_partition_untouched(tmp_path: Path):
     assert dump(tmp_path) == before
 
 
-def run_lane_change(table: Path, out: Path) -> tuple[list[str], list[list[str]]]:
-    """latctl-scenario's ISO lane change against the real latctld with --table `table`;
-    returns the emulator's CSV and the daemon's trace (minus its clock column) as text."""
+def run_lane_change(table: Path, out: Path) -> tuple[list[str], list[list[str]], int]:
+    """latctl-scenario's ISO lane change against the real latctld with --table `table`.
+    Returns the emulator's CSV and the daemon's trace (minus its clock column) as text, and how
+    many more cycles the trace has than the run: the warm-up, which the harness repeats when
+    latctld answers its start sample late (so it varies with the machine's load)."""
     r = subprocess.run([str(REPO / ".venv" / "bin" / "latctl-scenario"), "run", "iso-dlc-60",
                         "--table", str(table), "--no-plot", "--out", str(out)],
                        capture_output=True, text=True, timeout=1200)
@@ -228,7 +233,7 @@ def run_lane_change(table: Path, out: Path) -> tuple[list[str], list[list[str]]]
     emulator = (out / "iso-dlc-60.csv").read_text().splitlines()
     trace = [row.split(",")[1:] for row in (out / "iso-dlc-60.trace.csv").read_text().splitlines()]
     assert len(emulator) > 900 and len(trace) > 900
-    return emulator, trace
+    return emulator, trace, len(trace) - len(emulator)
 
 
 def test_daemon_on_the_partition_steers_exactly_as_with_the_file_table(tmp_path: Path):
@@ -239,10 +244,16 @@ def test_daemon_on_the_partition_steers_exactly_as_with_the_file_table(tmp_path:
     slot_bytes = mtd_info()["size"] // 2
     flip_one_bit(slot_bytes + 32 + 300)
     assert info_active(MTD) == ("A", 1)
-    file_csv, file_trace = run_lane_change(TABLE, tmp_path / "file")
-    mtd_csv, mtd_trace = run_lane_change(MTD, tmp_path / "mtd")
+    file_csv, file_trace, file_warmup = run_lane_change(TABLE, tmp_path / "file")
     k = file_trace[0].index("k1")
     assert any(float(row[k]) != 0.0 for row in file_trace[1:])  # gains were looked up
+    # Lock-step runs repeat exactly when their warm-ups took as many cycles: run again (at most
+    # twice) when the harness's warm-up differed, then demand identity.
+    for attempt in range(3):
+        mtd_csv, mtd_trace, mtd_warmup = run_lane_change(MTD, tmp_path / f"mtd{attempt}")
+        if mtd_warmup == file_warmup:
+            break
+    assert mtd_warmup == file_warmup, "warm-ups never took the same number of cycles"
     assert mtd_trace == file_trace  # same gains, errors, δ, state and faults every cycle
     assert mtd_csv == file_csv      # hence the same steering and the same vehicle path
 

@@ -197,6 +197,12 @@ static void test_invalid_table_files_are_refused_with_the_reason(void **state)
     assert_false(table_source_load(path, &s, err, sizeof err));
     assert_non_null(strstr(err, "bad size"));
 
+    memcpy(bad, other.bytes, other.len);
+    bad[0] ^= 0x01u; /* the magic: neither a table nor a slot image */
+    write_file(path, bad, other.len);
+    assert_false(table_source_load(path, &s, err, sizeof err));
+    assert_non_null(strstr(err, "not a gain table (no \"LQRK\" magic)"));
+
     assert_false(table_source_load(scratch_path("missing.bin"), &s, err, sizeof err));
     assert_non_null(strstr(err, strerror(ENOENT)));
 }
