@@ -1,7 +1,7 @@
 # mk/40-daemon.mk — latctld, the SocketCAN daemon (firmware/daemon/), and its cmocka tests.
-#   $(LATCTLD)                 the daemon: daemon objects + vehicle_file + CAN, shm, flash
-#                              (table sources), core libraries
-#   test-unit-daemon           tests/unit/daemon/: inputs, faults, frame checks, cycle, traj input
+#   $(LATCTLD)                 the daemon: daemon objects + vehicle_file + the app (per-cycle
+#                              logic), CAN, shm, flash (table sources), core libraries
+#   test-unit-daemon           tests/unit/daemon/: trajectory input on real shm
 #   test-unit-daemon-asan      the same under ASan+UBSan, no recovery
 # The CLI / start-up error / vcan smoke tests are tests/python/test_latctld_cli.py (test-python).
 #
@@ -18,9 +18,9 @@ DAEMON_OBJ := $(patsubst firmware/daemon/%.c,$(OBJ)/daemon/%.o,$(DAEMON_SRC))
 # The vehicle-file parser is one source file with no library of its own: build it here.
 DAEMON_CONFIG_SRC := firmware/config/vehicle_file.c
 DAEMON_CONFIG_OBJ := $(OBJ)/daemon/config/vehicle_file.o
-DAEMON_INC = -Ifirmware/daemon $(CORE_INC) -Ifirmware/config $(CAN_INC) $(SHM_INC) $(FLASH_INC)
+DAEMON_INC = -Ifirmware/daemon $(APP_INC) $(CORE_INC) -Ifirmware/config $(CAN_INC) $(SHM_INC) $(FLASH_INC)
 
-$(OBJ)/daemon/%.o: firmware/daemon/%.c $(DAEMON_HDRS) $(CAN_GEN_HDRS) $$(FLASH_HDRS) $(SHM_HDRS)
+$(OBJ)/daemon/%.o: firmware/daemon/%.c $(DAEMON_HDRS) $(APP_HDRS) $(CAN_GEN_HDRS) $$(FLASH_HDRS) $(SHM_HDRS)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(DAEMON_INC) -c $< -o $@
 
@@ -28,18 +28,18 @@ $(DAEMON_CONFIG_OBJ): $(DAEMON_CONFIG_SRC) $(DAEMON_HDRS)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(CORE_INC) -Ifirmware/config -c $< -o $@
 
-$(LATCTLD): $(DAEMON_OBJ) $(DAEMON_CONFIG_OBJ) $(CAN_LIB) $(SHM_LIB) $$(FLASH_LIB) \
+$(LATCTLD): $(DAEMON_OBJ) $(DAEMON_CONFIG_OBJ) $(APP_LIB) $(CAN_LIB) $(SHM_LIB) $$(FLASH_LIB) \
             $$(FLASH_BUILTIN_OBJ) $(CORE_LIB)
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(DAEMON_OBJ) $(DAEMON_CONFIG_OBJ) $(CAN_LIB) $(SHM_LIB) $(FLASH_LIB) \
+	$(CC) $(CFLAGS) $(DAEMON_OBJ) $(DAEMON_CONFIG_OBJ) $(APP_LIB) $(CAN_LIB) $(SHM_LIB) $(FLASH_LIB) \
 	    $(FLASH_BUILTIN_OBJ) $(CORE_LIB) $(LDLIBS) -o $@
 
 # ---- tests ----------------------------------------------------------------------------------
-# Each test links the daemon's pure modules (no main, loop, sockets) and the sources of the
-# layers under them, so the ASan flavour instruments everything it runs.
-DAEMON_TEST_NAMES := test_faults test_inputs test_frame_rx test_cycle test_traj_input
-DAEMON_TEST_UNITS := $(addprefix firmware/daemon/,fault_bits.c faults.c inputs.c frame_rx.c \
-                     output.c cycle.c traj_input.c cycle_stats.c)
+# Each test links the daemon modules it needs (no main, loop, sockets) and the sources of the
+# layers under them, so the ASan flavour instruments everything it runs. The per-cycle logic's
+# own tests are test-unit-app (mk/35-app.mk).
+DAEMON_TEST_NAMES := test_traj_input
+DAEMON_TEST_UNITS := $(addprefix firmware/daemon/,traj_input.c cycle_stats.c) $(APP_SRC)
 DAEMON_TEST_SRC = $(DAEMON_TEST_UNITS) $(DAEMON_CONFIG_SRC) $(CAN_SRC) $(CAN_GEN_SRC) $(SHM_SRC) \
                   $(CORE_SRC)
 DAEMON_TEST_DIR := $(BUILD)/tests/daemon
@@ -65,5 +65,5 @@ test-unit-daemon-asan: $(addprefix $(DAEMON_ASAN_DIR)/,$(DAEMON_TEST_NAMES))
 BINS += $(LATCTLD)
 TESTS += test-unit-daemon test-unit-daemon-asan
 HELP_LINES += $(LATCTLD):the-CAN-daemon-(latctld---help) \
-              test-unit-daemon:cmocka-inputs,faults,frame-checks,cycle,trajectory-input \
+              test-unit-daemon:cmocka-trajectory-input-on-real-shm \
               test-unit-daemon-asan:the-same-under-ASan+UBSan

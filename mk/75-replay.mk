@@ -4,14 +4,13 @@
 LATCTL_REPLAY := $(BIN)/latctl-replay
 REPLAY_SRC := host_tools/replay/latctl_replay.c host_tools/replay/candump_log.c \
               host_tools/common/traj_csv.c
-REPLAY_APP_OBJ := $(addprefix $(OBJ)/daemon/,cycle.o inputs.o faults.o frame_rx.o output.o fault_bits.o)
-REPLAY_INC := -Ihost_tools/replay -Ihost_tools/common -Ifirmware/daemon $(CORE_INC) -Ifirmware/config \
+REPLAY_INC := -Ihost_tools/replay -Ihost_tools/common $(APP_INC) $(CORE_INC) -Ifirmware/config \
               $(CAN_INC) $(FLASH_INC)
 
 $(LATCTL_REPLAY): $(REPLAY_SRC) $(wildcard host_tools/replay/*.h host_tools/common/*.h) \
-                  $(REPLAY_APP_OBJ) $(DAEMON_CONFIG_OBJ) $(CAN_LIB) $(FLASH_LIB) $(FLASH_BUILTIN_OBJ) $(CORE_LIB)
+                  $(APP_LIB) $(DAEMON_CONFIG_OBJ) $(CAN_LIB) $(FLASH_LIB) $(FLASH_BUILTIN_OBJ) $(CORE_LIB)
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(REPLAY_INC) $(REPLAY_SRC) $(REPLAY_APP_OBJ) $(DAEMON_CONFIG_OBJ) \
+	$(CC) $(CFLAGS) $(REPLAY_INC) $(REPLAY_SRC) $(APP_LIB) $(DAEMON_CONFIG_OBJ) \
 	    $(FLASH_LIB) $(FLASH_BUILTIN_OBJ) $(CAN_LIB) $(CORE_LIB) $(LDLIBS) -o $@
 
 BINS += $(LATCTL_REPLAY)

@@ -14,9 +14,9 @@ FUZZ_TEST_SECONDS ?= 20
 FUZZ_DIR := $(BUILD)/fuzz
 FUZZ_TARGETS := fuzz_can_rx fuzz_traj_shm fuzz_table fuzz_vehicle_file fuzz_core_cycle
 
-FUZZ_APP_SRC := firmware/daemon/frame_rx.c firmware/daemon/inputs.c firmware/daemon/fault_bits.c
+FUZZ_APP_SRC := firmware/app/frame_rx.c firmware/app/inputs.c firmware/app/fault_bits.c
 fuzz_can_rx_SRC := $(CAN_SRC) $(CAN_GEN_SRC) $(FUZZ_APP_SRC)
-fuzz_can_rx_INC := $(CAN_INC) $(CORE_INC) -Ifirmware/daemon
+fuzz_can_rx_INC := $(CAN_INC) $(CORE_INC) $(APP_INC)
 fuzz_traj_shm_SRC := $(SHM_SRC)
 fuzz_traj_shm_INC := $(SHM_INC) $(CORE_INC)
 fuzz_table_SRC := $(CORE_SRC)

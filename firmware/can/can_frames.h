@@ -111,7 +111,7 @@ typedef enum {
 
 typedef struct {
     can_latctl_state_t state;
-    uint16_t faults;         /**< FAULTS bitmask (bit numbers in firmware/daemon/fault_bits.h) */
+    uint16_t faults;         /**< FAULTS bitmask (bit numbers in firmware/app/fault_bits.h) */
     float lat_error_m;       /**< e_d; saturated to -32.767..32.767; NaN is sent as 0 */
     float heading_error_rad; /**< e_φ; saturated to -3.1416..3.1416; NaN is sent as 0 */
 } can_latctl_status_t;

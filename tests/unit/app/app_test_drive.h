@@ -1,17 +1,17 @@
 /*
- * daemon_test_drive.h — drive cycle_t (firmware/daemon/cycle.h) sample by sample, as the loop
+ * app_test_drive.h — drive cycle_t (firmware/app/cycle.h) sample by sample, as the loop
  * does in frame mode, with the default vehicle and table and a straight trajectory along +x;
  * the car runs 0.5 m left of it at 10 m/s. A per-sample injection says what to do wrong.
  * Header-only, for test_cycle.c.
  */
-#ifndef DAEMON_TEST_DRIVE_H
-#define DAEMON_TEST_DRIVE_H
+#ifndef APP_TEST_DRIVE_H
+#define APP_TEST_DRIVE_H
 
 #include <stdio.h>
 #include <stdlib.h>
 
 #include "cycle.h"
-#include "daemon_test_frames.h"
+#include "app_test_frames.h"
 #include "vehicle_file.h"
 
 #define DRIVE_T_NS 10000000ll
@@ -107,4 +107,4 @@ static inline drive_result_t drive_step(drive_t *d, const drive_injection_t *inj
     return r;
 }
 
-#endif /* DAEMON_TEST_DRIVE_H */
+#endif /* APP_TEST_DRIVE_H */

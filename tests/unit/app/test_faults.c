@@ -1,4 +1,4 @@
-/* test_faults.c — the engagement state machine (firmware/daemon/faults.h). */
+/* test_faults.c — the engagement state machine (firmware/app/faults.h). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>

@@ -1,5 +1,5 @@
 /*
- * test_cycle.c — one control cycle end to end without sockets (firmware/daemon/cycle.h): every
+ * test_cycle.c — one control cycle end to end without sockets (firmware/app/cycle.h): every
  * fault gives the documented outputs. Frames in are packed by the DBC-generated codec, frames
  * out unpacked by it.
  *
@@ -15,7 +15,7 @@
 
 #include <cmocka.h>
 
-#include "daemon_test_drive.h"
+#include "app_test_drive.h"
 #include "fault_bits.h"
 
 static int setup(void **state)

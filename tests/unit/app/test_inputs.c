@@ -1,4 +1,4 @@
-/* test_inputs.c — sample assembly and stream ages (firmware/daemon/inputs.h). */
+/* test_inputs.c — sample assembly and stream ages (firmware/app/inputs.h). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>

@@ -1,5 +1,5 @@
 /* test_frame_rx.c — input frames in: checks, counter policy, what closes a sample
- * (firmware/daemon/frame_rx.h). Frames are packed by the DBC-generated codec. */
+ * (firmware/app/frame_rx.h). Frames are packed by the DBC-generated codec. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -7,7 +7,7 @@
 
 #include <cmocka.h>
 
-#include "daemon_test_frames.h"
+#include "app_test_frames.h"
 #include "fault_bits.h"
 #include "frame_rx.h"
 

@@ -1,11 +1,11 @@
 /*
- * daemon_test_frames.h — input frames for the daemon's unit tests, packed by the codec that
+ * app_test_frames.h — input frames for the daemon's unit tests, packed by the codec that
  * cantools generates from dbc/latctl.dbc (no bit positions here) with the CHECKSUM computed by
  * the CAN layer's CRC (itself checked against crccheck in tests/python/test_crc.py), and the
  * output frames unpacked the same way. Header-only: each test includes it once.
  */
-#ifndef DAEMON_TEST_FRAMES_H
-#define DAEMON_TEST_FRAMES_H
+#ifndef APP_TEST_FRAMES_H
+#define APP_TEST_FRAMES_H
 
 #include <stdbool.h>
 #include <stdint.h>
@@ -101,4 +101,4 @@ static inline test_status_t test_unpack_status(const uint8_t data[8])
                            can_checksum_matches(LATCTL_LATCTL_STATUS_FRAME_ID, data)};
 }
 
-#endif /* DAEMON_TEST_FRAMES_H */
+#endif /* APP_TEST_FRAMES_H */

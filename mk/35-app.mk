@@ -1,0 +1,48 @@
+# mk/35-app.mk — firmware/app/: latctld's per-cycle logic between socket and socket (frame checks,
+# sample assembly, fault state machine, one cycle around the core, the output frames). No I/O
+# and no clock, so the daemon, latctl-replay and the fuzzers run the very same code.
+#   APP_LIB + APP_INC      link $(APP_LIB) $(CAN_LIB) $(CORE_LIB) -lm
+#   test-unit-app          tests/unit/app/ (cmocka; frames packed by the DBC-generated codec)
+#   test-unit-app-asan     the same under ASan+UBSan, no recovery
+
+APP_SRC := $(sort $(wildcard firmware/app/*.c))
+APP_HDRS := $(wildcard firmware/app/*.h)
+APP_OBJ := $(patsubst firmware/app/%.c,$(OBJ)/app/%.o,$(APP_SRC))
+APP_LIB := $(BUILD)/lib/liblatapp.a
+APP_INC := -Ifirmware/app
+
+$(OBJ)/app/%.o: firmware/app/%.c $(APP_HDRS) $(wildcard firmware/core/*.h) $(CAN_GEN_HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(APP_INC) $(CORE_INC) $(CAN_INC) -c $< -o $@
+
+$(APP_LIB): $(APP_OBJ)
+	@mkdir -p $(@D)
+	$(AR) rcs $@ $^
+
+APP_TEST_NAMES := test_faults test_inputs test_frame_rx test_cycle
+APP_TEST_SRC = $(APP_SRC) firmware/config/vehicle_file.c $(CAN_SRC) $(CAN_GEN_SRC) $(CORE_SRC)
+APP_TEST_INC = $(APP_INC) $(CORE_INC) $(CAN_INC) -Ifirmware/config -Itests/unit/app
+APP_TEST_DIR := $(BUILD)/tests/app
+APP_ASAN_DIR := $(BUILD)/tests/app-asan
+APP_TEST_DEPS = $(wildcard tests/unit/app/*.h) $(APP_TEST_SRC) $(APP_HDRS) $(CAN_GEN_HDRS)
+
+$(APP_TEST_DIR)/test_%: tests/unit/app/test_%.c $(APP_TEST_DEPS)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(APP_TEST_INC) $< $(APP_TEST_SRC) -lcmocka $(LDLIBS) -o $@
+$(APP_ASAN_DIR)/test_%: tests/unit/app/test_%.c $(APP_TEST_DEPS)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer \
+	    $(APP_TEST_INC) $< $(APP_TEST_SRC) -lcmocka $(LDLIBS) -o $@
+
+APP_TEST_BINS := $(addprefix $(APP_TEST_DIR)/,$(APP_TEST_NAMES))
+
+.PHONY: test-unit-app test-unit-app-asan
+test-unit-app: $(APP_TEST_BINS)
+	@set -e; for t in $^; do echo "-- $$t"; $$t; done
+test-unit-app-asan: $(addprefix $(APP_ASAN_DIR)/,$(APP_TEST_NAMES))
+	@set -e; for t in $^; do echo "-- $$t"; ASAN_OPTIONS=detect_leaks=1 $$t; done
+
+BINS += $(APP_LIB)
+TESTS += test-unit-app test-unit-app-asan
+HELP_LINES += test-unit-app:cmocka-inputs,faults,frame-checks,one-cycle-(firmware/app) \
+              test-unit-app-asan:the-same-under-ASan+UBSan
