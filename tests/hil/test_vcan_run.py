@@ -3,11 +3,12 @@
 Each VM boot costs seconds, so the assertions are grouped into four runs:
   1. the probe (vcan_probe.py) on vcan0+vcan1 with mtdram: streams, status 42, cwd, env,
      can-utils and python-can frames, POSIX shm, multicast on lo, /dev/mtd0 geometry
-  2. stdin passed through, default interface set, status 3
+  2. stdin passed through, default interface set, status 3, and a nested vcan-run in the VM
+     (whose kernel has vcan) checks the native path and its --timeout
   3. live output and signal forwarding: SIGTERM reaches the command, which exits 0
   4. --timeout: 124 and a message naming the timeout
 On a kernel with CAN, vcan-run runs natively; then run 1's mtdram still needs the VM and the
-others check the native path.
+others check the native path (run 2 then leaves a vcan7 on the host, as native runs do).
 """
 import json
 import os
@@ -99,12 +100,28 @@ def test_mtdram_has_the_requested_geometry(probe):
                                     "read_back_equal": True}
 
 
-def test_stdin_default_interface_and_status_3():
-    script = 'read -r line; echo "got:$line"; ls /sys/class/net; exit 3'
+def up_flag(line: str) -> list:
+    """Name and whether UP is among the flags, from a line of `ip -br link show`."""
+    words = line.split()
+    return [words[0], "UP" in words[-1].strip("<>").split(",")]
+
+
+def test_stdin_default_interface_native_path_and_status_3():
+    """Inside the VM the kernel has vcan, so a nested vcan-run takes the native path."""
+    nested = f"{VCAN_RUN} --native"
+    script = ('read -r line; echo "got:$line"; ip -br link show vcan0; '
+              f'{nested} --ifaces vcan0,vcan7 -- sh -c "ip -br link show vcan7; exit 5"; '
+              'echo "native:$?"; '
+              f'{nested} --timeout 1 -- sleep 30; echo "native-timeout:$?"; exit 3')
     run = vcan_run("--", "sh", "-c", script, input="hello over stdin\n")
     assert run.returncode == 3, run.stderr
-    assert run.stdout.splitlines() == ["got:hello over stdin", "lo", "vcan0"]
-    assert run.stderr == ""
+    lines = run.stdout.splitlines()
+    assert len(lines) == 5, run.stdout
+    assert lines[0] == "got:hello over stdin"
+    assert up_flag(lines[1]) == ["vcan0", True]
+    assert up_flag(lines[2]) == ["vcan7", True]
+    assert lines[3:] == ["native:5", "native-timeout:124"]
+    assert run.stderr.startswith("vcan-run: timeout:") and run.stderr.count("\n") == 1
 
 
 def test_output_is_live_and_sigterm_is_forwarded():
