@@ -17,15 +17,19 @@ void latq_cycle_reset(latq_ctx_t *ctx)
     memset(ctx, 0, sizeof *ctx);
 }
 
-/* map mm − origin mm → local metres Q16: ·2^16/1000 = ·8192/125, rounded half away from 0 */
+/* map mm − origin mm → local metres Q16, ·2^16/1000 rounded half away from 0, in 32-bit
+ * arithmetic: |d| = 1000·a + b gives a·2^16 + round(b·8192/125), exact; false (refused) at
+ * LATQ_POS_LIMIT (16 384 m) or more */
 static bool local_q16(int32_t map_mm, int32_t origin_mm, int32_t *out)
 {
-    const int64_t scaled = ((int64_t)map_mm - origin_mm) * (1 << (LATQ_POS_FRAC - 3));
-    const int64_t q = (scaled >= 0 ? scaled + 62 : scaled - 62) / 125;
-    if (q > INT32_MAX || q < INT32_MIN) {
+    const int64_t d = (int64_t)map_mm - origin_mm;
+    const int64_t limit_mm = 16384000;
+    if (d >= limit_mm || d <= -limit_mm) {
         return false;
     }
-    *out = (int32_t)q;
+    const uint32_t mag = (uint32_t)(d < 0 ? -d : d);
+    const uint32_t q = (mag / 1000u << LATQ_POS_FRAC) + ((mag % 1000u) * 8192u + 62u) / 125u;
+    *out = d < 0 ? -(int32_t)q : (int32_t)q;
     return true;
 }
 

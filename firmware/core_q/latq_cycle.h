@@ -20,7 +20,7 @@ void latq_cycle_reset(latq_ctx_t *ctx);
  * differences, all on inputs the float core would take:
  * - the state's float fields are converted exactly (latq_from_f32): φ (any finite value) to a
  *   binary angle, vx, vy to Q20 (|v| < 2048 m/s), φ̇ to Q24 (|φ̇| < 128 rad/s); a value outside
- *   its format, or a pose 32 768 m or more from the trajectory origin, is refused like a
+ *   its format, or a pose 16 384 m or more from the trajectory origin, is refused like a
  *   non-finite one (LAT_FLAG_BAD_INPUT, everything else zero, output held, ctx untouched);
  * - dt_s outside (0, 128) s sets LAT_FLAG_BAD_INPUT and holds (the float core: not finite > 0);
  * - the trajectory was validated when converted, so a NaN point cannot reach the cycle;

@@ -3,11 +3,12 @@
 
 #include "lat_nearest.h"
 
-static uint64_t square_clamped(int64_t d)
+/* both positions lie within ±LATQ_POS_LIMIT, so the difference fits an int32 and each square
+ * a uint64 below 2^62: one 32×32→64 multiply per coordinate */
+static uint64_t square(int32_t a, int32_t b)
 {
-    const int64_t lim = INT32_MAX;
-    const int64_t c = d > lim ? lim : d < -lim ? -lim : d;
-    return (uint64_t)(c * c);
+    const int32_t d = a - b;
+    return (uint64_t)((int64_t)d * d);
 }
 
 latq_nearest_t latq_nearest_in_range(const latq_traj_point_t *points, uint32_t first,
@@ -15,8 +16,7 @@ latq_nearest_t latq_nearest_in_range(const latq_traj_point_t *points, uint32_t f
 {
     latq_nearest_t best = { .index = first, .dist2_q32 = UINT64_MAX, .full_search = false };
     for (uint32_t i = first; i <= last; i++) {
-        const uint64_t d2 = square_clamped((int64_t)x_q16 - points[i].x_q16) +
-                            square_clamped((int64_t)y_q16 - points[i].y_q16);
+        const uint64_t d2 = square(x_q16, points[i].x_q16) + square(y_q16, points[i].y_q16);
         if (d2 < best.dist2_q32) { /* strict: the lowest index keeps a tie */
             best.index = i;
             best.dist2_q32 = d2;

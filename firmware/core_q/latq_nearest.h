@@ -4,9 +4,8 @@
  * the minimum is strictly inside the window or on a window edge that is the trajectory's end;
  * otherwise, and without a usable last match, the full O(N) search; lowest index wins a tie).
  *
- * Squared distances are exact: Q16 differences squared in Q32, summed in a uint64. A
- * difference beyond ±32 768 m is clamped there (not counted as a saturation: such a point is
- * never the nearest unless every point is that far away).
+ * Squared distances are exact: Q16 differences squared in Q32, summed in a uint64 (positions
+ * stay within ±LATQ_POS_LIMIT, latq_types.h, so nothing can overflow).
  */
 #ifndef LATQ_NEAREST_H
 #define LATQ_NEAREST_H
@@ -19,7 +18,8 @@ typedef struct {
     bool full_search;
 } latq_nearest_t;
 
-/** Full search over points[first … last] (inclusive) for (x, y) in Q16 m. Cost O(last − first). */
+/** Full search over points[first … last] (inclusive) for (x, y) in Q16 m, |x|, |y| <
+ *  LATQ_POS_LIMIT. Cost O(last − first): two 32×32→64 multiplies per point. */
 latq_nearest_t latq_nearest_in_range(const latq_traj_point_t *points, uint32_t first,
                                      uint32_t last, int32_t x_q16, int32_t y_q16);
 

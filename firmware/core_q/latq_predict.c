@@ -4,6 +4,17 @@
 #include "latq_fixed.h"
 #include "latq_trig.h"
 
+/* p + d kept strictly inside ±LATQ_POS_LIMIT (counted when the limit acts) */
+static int32_t moved(int32_t p, int32_t d, uint32_t *sat)
+{
+    const int64_t v = (int64_t)p + d;
+    if (v >= LATQ_POS_LIMIT || v <= -LATQ_POS_LIMIT) {
+        (*sat)++;
+        return v > 0 ? LATQ_POS_LIMIT - 1 : -(LATQ_POS_LIMIT - 1);
+    }
+    return (int32_t)v;
+}
+
 latq_pose_t latq_predict_pose(latq_pose_t pose, int32_t vx_q20, int32_t vy_q20,
                               int32_t yaw_rate_q24, int32_t t_q24, uint32_t *sat)
 {
@@ -17,8 +28,8 @@ latq_pose_t latq_predict_pose(latq_pose_t pose, int32_t vx_q20, int32_t vy_q20,
     const unsigned to_pos = LATQ_SPEED_FRAC + LATQ_TIME_FRAC - LATQ_POS_FRAC;
     const unsigned to_rad = LATQ_RATE_FRAC + LATQ_TIME_FRAC - LATQ_RAD_FRAC;
     const latq_pose_t next = {
-        .x_q16 = latq_add(pose.x_q16, latq_mul(vx_map, t_q24, to_pos, sat), sat),
-        .y_q16 = latq_add(pose.y_q16, latq_mul(vy_map, t_q24, to_pos, sat), sat),
+        .x_q16 = moved(pose.x_q16, latq_mul(vx_map, t_q24, to_pos, sat), sat),
+        .y_q16 = moved(pose.y_q16, latq_mul(vy_map, t_q24, to_pos, sat), sat),
         .phi = pose.phi + latq_bam_from_rad_q29(
                               latq_round_shift((int64_t)yaw_rate_q24 * t_q24, to_rad)),
     };

@@ -15,8 +15,9 @@ typedef struct {
     latq_bam_t phi;
 } latq_pose_t;
 
-/** The pose predicted t_q24 s ahead; t ≤ 0 returns `pose` unchanged. Saturations (x', y'
- *  leaving ±32 768 m) are counted in *sat. Pure apart from *sat; cost: one latq_sincos. */
+/** The pose predicted t_q24 s ahead; t ≤ 0 returns `pose` unchanged. x', y' are kept inside
+ *  ±LATQ_POS_LIMIT (16 384 m; counted in *sat when that acts). Pure apart from *sat; cost: one
+ *  latq_sincos. */
 latq_pose_t latq_predict_pose(latq_pose_t pose, int32_t vx_q20, int32_t vy_q20,
                               int32_t yaw_rate_q24, int32_t t_q24, uint32_t *sat);
 

@@ -14,7 +14,9 @@ static bool convert_point(const lat_traj_point_t *p, latq_traj_point_t *q)
     q->theta = latq_bam_from_rad_q29(theta_q29);
     return latq_from_f32_i32(p->x_m, LATQ_POS_FRAC, &q->x_q16) &&
            latq_from_f32_i32(p->y_m, LATQ_POS_FRAC, &q->y_q16) &&
-           latq_from_f32_i32(p->kappa_1_m, LATQ_KAPPA_FRAC, &q->kappa_q28);
+           latq_from_f32_i32(p->kappa_1_m, LATQ_KAPPA_FRAC, &q->kappa_q28) &&
+           q->x_q16 > -LATQ_POS_LIMIT && q->x_q16 < LATQ_POS_LIMIT &&
+           q->y_q16 > -LATQ_POS_LIMIT && q->y_q16 < LATQ_POS_LIMIT;
 }
 
 latq_traj_status_t latq_traj_init(const lat_traj_t *in, latq_traj_point_t *buf, uint32_t cap,

@@ -11,7 +11,7 @@ typedef enum {
     LATQ_TRAJ_OK = 0,
     LATQ_TRAJ_ERR_EMPTY,     /**< NULL, no points, or count < 2 */
     LATQ_TRAJ_ERR_CAPACITY,  /**< more points than the caller's buffer */
-    LATQ_TRAJ_ERR_RANGE,     /**< a value non-finite or outside its format (|x|, |y| ≥ 32 768 m,
+    LATQ_TRAJ_ERR_RANGE,     /**< a value non-finite or outside its format (|x|, |y| ≥ 16 384 m,
                                   |θ| ≥ 2^34 rad, |κ| ≥ 8 1/m) */
 } latq_traj_status_t;
 

@@ -15,6 +15,7 @@
  *
  *   quantity                          unit     FRAC  range (int32)     lsb
  *   positions, e_d, e_s               m        16    ±32 768 m         15.3 µm
+ *     (local-frame positions: ±16 384 m, LATQ_POS_LIMIT, so that a difference fits an int32)
  *   vx, vy, ė_d, ṡ, table speeds      m/s      20    ±2 048 m/s        0.95 µm/s
  *   φ̇, ė_φ, max steer rate            rad/s    24    ±128 rad/s        6.0e-8 rad/s
  *   preview time, dt                  s        24    ±128 s            6.0e-8 s
@@ -34,8 +35,9 @@
  * Overflow: every operation whose result can leave its format saturates to the format's end
  * and counts one saturation (latq_result_t.saturations); on realistic inputs (|e_d| < 100 m,
  * |vx| < 100 m/s, |κ| < 1/m, |δ before limits| < 128 rad) none happens, and tests assert that.
- * Inputs outside a format (e.g. |vx| ≥ 2048 m/s, a pose ≥ 32.8 km from the trajectory origin)
- * are refused with LAT_FLAG_BAD_INPUT rather than saturated.
+ * Inputs outside a format (e.g. |vx| ≥ 2048 m/s, a pose ≥ 16.4 km from the trajectory origin,
+ * where the float core stops being exact to 1 mm too) are refused with LAT_FLAG_BAD_INPUT
+ * rather than saturated.
  */
 #ifndef LATQ_TYPES_H
 #define LATQ_TYPES_H
@@ -57,6 +59,9 @@
 #define LATQ_LENGTH_FRAC 24
 #define LATQ_US_FRAC 34
 #define LATQ_VX2_FRAC 16
+
+/** |local-frame position| < 2^30 in Q16 (16 384 m): any two differ by less than 2^31. */
+#define LATQ_POS_LIMIT ((int32_t)1 << 30)
 
 /** A heading as a binary angle: 2^32 units per turn, so sums and differences wrap for free. */
 typedef uint32_t latq_bam_t;

@@ -8,9 +8,10 @@ Bound: the fixed core's δ (the output and the command before limits) differs fr
 core's, and from the float64 reference, by at most DELTA_BOUND = 5e-5 rad on every row here (the
 issue asked for ≤ 1e-3). Where it comes from: positions are Q16 m (lsb 15 µm; latq_types.h), so
 the pose (mm → Q16), each point (float → Q16) and e_d itself round by ≤ 7.6 µm each: |Δe_d| ≤
-23 µm, which moves e_s and so θ_r by κ·23 µm and ė_d by vx·that; through k1 ≈ 0.32 and k2 ≈ 0.27
-that is ≤ ~2e-5 rad, the worst measured here; everything else (gains 6e-8, sin/cos 3e-9, δ 6e-8)
-is two orders smaller. The float32 core is within ~6e-6 of float64 on the same rows.
+23 µm, which moves e_s and so θ_r by κ·23 µm and ė_d by vx·that; through the lecture weights'
+k1 ≈ 0.32 and k2 ≤ 0.28 that is ≤ ~2e-5 rad, the worst measured here (the tuned sedan's gains
+are smaller: ~6e-6); everything else (gains 6e-8, sin/cos 2e-9, δ 6e-8) is two orders smaller.
+The float32 core is within ~6e-6 of float64 on the same rows.
 
 Also asserted on every row: same flags (the angle/rate-limit bits may differ where δ before
 limits is within rounding of a limit), same matched index (unless the two candidate points are
@@ -18,10 +19,10 @@ equidistant to within rounding: then that row is skipped, and such rows must sta
 and zero saturations.
 
 Inputs (latctl.fixed_vectors): five standard paths placed far from the map origin (a 1 234 km /
-−987 km local-frame origin: the mm → local step matters), driven along at 1 … 40 m/s with noisy pose and velocities
-(windowed search, rate limit), and independent random states (fresh context, full search
-each time), with
-preview time on and off and both θ_r modes.
+−987 km local-frame origin: the mm → local step matters), driven along at 1 … 40 m/s with noisy
+pose and velocities (windowed search, rate limit), and independent random states (fresh
+context, full search each time); the tuned sedan with preview on and off and both θ_r modes,
+and the lecture's vehicle file (larger gains) with its own table.
 """
 
 import io
@@ -39,6 +40,8 @@ ROOT = Path(__file__).resolve().parents[2]
 COMPARE = ROOT / "build" / "bin" / "latq-compare"
 TABLE = ROOT / "build" / "tables" / "sedan.bin"
 SEDAN = ROOT / "tables" / "sedan.toml"
+LECTURE = ROOT / "tables" / "sedan-lecture.toml"
+LECTURE_TABLE = ROOT / "build" / "tables" / "sedan-lecture.bin"
 DT = float(np.float32(0.01))
 DELTA_BOUND = 5e-5  # rad
 LIMIT_BITS = ref.FLAG_ANGLE_LIMIT | ref.FLAG_RATE_LIMIT
@@ -65,8 +68,8 @@ def states_csv(states: list[ref.State]) -> str:
 
 
 def run_compare(vehicle_toml: Path, traj_csv: Path, states: list[ref.State],
-                independent: bool = False) -> dict:
-    cmd = [str(require(COMPARE)), "--vehicle", str(vehicle_toml), "--table", str(require(TABLE)),
+                independent: bool = False, table: Path = TABLE) -> dict:
+    cmd = [str(require(COMPARE)), "--vehicle", str(vehicle_toml), "--table", str(require(table)),
            "--traj", str(traj_csv)] + (["--independent"] if independent else [])
     out = subprocess.run(cmd, input=states_csv(states), capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
@@ -122,24 +125,33 @@ def check(cols: dict, states: list[ref.State], vf: vehicle.VehicleFile, traj: re
     return worst
 
 
+def compare_on_path(tmp_path: Path, name: str, toml: Path, table_path: Path, seed: str) -> None:
+    vf = vehicle.load(toml)
+    table = table_file.load(require(table_path))
+    pts = fv.far_away(PATHS[name]())
+    traj_csv = tmp_path / f"{name}.csv"
+    write_traj(traj_csv, pts)
+    traj = ref.Trajectory.from_map(pts)
+    rng = np.random.default_rng(zlib.crc32(seed.encode()))
+    drive = [s for _ in range(3) for s in fv.drive_states(pts, rng, 300, DT)]
+    jumps = fv.random_states(pts, rng, 300)
+    for label, states, independent in (("drive", drive, False), ("random", jumps, True)):
+        cols = run_compare(toml, traj_csv, states, independent, table_path)
+        worst = check(cols, states, vf, traj, table, f"{name} {label}", independent)
+        print(f"{seed} {label}: worst |δ_fixed − δ_float| = {worst:.2e} rad")
+
+
 @pytest.mark.parametrize("variant", VARIANTS, ids=lambda v: "-".join(f"{k}{x}" for k, x in
                                                                       v.items()) or "default")
 @pytest.mark.parametrize("name", sorted(PATHS))
 def test_fixed_matches_float_and_reference(tmp_path: Path, name: str, variant: dict) -> None:
     toml = vehicle_variant(tmp_path, **variant) if variant else SEDAN
-    vf = vehicle.load(toml)
-    table = table_file.load(require(TABLE))
-    pts = fv.far_away(PATHS[name]())
-    traj_csv = tmp_path / f"{name}.csv"
-    write_traj(traj_csv, pts)
-    traj = ref.Trajectory.from_map(pts)
-    rng = np.random.default_rng(zlib.crc32(f"{name} {variant}".encode()))
-    drive = [s for _ in range(3) for s in fv.drive_states(pts, rng, 300, DT)]
-    jumps = fv.random_states(pts, rng, 300)
-    for label, states, independent in (("drive", drive, False), ("random", jumps, True)):
-        cols = run_compare(toml, traj_csv, states, independent)
-        worst = check(cols, states, vf, traj, table, f"{name} {label}", independent)
-        print(f"{name} {variant} {label}: worst |δ_fixed − δ_float| = {worst:.2e} rad")
+    compare_on_path(tmp_path, name, toml, TABLE, f"{name} {variant}")
+
+
+@pytest.mark.parametrize("name", sorted(PATHS))
+def test_fixed_matches_float_and_reference_with_lecture_gains(tmp_path: Path, name: str) -> None:
+    compare_on_path(tmp_path, name, LECTURE, LECTURE_TABLE, f"{name} lecture")
 
 
 def test_far_and_extreme_inputs_are_refused_not_saturated(tmp_path: Path) -> None:
