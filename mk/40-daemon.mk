@@ -18,9 +18,9 @@ DAEMON_OBJ := $(patsubst firmware/daemon/%.c,$(OBJ)/daemon/%.o,$(DAEMON_SRC))
 # The vehicle-file parser is one source file with no library of its own: build it here.
 DAEMON_CONFIG_SRC := firmware/config/vehicle_file.c
 DAEMON_CONFIG_OBJ := $(OBJ)/daemon/config/vehicle_file.o
-DAEMON_INC = -Ifirmware/daemon $(APP_INC) $(CORE_INC) -Ifirmware/config $(CAN_INC) $(SHM_INC) $(FLASH_INC)
+DAEMON_INC = -Ifirmware/daemon $(APP_INC) $(TELEMETRY_INC) $(CORE_INC) -Ifirmware/config $(CAN_INC) $(SHM_INC) $(FLASH_INC)
 
-$(OBJ)/daemon/%.o: firmware/daemon/%.c $(DAEMON_HDRS) $(APP_HDRS) $(CAN_GEN_HDRS) $$(FLASH_HDRS) $(SHM_HDRS)
+$(OBJ)/daemon/%.o: firmware/daemon/%.c $(DAEMON_HDRS) $(APP_HDRS) $(CAN_GEN_HDRS) $$(LCM_GEN_C) $$(FLASH_HDRS) $(SHM_HDRS)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(DAEMON_INC) -c $< -o $@
 
@@ -29,10 +29,10 @@ $(DAEMON_CONFIG_OBJ): $(DAEMON_CONFIG_SRC) $(DAEMON_HDRS)
 	$(CC) $(CFLAGS) $(CORE_INC) -Ifirmware/config -c $< -o $@
 
 $(LATCTLD): $(DAEMON_OBJ) $(DAEMON_CONFIG_OBJ) $(APP_LIB) $(CAN_LIB) $(SHM_LIB) $$(FLASH_LIB) \
-            $$(FLASH_BUILTIN_OBJ) $(CORE_LIB)
+            $$(FLASH_BUILTIN_OBJ) $(CORE_LIB) $$(TELEMETRY_LIB)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(DAEMON_OBJ) $(DAEMON_CONFIG_OBJ) $(APP_LIB) $(CAN_LIB) $(SHM_LIB) $(FLASH_LIB) \
-	    $(FLASH_BUILTIN_OBJ) $(CORE_LIB) $(LDLIBS) -o $@
+	    $(FLASH_BUILTIN_OBJ) $(CORE_LIB) $(TELEMETRY_LIB) $(TELEMETRY_LDLIBS) $(LDLIBS) -o $@
 
 # ---- tests ----------------------------------------------------------------------------------
 # Each test links the daemon modules it needs (no main, loop, sockets) and the sources of the

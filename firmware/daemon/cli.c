@@ -17,7 +17,7 @@ int64_t daemon_config_cycle_ns(const daemon_config_t *cfg)
 static void print_usage(FILE *f)
 {
     fputs("usage: latctld [--can IFACE] [--vehicle V.toml] [--table PATH] [--traj NAME]\n"
-          "               [--rate HZ] [--trigger timer|frame] [--trace FILE.csv]\n"
+          "               [--rate HZ] [--trigger timer|frame] [--trace FILE.csv] [--lcm URL]\n"
           "               [--traj-stale-ms MS] [--engage-hold-ms MS] [--no-rt] [--rt-priority N]\n"
           "               [--help] [--version]\n",
           f);
@@ -42,6 +42,9 @@ static void print_help(FILE *f)
           "                       frame: each POSE_HEADING frame runs a cycle and ages count\n"
           "                       closed samples at the nominal cycle time (lock-step simulation)\n"
           "  --trace FILE.csv     write one CSV row per cycle: time_s,state,faults,delta,...,vx\n"
+          "  --lcm URL            publish telemetry on LCM (channels LATCTL_CYCLE, LATCTL_TRAJ)\n"
+          "                       from a thread of its own, never delaying the cycle; e.g.\n"
+          "                       udpm://239.255.76.67:7667?ttl=0 or file:///tmp/run.lcmlog?mode=w\n"
           "  --traj-stale-ms MS   trajectory older than this is a fault (default 1000, 0 = never)\n"
           "  --engage-hold-ms MS  fault-free time before engaging again (default 500)\n"
           "  --no-rt              do not try SCHED_FIFO and mlockall\n"
@@ -52,6 +55,7 @@ static void print_help(FILE *f)
           "  latctld --can vcan0 --vehicle tables/sedan.toml --table tables/sedan.bin\n"
           "  latctld --can can0 --traj /planner_path --rate 50 --vehicle v.toml --table v.bin\n"
           "  latctld --trigger frame --trace run.csv        # lock-step with a simulator\n"
+          "  latctld --lcm 'udpm://239.255.76.67:7667?ttl=0' # live view with lcm-spy\n"
           "\n"
           "exit status: 0 stopped by SIGINT/SIGTERM (after a final ACTIVE=0 STEERING_CMD),\n"
           "  1 usage error, 2 bad vehicle file or gain table, 3 CAN interface or system error.\n",
@@ -94,7 +98,7 @@ static bool set_traj_name(daemon_config_t *cfg, const char *name)
     return n > 0 && (size_t)n < sizeof cfg->traj_name;
 }
 
-enum { OPT_TRAJ_STALE = 256, OPT_ENGAGE_HOLD, OPT_NO_RT, OPT_RT_PRIORITY };
+enum { OPT_TRAJ_STALE = 256, OPT_ENGAGE_HOLD, OPT_NO_RT, OPT_RT_PRIORITY, OPT_LCM };
 
 cli_result_t cli_parse(int argc, char **argv, daemon_config_t *cfg, FILE *out, FILE *err)
 {
@@ -107,6 +111,7 @@ cli_result_t cli_parse(int argc, char **argv, daemon_config_t *cfg, FILE *out, F
         {"trigger", required_argument, NULL, 'g'},
         {"trace", required_argument, NULL, 'o'},
         {"traj-stale-ms", required_argument, NULL, OPT_TRAJ_STALE},
+        {"lcm", required_argument, NULL, OPT_LCM},
         {"engage-hold-ms", required_argument, NULL, OPT_ENGAGE_HOLD},
         {"no-rt", no_argument, NULL, OPT_NO_RT},
         {"rt-priority", required_argument, NULL, OPT_RT_PRIORITY},
@@ -122,6 +127,7 @@ cli_result_t cli_parse(int argc, char **argv, daemon_config_t *cfg, FILE *out, F
         .rate_hz = 100,
         .trigger = TRIGGER_TIMER,
         .trace_path = NULL,
+        .lcm_url = NULL,
         .traj_stale_ms = 1000,
         .engage_hold_ms = (uint32_t)(FAULTS_DEFAULT_HOLD_NS / 1000000),
         .realtime = true,
@@ -171,6 +177,12 @@ cli_result_t cli_parse(int argc, char **argv, daemon_config_t *cfg, FILE *out, F
             break;
         case 'o':
             cfg->trace_path = optarg;
+            break;
+        case OPT_LCM:
+            if (optarg[0] == '\0') {
+                return usage_error(err, "--lcm: empty provider URL%s", "");
+            }
+            cfg->lcm_url = optarg;
             break;
         case OPT_TRAJ_STALE:
             if (!parse_uint(optarg, 0, 3600000, &cfg->traj_stale_ms)) {

@@ -12,6 +12,7 @@
 #include "cycle_stats.h"
 #include "daemon_config.h"
 #include "table_load.h"
+#include "telemetry.h"
 #include "trace.h"
 #include "traj_input.h"
 #include "vehicle_file.h"
@@ -25,6 +26,7 @@ typedef struct {
     can_socket_t can;
     traj_input_t traj;
     trace_t trace;
+    telemetry_t *telemetry;  /**< --lcm publisher, NULL when off */
     cycle_t cycle;
     cycle_stats_t wake_stats;    /**< timer mode: tick → wake-up */
     cycle_stats_t compute_stats; /**< cycle start (shm poll) → both frames sent */

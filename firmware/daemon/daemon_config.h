@@ -23,6 +23,7 @@ typedef struct {
     uint32_t rate_hz;          /**< cycle rate, 1..1000 */
     trigger_t trigger;
     const char *trace_path;    /**< per-cycle CSV, or NULL */
+    const char *lcm_url;       /**< LCM provider for per-cycle telemetry, or NULL (off) */
     uint32_t traj_stale_ms;    /**< age after which the trajectory is stale; 0 = never */
     uint32_t engage_hold_ms;   /**< fault-free time before (re-)engaging */
     bool realtime;             /**< try SCHED_FIFO + mlockall */

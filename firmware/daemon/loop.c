@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "cycle_telemetry.h"
 #include "daemon_clock.h"
 #include "fault_bits.h"
 
@@ -33,6 +34,7 @@ typedef struct {
     int64_t first_tick_ns;    /**< timer mode: ideal time of tick 0 */
     can_latctl_state_t last_state;
     uint16_t logged_faults;   /**< faults named by the last line printed */
+    uint16_t last_faults;     /**< FAULTS of the previous cycle (telemetry's stale edge) */
     int log_tokens;
     int64_t log_refill_ns;
     uint32_t log_suppressed;
@@ -188,6 +190,8 @@ static void send_frame(daemon_t *d, loop_state_t *ls, const struct can_frame *f)
 static void run_cycle(daemon_t *d, loop_state_t *ls, int64_t now_ns, uint16_t found)
 {
     const int64_t start_ns = daemon_clock_ns(CLOCK_MONOTONIC);
+    const cycle_telemetry_traj_before_t traj_before =
+        cycle_telemetry_traj_before(&d->traj, ls->last_faults);
     traj_input_poll(&d->traj, now_ns);
     uint16_t loop_faults = (uint16_t)(found | ls->pending | traj_input_faults(&d->traj, now_ns));
     if (ls->bus_degraded) {
@@ -198,7 +202,11 @@ static void run_cycle(daemon_t *d, loop_state_t *ls, int64_t now_ns, uint16_t fo
     cycle_run(&d->cycle, now_ns, traj_input_view(&d->traj, now_ns), loop_faults, &out);
     send_frame(d, ls, &out.steering);
     send_frame(d, ls, &out.status);
-    cycle_stats_add(&d->compute_stats, daemon_clock_ns(CLOCK_MONOTONIC) - start_ns);
+    const int64_t sent_ns = daemon_clock_ns(CLOCK_MONOTONIC);
+    cycle_stats_add(&d->compute_stats, sent_ns - start_ns);
+    cycle_telemetry_publish(d, &out, ls->cycles, start_ns, sent_ns);
+    cycle_telemetry_traj_events(d, &traj_before, out.faults, sent_ns);
+    ls->last_faults = out.faults;
     ls->cycles++;
     const double t_s = (double)(now_ns - ls->first_tick_ns) * 1e-9;
     const float vx = d->cycle.inputs.seen[INPUT_STREAM_SPEED] ? inputs_sample(&d->cycle.inputs)->vx_m_s

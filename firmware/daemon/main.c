@@ -4,7 +4,7 @@
  * Start-up order (each step's failure prints one line and exits with the code of cli.h):
  * command line (1) → vehicle file (2) → limits the CAN matrix can carry, DARE sample time vs
  * --rate (2) → gain table: readable, valid, solved for this vehicle and Q/R (2) → CAN interface
- * (3) → trace file (3) → trajectory buffers, signals, timer, epoll (3) → SCHED_FIFO + mlockall
+ * (3) → LCM telemetry when --lcm (3) → trace file (3) → trajectory buffers, signals, timer, epoll (3) → SCHED_FIFO + mlockall
  * (a warning when not permitted) → loop. A missing trajectory is not a start-up error: it is
  * the NO_TRAJ fault, reported on the bus until the planner publishes.
  */
@@ -75,6 +75,12 @@ static int run(const daemon_config_t *cfg, daemon_t *d)
         CAN_OPEN_OK) {
         return start_error(d->log, EXIT_SYSTEM, err);
     }
+    if (cfg->lcm_url != NULL) {
+        d->telemetry = telemetry_open(cfg->lcm_url, err, sizeof err);
+        if (d->telemetry == NULL) {
+            return start_error(d->log, EXIT_SYSTEM, err);
+        }
+    }
     if (!trace_open(&d->trace, cfg->trace_path)) {
         snprintf(err, sizeof err, "trace '%s': %s", cfg->trace_path, strerror(errno));
         return start_error(d->log, EXIT_SYSTEM, err);
@@ -119,6 +125,11 @@ int main(int argc, char **argv)
     if (!trace_close(&d.trace)) {
         fprintf(stderr, "latctld: warning: trace '%s' incomplete\n", cfg.trace_path);
     }
+    if (d.telemetry != NULL && telemetry_dropped(d.telemetry) != 0) {
+        fprintf(stderr, "latctld: telemetry: %llu records dropped (publisher behind)\n",
+                (unsigned long long)telemetry_dropped(d.telemetry));
+    }
+    telemetry_close(d.telemetry);
     loop_teardown(&d);
     traj_input_close(&d.traj);
     can_socket_close(&d.can);

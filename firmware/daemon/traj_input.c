@@ -68,6 +68,7 @@ void traj_input_reject(traj_input_t *ti, uint64_t seq, traj_shm_status_t status,
     ti->seq_known = true;
     ti->seq_seen = seq;
     ti->latest_rejected = true;
+    ti->latest_reject_reason = traj_shm_status_name(status);
     if (ti->log != NULL) {
         fprintf(ti->log, "latctld: trajectory %s seq %llu rejected: %s", ti->name,
                 (unsigned long long)seq, traj_shm_status_name(status));

@@ -44,6 +44,7 @@ typedef struct {
     bool seq_known;
     uint64_t seq_seen;            /**< the last sequence number snapshotted (ok or rejected) */
     bool latest_rejected;
+    const char *latest_reject_reason; /**< status name of the latest rejection (static) */
     int64_t last_open_try_ns;
     FILE *log;                    /**< where accept/reject lines go (may be NULL) */
 } traj_input_t;
