@@ -1,7 +1,8 @@
 /*
  * bench_nearest.c — benchmark 2: the nearest-point search per cycle against trajectory length
- * (100, 1 000, 10 000, 100 000 points, 0.2 m apart along a lane change), windowed (the search
- * the cycle runs in steady state, LAT_NEAREST_HALF_WINDOW each side of the last match) against
+ * (100, 1 000, 10 000, 100 000 points, 0.1 m apart along a lane change: at most 10 km, inside
+ * the fixed core's ±16 km frame), windowed (the search the cycle runs in steady state,
+ * LAT_NEAREST_HALF_WINDOW each side of the last match) against
  * the full O(N) search, for the float core and the fixed-point core; and the whole cycle in
  * steady state against a cycle forced to search fully (a new trajectory id every cycle).
  * The vehicle drives along at 10 m/s, 100 Hz (0.1 m a cycle), 0.3 m off the path; the windowed
@@ -24,7 +25,7 @@
 #include "table_source.h"
 #include "vehicle_file.h"
 
-#define SPACING_M 0.2
+#define SPACING_M 0.1
 #define STEP_M 0.1
 #define MAX_CYCLES 20000u
 #define ROUNDS 7

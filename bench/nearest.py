@@ -28,7 +28,7 @@ def main() -> int:
                      f"{r['cycles']:,}"])
     text = "\n\n".join([
         "## 2. Nearest-point search vs trajectory length",
-        "Per cycle, ns (best of 7 rounds), a lane-change trajectory with points 0.2 m apart, "
+        "Per cycle, ns (best of 7 rounds), a lane-change trajectory with points 0.1 m apart, "
         "the vehicle 0.3 m off it at 10 m/s, 100 Hz. *Windowed* is the search the cycle runs in "
         f"steady state (±{data['half_window']} points around the last match, trusted only when "
         "the minimum is inside the window); *full* scans every point (what a new trajectory or "

@@ -4,7 +4,8 @@
 #   $(BIN)/latq-compare    float and fixed cores side by side over state CSV rows
 # Tests: test-unit-core-q (cmocka: primitives, trig error, conversions, modules vs float64),
 #        test-python runs tests/python/test_fixed_vs_float.py (float vs fixed vs the reference),
-#        test-arm (Cortex-M4F float+fixed and Cortex-M0 fixed test vectors under qemu).
+#        test-arm (Cortex-M4F float+fixed and Cortex-M0 fixed test vectors under qemu, after
+#        arm-size, the size report, and test-arm-int-only, the M0 integer-only symbol check).
 
 COREQ_INC := -Ifirmware/core_q
 COREQ_SRC := $(sort $(wildcard firmware/core_q/*.c))
@@ -135,23 +136,50 @@ M0_INT_ALLOWED := memcpy memset __aeabi_lmul __aeabi_ldivmod __aeabi_uldivmod __
                   __aeabi_lasr
 M0_INT_OBJ := $(filter-out %/latq_vehicle.o,$(M0_COREQ_OBJ))
 
+# Minimal images (tests/arm/size_main.c: start-up conversion + one cycle, inputs unknown to the
+# compiler) per core and target: what a firmware pays including the library code each core
+# pulls in (newlib's sinf/cosf for the float core, libgcc's helpers, soft-float on the M0).
+SIZE_RT_M4F := $(patsubst %.c,$(OBJ)/m4f/%.o,$(sort $(wildcard firmware/arm/*.c)))
+SIZE_RT_M0 := $(patsubst %.c,$(OBJ)/m0/%.o,$(sort $(wildcard firmware/arm/*.c)))
+
+$(OBJ)/m4f/size-%.o: tests/arm/size_main.c $(ARM_HDRS)
+	@mkdir -p $(@D)
+	$(ARM_CC) $(ARM_CFLAGS) $(M4F_FLAGS) $(if $(filter fixed,$*),-DLATQ_SIZE_FIXED) $(ARM_INC) -c $< -o $@
+
+$(OBJ)/m0/size-%.o: tests/arm/size_main.c $(ARM_HDRS)
+	@mkdir -p $(@D)
+	$(ARM_CC) $(ARM_CFLAGS) $(M0_FLAGS) $(if $(filter fixed,$*),-DLATQ_SIZE_FIXED) $(ARM_INC) -c $< -o $@
+
+$(BUILD)/arm/size-%-m4f.elf: $(OBJ)/m4f/size-%.o $(SIZE_RT_M4F) $(M4F_COREQ_OBJ) $(M4F_CORE_OBJ)
+	@mkdir -p $(@D)
+	$(ARM_CC) $(M4F_FLAGS) $(ARM_LDFLAGS) -T firmware/arm/mps2-an386.ld $^ -o $@ -lm
+
+$(BUILD)/arm/size-%-m0.elf: $(OBJ)/m0/size-%.o $(SIZE_RT_M0) $(M0_COREQ_OBJ) $(M0_CORE_OBJ)
+	@mkdir -p $(@D)
+	$(ARM_CC) $(M0_FLAGS) $(ARM_LDFLAGS) -T firmware/arm/microbit.ld $^ -o $@ -lm
+
+SIZE_ELFS := $(foreach c,float fixed,$(foreach t,m4f m0,$(BUILD)/arm/size-$(c)-$(t).elf))
+
 # one row of the size report: label, then objects; sums .text*, .rodata*, .data*, .bss* sections
 define arm_size_row
 $(ARM_SIZE) -A -d $(2) | awk -v label='$(1)' '$$2 ~ /^[0-9]+$$/ { \
     if ($$1 ~ /^\.text/) t += $$2; else if ($$1 ~ /^\.rodata/) r += $$2; \
     else if ($$1 ~ /^\.data/) d += $$2; else if ($$1 ~ /^\.bss/) b += $$2 } \
-    END { printf "  %-44s %7d %7d %7d %7d\n", label, t, r, d, b }'
+    END { printf "  %-50s %7d %7d %7d %7d\n", label, t, r, d, b }'
 endef
 
 .PHONY: arm-size test-arm-int-only test-arm
-arm-size: $(M4F_CORE_OBJ) $(M4F_COREQ_OBJ) $(M0_COREQ_OBJ) $(M4F_ELF) $(M0_ELF)
-	@echo "Cortex-M sizes in bytes ($(ARM_CC) -O2, sum over the objects / linked images):"
-	@printf "  %-44s %7s %7s %7s %7s\n" "" .text .rodata .data .bss
-	@$(call arm_size_row,float core (firmware/core) Cortex-M4F,$(M4F_CORE_OBJ))
-	@$(call arm_size_row,fixed core (firmware/core_q) Cortex-M4F,$(M4F_COREQ_OBJ))
-	@$(call arm_size_row,fixed core (firmware/core_q) Cortex-M0,$(M0_COREQ_OBJ))
-	@$(call arm_size_row,vectors image M4F (both cores + newlib),$(M4F_ELF))
-	@$(call arm_size_row,vectors image M0 (fixed core + newlib),$(M0_ELF))
+arm-size: $(M4F_CORE_OBJ) $(M4F_COREQ_OBJ) $(M0_CORE_OBJ) $(M0_COREQ_OBJ) $(SIZE_ELFS)
+	@echo "Cortex-M sizes in bytes ($(ARM_CC) -O2; objects: the core's own code; images: start-up,"
+	@echo "one cycle and every library function they pull in, plus ~0.5 KiB of run-time and mem*):"
+	@printf "  %-50s %7s %7s %7s %7s\n" "" .text .rodata .data .bss
+	@$(call arm_size_row,float core objects (firmware/core) Cortex-M4F,$(M4F_CORE_OBJ))
+	@$(call arm_size_row,fixed core objects (firmware/core_q) Cortex-M4F,$(M4F_COREQ_OBJ))
+	@$(call arm_size_row,fixed core objects (firmware/core_q) Cortex-M0,$(M0_COREQ_OBJ))
+	@$(call arm_size_row,float core image Cortex-M4F (+ newlib libm),$(BUILD)/arm/size-float-m4f.elf)
+	@$(call arm_size_row,fixed core image Cortex-M4F,$(BUILD)/arm/size-fixed-m4f.elf)
+	@$(call arm_size_row,float core image Cortex-M0 (+ libm + soft-float),$(BUILD)/arm/size-float-m0.elf)
+	@$(call arm_size_row,fixed core image Cortex-M0,$(BUILD)/arm/size-fixed-m0.elf)
 
 test-arm-int-only: $(M0_INT_OBJ)
 	@extra=$$($(ARM_NM) -u $^ | awk 'NF == 2 {print $$2}' | sort -u | grep -v '^latq\?_' \

@@ -65,3 +65,27 @@ HELP_LINES += bench-cycle-cost:cycle-with-table-vs-online-DARE-(ns,-instructions
               bench-table:table-bytes-vs-interpolation-error \
               bench-e2e:latctld-on-vcan:rx-stamp-to-STEERING_CMD-latency,-timer-jitter \
               bench-results:join-build/bench/*.md-into-bench/RESULTS.md
+
+# 5: instructions per cycle on the Cortex-M targets (qemu -icount), float vs fixed core; the
+# images reuse mk/85-embedded.mk's objects and the test vectors' states.
+ARM_COUNT_OBJ_M4F := $(patsubst %.c,$(OBJ)/m4f/%.o,bench/arm_cycle_count.c $(ARM_VECTORS_C) \
+                       $(ARM_RT_SRC)) $(M4F_COREQ_OBJ) $(M4F_CORE_OBJ)
+ARM_COUNT_OBJ_M0 := $(patsubst %.c,$(OBJ)/m0/%.o,bench/arm_cycle_count.c $(ARM_VECTORS_C) \
+                      $(ARM_RT_SRC)) $(M0_COREQ_OBJ) $(M0_CORE_OBJ)
+ARM_COUNT_M4F := $(BUILD)/arm/cycles-m4f.elf
+ARM_COUNT_M0 := $(BUILD)/arm/cycles-m0.elf
+
+$(ARM_COUNT_M4F): $(ARM_COUNT_OBJ_M4F) firmware/arm/mps2-an386.ld firmware/arm/sections.ld
+	@mkdir -p $(@D)
+	$(ARM_CC) $(M4F_FLAGS) $(ARM_LDFLAGS) -T firmware/arm/mps2-an386.ld $(filter %.o,$^) -o $@ -lm
+
+$(ARM_COUNT_M0): $(ARM_COUNT_OBJ_M0) firmware/arm/microbit.ld firmware/arm/sections.ld
+	@mkdir -p $(@D)
+	$(ARM_CC) $(M0_FLAGS) $(ARM_LDFLAGS) -T firmware/arm/microbit.ld $(filter %.o,$^) -o $@ -lm
+
+.PHONY: bench-arm
+bench-arm: $(ARM_COUNT_M4F) $(ARM_COUNT_M0) $(DEPS_STAMP)
+	$(PY) bench/arm_count.py "$(QEMU_ARM) -icount shift=0" $(ARM_COUNT_M4F) $(ARM_COUNT_M0)
+
+BENCHES := $(filter-out bench-results,$(BENCHES)) bench-arm bench-results
+HELP_LINES += bench-arm:instructions-per-cycle-on-Cortex-M4F-and-M0-(qemu--icount)

@@ -22,6 +22,8 @@ void latq_cycle_reset(latq_ctx_t *ctx);
  *   binary angle, vx, vy to Q20 (|v| < 2048 m/s), φ̇ to Q24 (|φ̇| < 128 rad/s); a value outside
  *   its format, or a pose 16 384 m or more from the trajectory origin, is refused like a
  *   non-finite one (LAT_FLAG_BAD_INPUT, everything else zero, output held, ctx untouched);
+ * - a vehicle or table whose conversion failed (latq_vehicle_init / latq_table_init left it
+ *   zeroed) is refused like the float core's invalid vehicle or unopened table;
  * - dt_s outside (0, 128) s sets LAT_FLAG_BAD_INPUT and holds (the float core: not finite > 0);
  * - the trajectory was validated when converted, so a NaN point cannot reach the cycle;
  * - out->saturations counts the operations that saturated (latq_types.h; 0 on realistic input).
