@@ -45,3 +45,15 @@ $(TELEMETRY_WRITER): tests/unit/telemetry/telemetry_writer.c $(TELEMETRY_LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) $(TELEMETRY_INC) $< $(TELEMETRY_LIB) $(TELEMETRY_LDLIBS) -o $@
 BINS += $(TELEMETRY_WRITER)
+
+BENCH_TELEMETRY := $(BUILD)/bench/bench_telemetry
+$(BENCH_TELEMETRY): tests/unit/telemetry/bench_telemetry.c $(TELEMETRY_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(TELEMETRY_INC) $< $(TELEMETRY_LIB) $(TELEMETRY_LDLIBS) -o $@
+
+.PHONY: bench-telemetry
+bench-telemetry: $(BENCH_TELEMETRY)
+	@mkdir -p $(BUILD)/bench/telemetry
+	$(BENCH_TELEMETRY) $(BUILD)/bench/telemetry 10000
+BENCHES += bench-telemetry
+HELP_LINES += bench-telemetry:cost-of-the-LCM-publish-in-the-cycle-vs-a-synchronous-publish

@@ -8,7 +8,9 @@
  * and its socket (firmware/app: frame checks, sample assembly, fault state machine, the core,
  * the frame encoders) on the same frame-mode clock (closed samples × cycle time), with the
  * run's trajectory from its CSV, and compares each STEERING_CMD it builds with the one that was
- * on the bus. The first differing cycle is reported with both frames decoded.
+ * on the bus. The first differing cycle is reported with both frames.
+ * A logger started before latctld records samples the daemon never heard: the replay starts at
+ * the sample (its VEHICLE_SPEED frame) that the first recorded STEERING_CMD answers.
  *
  * Exit status: 0 every frame identical; 1 bad usage; 2 bad input (vehicle, table, trajectory,
  * log); 3 mismatch.
@@ -107,7 +109,7 @@ static void print_frame(const char *label, const uint8_t data[CAN_FRAME_DLC])
     fputc('\n', stderr);
 }
 
-/** The recorded STEERING_CMD frames, in order. */
+/** Recorded frames of one kind, in log order. */
 typedef struct {
     candump_frame_t *frames;
     size_t count, cap;
@@ -128,8 +130,12 @@ static bool frame_list_push(frame_list_t *l, const candump_frame_t *f)
     return true;
 }
 
-/** Read the log: input frames go to `inputs`, STEERING_CMD frames to `steering`. */
-static bool read_log(const char *path, frame_list_t *inputs, frame_list_t *steering)
+/**
+ * Read the log: input frames go to `inputs`, STEERING_CMD frames to `steering`;
+ * *inputs_before_cmd is how many input frames came before the first STEERING_CMD.
+ */
+static bool read_log(const char *path, frame_list_t *inputs, frame_list_t *steering,
+                     size_t *inputs_before_cmd)
 {
     FILE *f = fopen(path, "r");
     if (f == NULL) {
@@ -154,6 +160,9 @@ static bool read_log(const char *path, frame_list_t *inputs, frame_list_t *steer
             if (is_input_id(fr.id)) {
                 ok = frame_list_push(inputs, &fr);
             } else if (fr.id == can_steering_cmd_frame_id) {
+                if (steering->count == 0) {
+                    *inputs_before_cmd = inputs->count;
+                }
                 ok = frame_list_push(steering, &fr);
             }
             break;
@@ -163,14 +172,27 @@ static bool read_log(const char *path, frame_list_t *inputs, frame_list_t *steer
     return ok;
 }
 
+/** Index of the VEHICLE_SPEED frame opening the sample answered by the first STEERING_CMD. */
+static size_t first_heard_input(const frame_list_t *inputs, size_t inputs_before_cmd)
+{
+    const uint32_t speed_id = can_input_frame_id(CAN_INPUT_VEHICLE_SPEED);
+    for (size_t i = inputs_before_cmd; i > 0; i--) {
+        if (inputs->frames[i - 1u].id == speed_id) {
+            return i - 1u;
+        }
+    }
+    return 0;
+}
+
 static int replay(const replay_args_t *a, const vehicle_file_t *vf, const lat_table_t *table,
-                  const lat_traj_t *traj, const frame_list_t *inputs, const frame_list_t *steering)
+                  const lat_traj_t *traj, const frame_list_t *inputs, size_t first_input,
+                  const frame_list_t *steering)
 {
     const int64_t cycle_ns = (1000000000ll + a->rate_hz / 2u) / (int64_t)a->rate_hz;
     static cycle_t cycle; /* large (the core context and counters): keep it off the stack */
     cycle_init(&cycle, &vf->vehicle, table, cycle_ns, (int64_t)a->engage_hold_ms * 1000000ll);
     size_t cycles = 0;
-    for (size_t i = 0; i < inputs->count; i++) {
+    for (size_t i = first_input; i < inputs->count; i++) {
         const candump_frame_t *fr = &inputs->frames[i];
         const int64_t t_ns = (int64_t)cycles * cycle_ns;
         if (!frame_rx_handle(&cycle.rx, &cycle.inputs, fr->id, fr->data, fr->len, t_ns)) {
@@ -234,13 +256,20 @@ int main(int argc, char **argv)
     int rc = EXIT_INPUT;
     traj_csv_t traj = {0};
     frame_list_t inputs = {0}, steering = {0};
+    size_t inputs_before_cmd = 0;
     if (!vehicle_file_matches_table(&vf, &src.table, err, sizeof err)) {
         fprintf(stderr, "latctl-replay: table '%s' does not match '%s': %s\n", a.table_spec,
                 a.vehicle_path, err);
     } else if (!traj_csv_load(a.traj_path, 1u, &traj, err, sizeof err)) {
         fprintf(stderr, "latctl-replay: trajectory: %s\n", err);
-    } else if (read_log(a.log_path, &inputs, &steering)) {
-        rc = replay(&a, &vf, &src.table, &traj.view, &inputs, &steering);
+    } else if (read_log(a.log_path, &inputs, &steering, &inputs_before_cmd)) {
+        if (steering.count == 0) {
+            fprintf(stderr, "latctl-replay: %s: no STEERING_CMD frame: not a latctld session\n",
+                    a.log_path);
+        } else {
+            rc = replay(&a, &vf, &src.table, &traj.view, &inputs,
+                        first_heard_input(&inputs, inputs_before_cmd), &steering);
+        }
     }
     free(inputs.frames);
     free(steering.frames);
