@@ -15,3 +15,11 @@ $(LATCTL_REPLAY): $(REPLAY_SRC) $(wildcard host_tools/replay/*.h host_tools/comm
 
 BINS += $(LATCTL_REPLAY)
 HELP_LINES += $(LATCTL_REPLAY):re-run-a-recorded-CAN-log-offline,-bit-exact
+
+# One VM boot records a lock-step lane change (CAN log + latctld's LCM log); the host replays it
+# bit for bit and checks the telemetry against the bus and the trace.
+.PHONY: test-replay
+test-replay: $(DEPS_STAMP) $(VCAN_RUN) $(LATCTLD) $(LATCTL_REPLAY) $(BUILD)/tables/sedan.bin $(LCM_PY_STAMP)
+	$(VENV)/bin/pytest -q tests/hil/test_replay_telemetry.py
+TESTS += test-replay
+HELP_LINES += test-replay:record-a-vcan-session,-replay-it-bit-exact,-check-its-LCM-telemetry

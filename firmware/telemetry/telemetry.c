@@ -3,6 +3,7 @@
 
 #include <lcm/lcm.h>
 #include <pthread.h>
+#include <signal.h>
 #include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -68,6 +69,11 @@ static void publish(telemetry_t *tel, record_t *rec)
 static void *worker_main(void *arg)
 {
     telemetry_t *const tel = arg;
+    /* Process signals (latctld's SIGINT/SIGTERM/SIGHUP go to its signalfd) must never be taken
+     * by this thread, whose default action would end the process without the final frame. */
+    sigset_t all;
+    sigfillset(&all);
+    pthread_sigmask(SIG_BLOCK, &all, NULL);
     /* Poll every 2 ms: the worker needs no wake-up from the cycle, so the producer side stays
      * free of system calls. */
     const struct timespec idle = {.tv_sec = 0, .tv_nsec = 2000000};

@@ -64,6 +64,13 @@ candump_status_t candump_parse_line(const char *line, candump_frame_t *out)
     while (*p == ' ' || *p == '\r' || *p == '\n') {
         p++;
     }
+    /* python-can's writer appends the direction, T (sent by the logger's host) or R. */
+    if ((*p == 'T' || *p == 'R') && (p[1] == '\0' || p[1] == '\r' || p[1] == '\n')) {
+        p++;
+        while (*p == '\r' || *p == '\n') {
+            p++;
+        }
+    }
     if (*p != '\0') {
         return CANDUMP_MALFORMED;
     }

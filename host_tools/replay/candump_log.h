@@ -2,7 +2,8 @@
  * candump_log.h — one line of a candump -l / python-can `.log` CAN log.
  *
  * Line format: `(SECONDS.MICROS) IFACE ID#HEXDATA`, e.g. `(1700000000.123456) vcan0 200#0A0B...`,
- * as written by `candump -l`, python-can's CanutilsLogWriter and cantools' log readers accept.
+ * as written by `candump -l` and python-can's CanutilsLogWriter (which appends a direction
+ * flag, ` T` or ` R`), and as cantools' log reader and `canplayer` accept.
  * Classic CAN data frames with 11- or 29-bit IDs; remote (`R`) and CAN FD (`##`) lines are
  * reported as unsupported.
  */
