@@ -126,3 +126,13 @@ def test_telemetry_agrees_with_the_trace(session):
     np.testing.assert_array_equal(e_d[ok].astype(np.float32), tr["e_d"][ok].astype(np.float32))
     np.testing.assert_array_equal(np.array([c.delta_ff_rad for c in cycles])[ok].astype(np.float32),
                                   tr["delta_ff"][ok].astype(np.float32))
+
+
+def test_telemetry_summary_cli_reads_the_log(session):
+    out = subprocess.run([str(REPO / ".venv/bin/latctl-telemetry"), "summary",
+                          str(session / "telemetry.lcmlog")], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    cycles, _ = read_lcm(session / "telemetry.lcmlog")
+    n_active = sum(1 for c in cycles if c.active)
+    assert f"{len(cycles)} cycles:" in out.stdout and f"{n_active} ACTIVE" in out.stdout
+    assert "fault bits seen: 0x0000" in out.stdout
