@@ -91,16 +91,22 @@ test-flash-arm: $(FLASH_ARM_OBJ)
 	    | grep -q 'ALLOC, LOAD, READONLY, DATA' || { echo "no read-only .latctl_gain_table"; exit 1; }
 	@echo "flash slots + built-in table build for Cortex-M4F; section .latctl_gain_table read-only"
 
+# pytest gets a base temp dir of its own (other pytest runs on the host rotate /tmp/pytest-of-*)
+# and writes no cache into the tree.
+FLASH_PYTEST_FLAGS := -q -p no:cacheprovider --basetemp=$(CURDIR)/$(FLASH_TEST_DIR)/pytest-
+
 .PHONY: test-unit-flash test-hil-flash
 test-unit-flash: $(FLASH_TEST_DIR)/test_flash_slots $(FLASH_TEST_DIR)/test_table_source \
                  $(FLASH_SWAPPED_TEST) $(LATCTL_FLASH) $(LATCTLD) $(TABLE_TOOL) $(DEPS_STAMP)
 	$(FLASH_TEST_DIR)/test_flash_slots
 	$(FLASH_TEST_DIR)/test_table_source $(FLASH_BUILTIN_TABLE) $(FLASH_VARIANT_TABLE) $(FLASH_TEST_DIR)
 	$(FLASH_SWAPPED_TEST) $(FLASH_VARIANT_TABLE) $(FLASH_BUILTIN_TABLE) $(FLASH_TEST_DIR)
-	$(VENV)/bin/pytest -q tests/unit/flash/test_latctl_flash_cli.py tests/unit/flash/test_builtin_section.py
+	$(VENV)/bin/pytest $(FLASH_PYTEST_FLAGS)unit tests/unit/flash/test_latctl_flash_cli.py \
+	    tests/unit/flash/test_builtin_section.py
 
 test-hil-flash: $(LATCTL_FLASH) $(LATCTLD) $(FLASH_VARIANT_TABLE) $(BIN)/vcan-run $(DEPS_STAMP)
-	$(BIN)/vcan-run --timeout 1800 --mtdram 1024:64 -- $(VENV)/bin/pytest -q tests/hil/test_flash_mtd.py
+	$(BIN)/vcan-run --timeout 1800 --mtdram 1024:64 -- \
+	    $(VENV)/bin/pytest $(FLASH_PYTEST_FLAGS)hil tests/hil/test_flash_mtd.py
 
 BINS += $(FLASH_LIB) $(FLASH_BUILTIN_OBJ) $(LATCTL_FLASH)
 TESTS += test-unit-flash test-flash-arm test-hil-flash
