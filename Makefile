@@ -4,7 +4,7 @@
 #   BINS        programs built by `make` (all)
 #   TESTS       phony targets run by `make test`, in the order the fragments are included
 #   BENCHES     phony targets run by `make bench`
-#   HELP_LINES  "target — what it does" lines for `make help`
+#   HELP_LINES  "target:what-it-does" words for `make help` (dashes in the text print as spaces)
 
 SHELL := /bin/bash
 .DEFAULT_GOAL := all
@@ -56,7 +56,7 @@ help:
 	@echo "  test   build, then run every test suite: $(TESTS)"
 	@echo "  bench  run the benchmarks: $(BENCHES)"
 	@echo "  clean  remove $(BUILD)/"
-	@printf '  %s\n' $(HELP_LINES)
+	@$(foreach line,$(HELP_LINES),printf '  %s\n' '$(line)' | sed -e 's/:/ — /' -e ':a' -e 's/\(— [^-]*\)-/\1 /' -e 'ta';)
 
 clean:
 	rm -rf $(BUILD)
