@@ -15,23 +15,16 @@ DAEMON_SRC := $(sort $(wildcard firmware/daemon/*.c))
 DAEMON_HDRS := $(wildcard firmware/daemon/*.h) $(wildcard firmware/core/*.h) \
                firmware/config/vehicle_file.h
 DAEMON_OBJ := $(patsubst firmware/daemon/%.c,$(OBJ)/daemon/%.o,$(DAEMON_SRC))
-# The vehicle-file parser is one source file with no library of its own: build it here.
-DAEMON_CONFIG_SRC := firmware/config/vehicle_file.c
-DAEMON_CONFIG_OBJ := $(OBJ)/daemon/config/vehicle_file.o
 DAEMON_INC = -Ifirmware/daemon $(APP_INC) $(TELEMETRY_INC) $(CORE_INC) -Ifirmware/config $(CAN_INC) $(SHM_INC) $(FLASH_INC)
 
 $(OBJ)/daemon/%.o: firmware/daemon/%.c $(DAEMON_HDRS) $(APP_HDRS) $(CAN_GEN_HDRS) $$(LCM_GEN_C) $$(FLASH_HDRS) $(SHM_HDRS)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(DAEMON_INC) -c $< -o $@
 
-$(DAEMON_CONFIG_OBJ): $(DAEMON_CONFIG_SRC) $(DAEMON_HDRS)
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(CORE_INC) -Ifirmware/config -c $< -o $@
-
-$(LATCTLD): $(DAEMON_OBJ) $(DAEMON_CONFIG_OBJ) $(APP_LIB) $(CAN_LIB) $(SHM_LIB) $$(FLASH_LIB) \
+$(LATCTLD): $(DAEMON_OBJ) $$(CONFIG_LIB) $(APP_LIB) $(CAN_LIB) $(SHM_LIB) $$(FLASH_LIB) \
             $$(FLASH_BUILTIN_OBJ) $(CORE_LIB) $$(TELEMETRY_LIB)
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(DAEMON_OBJ) $(DAEMON_CONFIG_OBJ) $(APP_LIB) $(CAN_LIB) $(SHM_LIB) $(FLASH_LIB) \
+	$(CC) $(CFLAGS) $(DAEMON_OBJ) $(CONFIG_LIB) $(APP_LIB) $(CAN_LIB) $(SHM_LIB) $(FLASH_LIB) \
 	    $(FLASH_BUILTIN_OBJ) $(CORE_LIB) $(TELEMETRY_LIB) $(TELEMETRY_LDLIBS) $(LDLIBS) -o $@
 
 # ---- tests ----------------------------------------------------------------------------------
@@ -40,7 +33,7 @@ $(LATCTLD): $(DAEMON_OBJ) $(DAEMON_CONFIG_OBJ) $(APP_LIB) $(CAN_LIB) $(SHM_LIB) 
 # own tests are test-unit-app (mk/35-app.mk).
 DAEMON_TEST_NAMES := test_traj_input
 DAEMON_TEST_UNITS := $(addprefix firmware/daemon/,traj_input.c cycle_stats.c) $(APP_SRC)
-DAEMON_TEST_SRC = $(DAEMON_TEST_UNITS) $(DAEMON_CONFIG_SRC) $(CAN_SRC) $(CAN_GEN_SRC) $(SHM_SRC) \
+DAEMON_TEST_SRC = $(DAEMON_TEST_UNITS) firmware/config/vehicle_file.c $(CAN_SRC) $(CAN_GEN_SRC) $(SHM_SRC) \
                   $(CORE_SRC)
 DAEMON_TEST_DIR := $(BUILD)/tests/daemon
 DAEMON_ASAN_DIR := $(BUILD)/tests/daemon-asan

@@ -8,9 +8,9 @@ REPLAY_INC := -Ihost_tools/replay -Ihost_tools/common $(APP_INC) $(CORE_INC) -If
               $(CAN_INC) $(FLASH_INC)
 
 $(LATCTL_REPLAY): $(REPLAY_SRC) $(wildcard host_tools/replay/*.h host_tools/common/*.h) \
-                  $(APP_LIB) $(DAEMON_CONFIG_OBJ) $(CAN_LIB) $(FLASH_LIB) $(FLASH_BUILTIN_OBJ) $(CORE_LIB)
+                  $(APP_LIB) $(CONFIG_LIB) $(CAN_LIB) $(FLASH_LIB) $(FLASH_BUILTIN_OBJ) $(CORE_LIB)
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(REPLAY_INC) $(REPLAY_SRC) $(APP_LIB) $(DAEMON_CONFIG_OBJ) \
+	$(CC) $(CFLAGS) $(REPLAY_INC) $(REPLAY_SRC) $(APP_LIB) $(CONFIG_LIB) \
 	    $(FLASH_LIB) $(FLASH_BUILTIN_OBJ) $(CAN_LIB) $(CORE_LIB) $(LDLIBS) -o $@
 
 BINS += $(LATCTL_REPLAY)

@@ -231,8 +231,8 @@ static void reload_table(daemon_t *d)
     cycle_set_table(&d->cycle, &d->tables[spare].table);
     table_image_release(&d->tables[d->table_active]);
     d->table_active = spare;
-    fprintf(d->log, "latctld: SIGHUP: table '%s' reloaded (%u rows)\n", d->cfg->table_path,
-            (unsigned)d->tables[spare].table.n_rows);
+    fprintf(d->log, "latctld: SIGHUP: table '%s' reloaded (%s, %u rows)\n", d->cfg->table_path,
+            d->tables[spare].origin, (unsigned)d->tables[spare].table.n_rows);
 }
 
 static void handle_signals(daemon_t *d, loop_state_t *ls)

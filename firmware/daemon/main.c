@@ -99,8 +99,8 @@ static int run(const daemon_config_t *cfg, daemon_t *d)
         (void)rt_setup(cfg->rt_priority, d->log);
     }
     fprintf(d->log,
-            "latctld %s: %s, table '%s' (%u rows), trajectory %s, %u Hz %s trigger\n",
-            LATCTLD_VERSION, cfg->can_iface, cfg->table_path,
+            "latctld %s: %s, table '%s' (%s, %u rows), trajectory %s, %u Hz %s trigger\n",
+            LATCTLD_VERSION, cfg->can_iface, cfg->table_path, d->tables[0].origin,
             (unsigned)d->tables[0].table.n_rows, cfg->traj_name, (unsigned)cfg->rate_hz,
             cfg->trigger == TRIGGER_TIMER ? "timer" : "frame");
     return loop_run(d);

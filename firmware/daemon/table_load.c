@@ -47,6 +47,13 @@ table_load_status_t table_load(const char *spec, const vehicle_file_t *vf, table
         return TABLE_LOAD_BAD_SOURCE;
     }
     img.kind = src.kind;
+    if (src.kind == TABLE_SOURCE_KIND_SLOT) {
+        snprintf(img.origin, sizeof img.origin, "slot %c, sequence %u%s",
+                 src.slot_index == 0 ? 'A' : 'B', (unsigned)src.slot_sequence,
+                 src.slot_fallback ? ", newer slot invalid" : "");
+    } else {
+        snprintf(img.origin, sizeof img.origin, "%s", table_source_kind_name(src.kind));
+    }
     table_load_status_t status = protect_copy(&src, &img, spec, err, err_len);
     if (status == TABLE_LOAD_OK) {
         /* the view must point into the protected copy; the source already validated these

@@ -24,6 +24,7 @@ typedef struct {
     size_t map_bytes;         /**< mapping length (whole pages) */
     lat_table_t table;        /**< validated view into map */
     table_source_kind_t kind; /**< where it came from */
+    char origin[64];          /**< for the log: "file", "builtin", "slot B, sequence 7" */
 } table_image_t;
 
 typedef enum {
