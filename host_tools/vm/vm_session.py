@@ -7,6 +7,7 @@ side, so they stay separate and live; a fourth port, "ctl", carries "ready" and 
 from the guest and signal names (INT, TERM, HUP, PIPE) to it. Stdlib only.
 """
 
+import ctypes
 import os
 import re
 import resource
@@ -27,6 +28,7 @@ import kernel_cache
 HERE = Path(__file__).resolve().parent
 GUEST_SCRIPT = HERE / "guest-run.sh"
 PORTS = ("stdin", "stdout", "stderr", "ctl")
+PR_SET_PDEATHSIG = 1
 EXIT_TIMEOUT = 124      # like timeout(1)
 EXIT_VM_FAILED = 125    # the VM could not run the command or ended without its status
 # Two vCPUs let a daemon and an emulator run at once; VCAN_RUN_SMP=1 boots faster (~3 s CPU).
@@ -102,6 +104,14 @@ def _qemu_argv(job: Path, kernel: Path, initrd: Path, mtdram, debug: bool) -> li
     return argv
 
 
+def _die_with_parent() -> None:
+    """In the qemu child before exec: SIGKILL it if vcan-run dies (even by SIGKILL), so a
+    killed vcan-run never leaves a VM running. qemu has its own session, so a terminal's
+    Ctrl-C reaches vcan-run only, which forwards it to the command."""
+    libc = ctypes.CDLL(None, use_errno=True)
+    libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+
+
 def _write_all(fd: int, data: bytes) -> None:
     view = memoryview(data)
     while view:
@@ -134,7 +144,7 @@ class _Session:
         log = open(self.job / "qemu.log", "wb")
         self.marks["qemu"] = time.monotonic()
         self.qemu = subprocess.Popen(argv, stdin=subprocess.DEVNULL, stdout=log, stderr=log,
-                                     start_new_session=True)
+                                     start_new_session=True, preexec_fn=_die_with_parent)
         log.close()
         for name, s in self.listeners.items():
             s.settimeout(30)
