@@ -1,6 +1,6 @@
 # mk/70-hil.mk — the vcan HIL harness: the real latctld against the Python vehicle emulator.
 #   test-hil  tests/hil/test_scenarios.py + test_faults.py: one VM boot runs every scenario
-#             (lock-step; fault-pose-stop and highway-dlc-100:realtime in real time); results,
+#             (lock-step; fault-pose-stop and s-curve:realtime in real time); results,
 #             CSVs and plots in build/hil/
 #   demo      fresh machine to figures: deps, build, vcan (native or VM), the ISO 3888-1 lane
 #             change published to shm, latctld + emulator, the figures table and the plot path

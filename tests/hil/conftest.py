@@ -19,11 +19,13 @@ SCENARIO_CLI = REPO / ".venv" / "bin" / "latctl-scenario"
 OUT = REPO / "build" / "hil"
 VM_TIMEOUT_S = 1500
 
-# lock-step unless the scenario itself needs the timer (fault-pose-stop); plus one driving
-# scenario in real time, so the timer trigger and a wall-clock vehicle are covered too
+# lock-step unless the scenario itself needs the timer (fault-pose-stop, at its own 20 Hz);
+# plus one driving scenario in real time, so the timer trigger and a wall-clock vehicle are
+# covered too
 DRIVING = ["straight-offset", "circle-r50", "iso-dlc-60", "highway-dlc-100", "highway-dlc-120",
            "s-curve", "speed-ramp", "creep"]
-REALTIME_DRIVING = ["highway-dlc-100"]
+REALTIME_DRIVING = ["s-curve"]
+REALTIME_HZ = 20  # what the Python emulator keeps in the TCG VM (a slipped run is repeated)
 FAULTS = ["fault-pose-stop", "fault-bad-checksum", "fault-frozen-counter", "fault-speed-range",
           "fault-traj-killed", "fault-traj-stale", "fault-table-invalid"]
 
@@ -39,7 +41,8 @@ def hil_results() -> Path:
         old.unlink()
     names = DRIVING + [f"{n}:realtime" for n in REALTIME_DRIVING] + FAULTS
     proc = subprocess.run([str(VCAN_RUN), "--timeout", str(VM_TIMEOUT_S), "--",
-                           str(SCENARIO_CLI), "run", *names, "--no-plot", "--out", str(OUT)],
+                           str(SCENARIO_CLI), "run", *names, "--realtime-hz", str(REALTIME_HZ),
+                           "--no-plot", "--out", str(OUT)],
                           cwd=REPO, capture_output=True, text=True, timeout=VM_TIMEOUT_S + 120)
     (OUT / "vm-run.log").write_text(proc.stdout + proc.stderr)
     # 0: all passed, 1: some failed (the tests say which); anything else is a broken set-up

@@ -16,10 +16,10 @@ DETECT_BUDGET = {  # cycles from the first bad input to ACTIVE=0 with the fault 
     "fault-speed-range": 0,
     "fault-frozen-counter": 5,
     "fault-pose-stop": 3 + 1 + 1,        # timeout age, one cycle, real-time jitter
-    "fault-traj-killed": 80 + 2,         # last publish 20 cycles before, stale after 100
-    "fault-traj-stale": 80 + 2,
+    "fault-traj-killed": 90 + 2,         # last publish 10 cycles before, stale after 100
+    "fault-traj-stale": 90 + 2,
 }
-RECOVER_BUDGET = 50 + 15                 # engage hold 500 ms, counter/timeout resync
+RECOVER_BUDGET_S = 0.5 + 0.25           # engage hold 500 ms, counter/timeout resync
 
 
 @pytest.mark.parametrize("name", FAULTS)
@@ -34,11 +34,13 @@ def test_fault_reaction(hil_results, name):
             assert doc["figures"]["engaged_at_s"] is None
         return
     detects = {k: v for k, v in notes.items() if k.startswith("detect_cycles@")}
-    recovers = {k: v for k, v in notes.items() if k.startswith("recover_cycles@")}
+    recovers = {k: v for k, v in notes.items() if k.startswith("recover_s@")}
     assert detects and len(detects) == len(recovers), notes
     for k, v in detects.items():
         assert v <= DETECT_BUDGET[name], f"{k} = {v}"
     for k, v in recovers.items():
-        assert v <= RECOVER_BUDGET, f"{k} = {v}"
+        assert v <= RECOVER_BUDGET_S, f"{k} = {v} s"
     assert doc["figures"]["bad_frames"] == 0
     assert notes["latctld_exit"] == 0
+    if doc["mode"] == "realtime":
+        assert notes["late_ticks"] <= 0.02 * doc["figures"]["cycles"]

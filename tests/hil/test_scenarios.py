@@ -31,6 +31,8 @@ def test_driving_scenario(hil_results, name, realtime):
     assert f["max_steer_rate_rad_s"] <= MAX_STEER_RATE_RAD_S
     assert f["steering_reversals"] <= MAX_REVERSALS, "steering oscillates"
     assert doc["notes"]["latctld_exit"] == 0
+    if realtime:  # the sample schedule was kept (else the run tested the machine's load)
+        assert doc["notes"]["late_ticks"] <= 0.02 * f["cycles"]
     if name in TARGET_MAX_E_D_M:
         assert f["max_abs_e_d_m"] <= TARGET_MAX_E_D_M[name]
     if name == "circle-r50":

@@ -69,18 +69,16 @@ class BicycleModel:
         self.state = state if state is not None else BicycleState()
         self.kinematic_below_m_s = kinematic_below_m_s
 
-    def _derivative(self, s: tuple[float, ...], delta: float, vx: float) -> tuple[float, ...]:
-        _, _, phi, vy, r = s
+    def _derivative(self, phi: float, vy: float, r: float, delta: float, vx: float
+                    ) -> tuple[float, float, float, float, float]:
+        """(ẋ, ẏ, φ̇, v̇_y, φ̈) at one state."""
         p = self.p
-        c, si = math.cos(phi), math.sin(phi)
         alpha_f = math.atan2(vy + p.a_m * r, vx) - delta
         alpha_r = math.atan2(vy - p.b_m * r, vx)
         ff = p.cf_n_rad * alpha_f * math.cos(delta)
         fr = p.cr_n_rad * alpha_r
-        return (vx * c - vy * si,
-                vx * si + vy * c,
-                r,
-                (ff + fr) / p.m_kg - vx * r,
+        c, s = math.cos(phi), math.sin(phi)
+        return (vx * c - vy * s, vx * s + vy * c, r, (ff + fr) / p.m_kg - vx * r,
                 (p.a_m * ff - p.b_m * fr) / p.iz_kg_m2)
 
     def step(self, dt_s: float, delta_rad: float, vx_m_s: float) -> None:
@@ -90,14 +88,20 @@ class BicycleModel:
         if vx_m_s < self.kinematic_below_m_s:
             self._step_kinematic(dt_s, delta_rad, vx_m_s)
             return
-        s0 = (st.x_m, st.y_m, st.phi_rad, st.vy_m_s, st.yaw_rate_rad_s)
-        k1 = self._derivative(s0, delta_rad, vx_m_s)
-        k2 = self._derivative(tuple(a + 0.5 * dt_s * b for a, b in zip(s0, k1)), delta_rad, vx_m_s)
-        k3 = self._derivative(tuple(a + 0.5 * dt_s * b for a, b in zip(s0, k2)), delta_rad, vx_m_s)
-        k4 = self._derivative(tuple(a + dt_s * b for a, b in zip(s0, k3)), delta_rad, vx_m_s)
-        s1 = [a + dt_s / 6.0 * (b + 2.0 * c + 2.0 * d + e)
-              for a, b, c, d, e in zip(s0, k1, k2, k3, k4)]
-        st.x_m, st.y_m, st.phi_rad, st.vy_m_s, st.yaw_rate_rad_s = s1
+        # written out (no vector helpers): this runs 500+ times per simulated second inside
+        # a TCG virtual machine, where every Python operation counts
+        d, v, h = delta_rad, vx_m_s, 0.5 * dt_s
+        phi, vy, r = st.phi_rad, st.vy_m_s, st.yaw_rate_rad_s
+        k1 = self._derivative(phi, vy, r, d, v)
+        k2 = self._derivative(phi + h * k1[2], vy + h * k1[3], r + h * k1[4], d, v)
+        k3 = self._derivative(phi + h * k2[2], vy + h * k2[3], r + h * k2[4], d, v)
+        k4 = self._derivative(phi + dt_s * k3[2], vy + dt_s * k3[3], r + dt_s * k3[4], d, v)
+        w = dt_s / 6.0
+        st.x_m += w * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0])
+        st.y_m += w * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1])
+        st.phi_rad = phi + w * (k1[2] + 2.0 * k2[2] + 2.0 * k3[2] + k4[2])
+        st.vy_m_s = vy + w * (k1[3] + 2.0 * k2[3] + 2.0 * k3[3] + k4[3])
+        st.yaw_rate_rad_s = r + w * (k1[4] + 2.0 * k2[4] + 2.0 * k3[4] + k4[4])
 
     def _step_kinematic(self, dt_s: float, delta: float, vx: float) -> None:
         st = self.state

@@ -46,7 +46,7 @@ class Controller(Protocol):
 
 COLUMNS = ("t", "x", "y", "phi", "vx", "vy", "yaw_rate", "delta_cmd", "active", "delta",
            "state", "faults", "lat_error", "heading_error", "answered", "frames_ok",
-           "injected")
+           "injected", "late_s")
 
 
 @dataclass
@@ -55,15 +55,19 @@ class Recording:
     state −1 when no LATCTL_STATUS came)."""
 
     rows: list[tuple[float, ...]] = field(default_factory=list)
+    late_ticks: int = 0  # real time: samples sent more than half a period late
+    # every STEERING_CMD in arrival order: (cycle, STEER_ANGLE, ACTIVE); in real time a tick
+    # may see two of them, and the "no wild frame" check must compare frames, not rows
+    commands: list[tuple[int, float, bool]] = field(default_factory=list)
 
     def add(self, t: float, plant: Plant, ans: Answer | None, inj: Injection,
-            last: Answer) -> None:
+            last: Answer, late_s: float = 0.0) -> None:
         s = plant.state
         a = ans if ans is not None else last
         self.rows.append((t, s.x_m, s.y_m, s.phi_rad, s.vx_m_s, s.vy_m_s, s.yaw_rate_rad_s,
                           a.steer_rad, float(a.active), plant.delta_rad, float(a.state),
                           float(a.faults), a.lat_error_m, a.heading_error_rad,
-                          float(ans is not None), float(a.frames_ok), float(inj.any)))
+                          float(ans is not None), float(a.frames_ok), float(inj.any), late_s))
 
     def array(self) -> dict[str, np.ndarray]:
         data = np.array(self.rows, dtype=float).reshape(-1, len(COLUMNS))
@@ -119,6 +123,7 @@ def run_lockstep(plant: Plant, ctl: Controller, duration_s: float, dt_s: float =
         inj = injector(k, t) if injector else NO_INJECTION
         ans = ctl.exchange(plant.measure(), inj, t)
         if ans is not None:
+            rec.commands.append((k, ans.steer_rad, ans.active))
             if ans.active:
                 plant.command(ans.steer_rad)
             last = ans
@@ -131,8 +136,10 @@ def run_lockstep(plant: Plant, ctl: Controller, duration_s: float, dt_s: float =
 
 def run_realtime(plant: Plant, bus: VehicleBus, duration_s: float, dt_s: float = 0.01,
                  injector: Injector | None = None) -> Recording:
-    """Samples on a wall-clock schedule; the vehicle's time is the wall clock since start. The
-    row of a cycle holds the last STEERING_CMD/LATCTL_STATUS received before the next tick."""
+    """Samples every dt_s on the wall clock; the vehicle's time is the wall clock since start.
+    The row of a cycle holds the last STEERING_CMD/LATCTL_STATUS received before the next
+    tick. A tick that comes late is not made up for: its sample goes out late, as on a
+    loaded ECU (`late_ticks` in the caller's notes says how often)."""
     rec = Recording()
     last = Answer(0.0, False)
     t0 = time.monotonic()
@@ -143,6 +150,9 @@ def run_realtime(plant: Plant, bus: VehicleBus, duration_s: float, dt_s: float =
         if lag > 0:
             plant.advance(lag)
         inj = injector(k, tick) if injector else NO_INJECTION
+        late_s = time.monotonic() - t0 - tick
+        if late_s > 0.5 * dt_s:
+            rec.late_ticks += 1
         bus.send_sample(plant.measure(), inj)
         cmd: Reply | None = None
         status: Reply | None = None
@@ -158,12 +168,14 @@ def run_realtime(plant: Plant, bus: VehicleBus, duration_s: float, dt_s: float =
                 plant.advance(rx - plant.t_s)
             if r.name == "STEERING_CMD":
                 cmd = r
-                if int(r.signals["ACTIVE"]) == 1:
+                on = int(r.signals["ACTIVE"]) == 1
+                rec.commands.append((k, float(r.signals["STEER_ANGLE"]), on))
+                if on:
                     plant.command(float(r.signals["STEER_ANGLE"]))
             else:
                 status = r
         ans = _answer(cmd, status) if cmd is not None else None
         if ans is not None:
             last = ans
-        rec.add(tick, plant, ans, inj, last)
+        rec.add(tick, plant, ans, inj, last, late_s)
     return rec

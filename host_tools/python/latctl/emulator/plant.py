@@ -1,5 +1,5 @@
 """The emulated vehicle as a whole: bicycle model + actuator + sensors, advanced one control
-period at a time with a fixed internal step (default 1 kHz, RK4)."""
+period at a time with a fixed internal step (default 500 Hz, RK4)."""
 from __future__ import annotations
 
 from collections.abc import Callable
@@ -18,7 +18,7 @@ class PlantConfig:
     vehicle: BicycleParams = field(default_factory=BicycleParams)
     actuator: ActuatorParams = field(default_factory=ActuatorParams)
     noise: SensorNoise = field(default_factory=SensorNoise)
-    step_hz: float = 1000.0
+    step_hz: float = 500.0  # RK4; the fastest mode (yaw at walking pace) is ~3 ms
     seed: int = 1
 
 

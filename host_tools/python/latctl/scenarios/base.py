@@ -50,14 +50,16 @@ class Criteria:
 
 @dataclass(frozen=True)
 class FaultWindow:
-    """Faults injected from cycle `first` to `last` (inclusive) and the reaction expected."""
+    """Faults injected in the cycles from `first_s` to `last_s` (inclusive, scenario time) and
+    the reaction expected: ACTIVE=0 with one of `fault_bits` within `detect_within_cycles`
+    cycles of the first injected one, ACTIVE=1 again within `recover_within_s` after the last."""
 
-    first: int
-    last: int
+    first_s: float
+    last_s: float
     injection: Injection
-    fault_bits: int                 # FAULTS bits at least one of which must appear
-    detect_within_cycles: int       # cycles from the first injected one to ACTIVE=0 + bit
-    recover_within_cycles: int      # cycles after `last` until ACTIVE=1 again
+    fault_bits: int
+    detect_within_cycles: int
+    recover_within_s: float
     active_until_detect: bool = False  # must keep steering until the fault is due (the
                                        # last good trajectory stays in use meanwhile)
 
@@ -83,6 +85,7 @@ class Scenario:
     refusal_exit_status: int | None = None  # or: latctld refuses to start with this status
     daemon_table: str | None = None      # "corrupt": start latctld on a corrupted table copy
     realtime_only: bool = False          # needs the timer trigger (a stream stops entirely)
+    realtime_hz: float | None = None     # its own real-time rate (None: the runner's)
     offline_ok: bool = True              # meaningful with the in-process reference controller
     origin: tuple[float, float] = (1200.0, -800.0)  # map position of the path's start, m
 
@@ -93,7 +96,7 @@ class Scenario:
 
         def inj(k: int, t: float) -> Injection:
             for w in windows:
-                if w.first <= k <= w.last:
+                if w.first_s - 1e-9 <= t <= w.last_s + 1e-9:
                     return w.injection
             return Injection()
         return inj
@@ -118,15 +121,61 @@ CHECKSUM_ERROR, COUNTER_ERROR, RANGE_ERROR, TRAJ_INVALID = 1 << 4, 1 << 5, 1 << 
 TRAJ_STALE, NO_TRAJ = 1 << 8, 1 << 9
 
 FAULT_SPEED_M_S = 15.0
-ENGAGE_HOLD_CYCLES = 50   # latctld's default --engage-hold-ms 500
-TRAJ_STALE_CYCLES = 100   # latctld's default --traj-stale-ms 1000
+ENGAGE_HOLD_S = 0.5       # latctld's default --engage-hold-ms 500
+TRAJ_STALE_S = 1.0        # latctld's default --traj-stale-ms 1000
+RECOVER_S = ENGAGE_HOLD_S + 0.15  # the hold plus a counter/timeout resync
 
 
 def fault_course() -> Path2D:
-    """Where the fault scenarios drive: a straight, then a gentle left bend (R = 150 m, 1.5 m/s²
-    at 15 m/s), so a held or wild steering angle shows in the lateral error."""
+    """Where the fault scenarios drive: a short straight, then a gentle left bend (R = 150 m,
+    1.5 m/s² at 15 m/s) from 0.7 s on, so a held or wild steering angle shows in the lateral
+    error (94 m of bend: 6 s at 15 m/s)."""
     from .. import paths
-    return join(paths.straight(40.0), paths.circle(150.0, turns=0.3))
+    return join(paths.straight(10.0), paths.circle(150.0, turns=0.1))
+
+
+def highway_dlc(kmh: float, duration_s: float) -> Scenario:
+    """The highway double lane change (3.5 m, transitions sized for 3 m/s²) at `kmh`, within
+    the issue's 0.10 m."""
+    from .. import paths
+    v = kmh / 3.6
+    return Scenario(
+        name=f"highway-dlc-{kmh:g}",
+        description=f"highway double lane change, 3.5 m, 3 m/s2 peak, at {kmh:g} km/h",
+        path=lambda: paths.highway_double_lane_change(speed=v, peak_accel=3.0, lane_length=80.0,
+                                                      straight_length=60.0),
+        speed=constant(v),
+        duration_s=duration_s,
+        criteria=Criteria(max_abs_e_d_m=0.10),
+    )
+
+
+def trajectory_outage(name: str, description: str, kill_writer: bool) -> Scenario:
+    """The planner stops publishing at 1.5 s (its last heartbeat was at 1.4 s), optionally
+    killing a writer in the middle of a write, and is back at 3 s. latctld must keep steering
+    on the last good trajectory until it is 1 s old, then show TRAJ_STALE with ACTIVE=0, and
+    engage again after the fresh publish."""
+    stop_s, back_s, last_publish_s = 1.5, 3.0, 1.4  # the runner republishes every 0.2 s
+
+    def event(ctx: RunContext, k: int) -> None:
+        if k == round(stop_s * 100):
+            ctx.stop_heartbeat()
+            if kill_writer:
+                ctx.kill_writer_mid_write()
+        elif k == round(back_s * 100):
+            ctx.publish()
+            ctx.resume_heartbeat()
+
+    return Scenario(
+        name=name, description=description, path=fault_course,
+        speed=constant(FAULT_SPEED_M_S), duration_s=4.5, event=event,
+        faults=(FaultWindow(stop_s, back_s, Injection(), TRAJ_STALE,
+                            round((last_publish_s + TRAJ_STALE_S - stop_s) * 100) + 2,
+                            RECOVER_S, active_until_detect=True),),
+        criteria=Criteria(max_abs_e_d_m=0.3, settle_s=0.5,  # a torn write is also rejected
+                          allowed_faults=TRAJ_STALE | (TRAJ_INVALID if kill_writer else 0)),
+        offline_ok=False,
+    )
 
 
 def join(*pieces: Path2D) -> Path2D:

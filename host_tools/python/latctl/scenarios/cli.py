@@ -29,6 +29,8 @@ exit status: 0 all passed, 1 a scenario failed, 2 usage or set-up error
 
 
 REALTIME_SUFFIX = ":realtime"
+REALTIME_ATTEMPTS = 3       # a real-time run whose schedule slipped is repeated up to this often
+LATE_TICKS_ALLOWED = 0.02   # fraction of samples sent more than half a period late
 
 
 def _floats(text: str) -> tuple[float, ...]:
@@ -65,6 +67,9 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--table", type=Path, help="gain table (build/tables/sedan.bin)")
     r.add_argument("--latctld", type=Path, help="daemon binary (build/bin/latctld)")
     r.add_argument("--can", default="vcan0", help="CAN interface (vcan0)")
+    r.add_argument("--realtime-hz", type=float, default=100.0,
+                   help="real-time runs: latctld --rate and the sample rate (100; the TCG VM "
+                        "keeps up with about 20)")
     r.add_argument("--noise", action="store_true", help="typical sensor noise on every signal")
     r.add_argument("--delay-ms", type=float, default=30.0, help="actuator transport delay (30)")
     r.add_argument("--lag-ms", type=float, default=100.0, help="actuator time constant (100)")
@@ -97,7 +102,7 @@ def _run(a: argparse.Namespace) -> int:
         print(f"latctl-scenario: unknown scenario(s) {', '.join(unknown)}; see `list`",
               file=sys.stderr)
         return 2
-    opts = runner.RunOptions(can=a.can, noise=a.noise,
+    opts = runner.RunOptions(can=a.can, noise=a.noise, realtime_hz=a.realtime_hz,
                              actuator=ActuatorParams(a.delay_ms / 1000.0, a.lag_ms / 1000.0,
                                                      a.rate))
     for attr in ("vehicle", "plant_vehicle", "table", "latctld"):
@@ -125,12 +130,21 @@ def _run(a: argparse.Namespace) -> int:
         else:
             rt = a.realtime or sc.realtime_only or n.endswith(REALTIME_SUFFIX)
             opts.mode = "realtime" if rt else "lockstep"
-            print(f"{n}: {opts.mode} ...", flush=True)
-            try:
-                res = runner.run_can(sc, opts, out)
-            except runner.DaemonError as e:
-                print(f"latctl-scenario: {n}: {e}", file=sys.stderr)
-                return 2
+            for attempt in range(1, REALTIME_ATTEMPTS + 1 if rt else 2):
+                print(f"{n}: {opts.mode} ...", flush=True)
+                try:
+                    res = runner.run_can(sc, opts, out)
+                except runner.DaemonError as e:
+                    print(f"latctl-scenario: {n}: {e}", file=sys.stderr)
+                    return 2
+                res.notes["attempts"] = attempt
+                late = int(res.notes.get("late_ticks", 0))
+                if late <= LATE_TICKS_ALLOWED * res.figures.cycles:
+                    break
+                # the schedule was not kept (a starved machine or VM): the run says nothing
+                # about latctld, so it is made again, and the notes keep the count
+                print(f"{n}: {late} of {res.figures.cycles} samples went out late; again",
+                      flush=True)
         files = runner.write_outputs(res, out, plot=not a.no_plot)
         print(f"{n}: {'PASS' if res.passed else 'FAIL'}  peak a_y "
               f"{res.figures.peak_lat_accel_m_s2:.2f} m/s2  "

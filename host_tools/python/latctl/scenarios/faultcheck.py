@@ -17,8 +17,9 @@ STEER_LSB_RAD = 1e-4             # STEER_ANGLE resolution in the DBC
 STATE_INIT = 0
 
 
-def check(sc: Scenario, rec: dict[str, np.ndarray], max_rate_rad_s: float,
-          notes: dict[str, object], dt_s: float = 0.01) -> list[str]:
+def check(sc: Scenario, rec: dict[str, np.ndarray], commands: list[tuple[int, float, bool]],
+          max_rate_rad_s: float, notes: dict[str, object], dt_s: float) -> list[str]:
+    """The failures; `commands` are every STEERING_CMD as (cycle, angle, active)."""
     fails: list[str] = []
     ans = np.flatnonzero(rec["answered"] > 0.5)
     active = rec["active"] > 0.5
@@ -27,41 +28,49 @@ def check(sc: Scenario, rec: dict[str, np.ndarray], max_rate_rad_s: float,
     both = ans[(active[ans]) & (serious[ans] != 0)]
     if len(both):
         fails.append(f"ACTIVE=1 with FAULTS 0x{int(serious[both[0]]):04x} at cycle {both[0]}")
-    cmd = rec["delta_cmd"]
-    if len(ans) > 1:
-        gap = np.diff(ans)
-        step = np.abs(np.diff(cmd[ans]))
+    if len(commands) > 1:
+        k = np.array([c[0] for c in commands])
+        angle = np.array([c[1] for c in commands])
+        on = np.array([c[2] for c in commands])
+        step = np.abs(np.diff(angle))
+        # frames of consecutive daemon cycles; in lock-step a cycle without an answer is one
+        # the daemon never ran, so the allowance grows with the gap
+        gap = np.maximum(np.diff(k), 1)
         wild = np.flatnonzero(step > max_rate_rad_s * dt_s * gap + 1.5 * STEER_LSB_RAD)
         if len(wild):
-            k = ans[wild[0] + 1]
-            fails.append(f"wild steering frame at cycle {k}: jump {step[wild[0]]:.4f} rad")
-        idle = (~active[ans[1:]]) & (~active[ans[:-1]])
+            fails.append(f"wild steering frame at cycle {k[wild[0] + 1]}: jump "
+                         f"{step[wild[0]]:.4f} rad")
+        idle = ~on[1:] & ~on[:-1]
         moved = np.flatnonzero(idle & (step > 1.5 * STEER_LSB_RAD))
         if len(moved):
-            fails.append(f"STEER_ANGLE moved while ACTIVE=0 at cycle {ans[moved[0] + 1]}")
+            fails.append(f"STEER_ANGLE moved while ACTIVE=0 at cycle {k[moved[0] + 1]}")
+    t = rec["t"]
     for w in sc.faults:
+        first = int(np.searchsorted(t, w.first_s - 1e-9))
+        last = int(np.searchsorted(t, w.last_s + 1e-9)) - 1
         cycles = np.arange(len(active))
-        seen = np.flatnonzero((cycles >= w.first) & ((faults & w.fault_bits) != 0) & ~active
+        seen = np.flatnonzero((cycles >= first) & ((faults & w.fault_bits) != 0) & ~active
                               & (rec["answered"] > 0.5))
+        tag = f"window {w.first_s:g}..{w.last_s:g} s"
         if not len(seen):
-            fails.append(f"window {w.first}..{w.last}: fault bits 0x{w.fault_bits:04x} never shown")
+            fails.append(f"{tag}: fault bits 0x{w.fault_bits:04x} never shown")
             continue
-        latency = int(seen[0] - w.first)
-        if w.active_until_detect and not active[w.first:seen[0]].all():
-            fails.append(f"window {w.first}..{w.last}: stopped steering before the fault was due")
-        notes[f"detect_cycles@{w.first}"] = latency
+        latency = int(seen[0] - first)
+        notes[f"detect_cycles@{w.first_s:g}s"] = latency
+        if w.active_until_detect and not active[first:seen[0]].all():
+            fails.append(f"{tag}: stopped steering before the fault was due")
         if latency > w.detect_within_cycles:
-            fails.append(f"window {w.first}..{w.last}: detected after {latency} cycles "
+            fails.append(f"{tag}: detected after {latency} cycles "
                          f"(budget {w.detect_within_cycles})")
-        back = np.flatnonzero((cycles > w.last) & active)
+        back = np.flatnonzero((cycles > last) & active)
         if not len(back):
-            fails.append(f"window {w.first}..{w.last}: never ACTIVE again")
+            fails.append(f"{tag}: never ACTIVE again")
             continue
-        recovery = int(back[0] - w.last)
-        notes[f"recover_cycles@{w.first}"] = recovery
-        if recovery > w.recover_within_cycles:
-            fails.append(f"window {w.first}..{w.last}: ACTIVE again after {recovery} cycles "
-                         f"(budget {w.recover_within_cycles})")
+        recovery_s = float(t[back[0]] - t[last])
+        notes[f"recover_s@{w.first_s:g}s"] = round(recovery_s, 3)
+        if recovery_s > w.recover_within_s + 1e-9:
+            fails.append(f"{tag}: ACTIVE again after {recovery_s:.2f} s "
+                         f"(budget {w.recover_within_s:g} s)")
     if sc.expect_no_engage_bits:
         if active.any():
             fails.append(f"ACTIVE=1 at cycle {int(np.argmax(active))} (must never engage)")

@@ -1,15 +1,4 @@
 """Highway double lane change (3.5 m) at 120 km/h, transitions sized for 3 m/s²."""
-from .. import paths
-from .base import Criteria, Scenario, constant
+from .base import highway_dlc
 
-V = 120.0 / 3.6
-
-SCENARIO = Scenario(
-    name="highway-dlc-120",
-    description="highway double lane change, 3.5 m, 3 m/s2 peak, at 120 km/h",
-    path=lambda: paths.highway_double_lane_change(speed=V, peak_accel=3.0, lane_length=80.0,
-                                                  straight_length=60.0),
-    speed=constant(V),
-    duration_s=11.0,
-    criteria=Criteria(max_abs_e_d_m=0.10),
-)
+SCENARIO = highway_dlc(120, duration_s=11.0)

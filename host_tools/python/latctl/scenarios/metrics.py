@@ -15,8 +15,8 @@ from ..paths import Path2D
 from .base import Criteria, Scenario
 
 NEAREST_WINDOW = 200            # points either side of the last match (≥ 100 m at 0.5 m)
-REVERSAL_MIN_RATE_RAD_S = 0.02  # steering-rate sign changes slower than this are not counted
-REVERSAL_SMOOTH_CYCLES = 10     # over a 100 ms moving average: the signal quantisation's
+REVERSAL_MIN_SWING_RAD = 0.005  # a reversal counts when δ swings back by more than this
+REVERSAL_SMOOTH_S = 0.1         # over a 100 ms moving average: the signal quantisation's
                                 # one-LSB chatter is not an oscillation of the loop
 
 
@@ -69,7 +69,7 @@ class Figures:
     max_wheel_rate_rad_s: float      # of the actuator's road-wheel angle
     steady_max_abs_e_d_m: float      # from criteria.steady_from_s (nan when not set)
     settle_max_abs_e_d_m: float      # over the last settle_s seconds
-    steering_reversals: int          # sign changes of the 100 ms-averaged commanded rate
+    steering_reversals: int          # swings > 0.005 rad of the 100 ms-averaged commanded δ
     peak_lat_accel_m_s2: float       # path's v²·|κ| at the speeds driven
     engaged_at_s: float              # first ACTIVE=1 (nan: never)
     faults_seen: int                 # OR of every FAULTS word after INIT
@@ -81,11 +81,29 @@ class Figures:
                 for k, v in asdict(self).items()}
 
 
-def figures(sc: Scenario, path: Path2D, rec: dict[str, np.ndarray], dt_s: float = 0.01
+def _reversals(delta: np.ndarray) -> int:
+    """Direction changes of δ whose swing from the last turning point exceeds
+    REVERSAL_MIN_SWING_RAD (a hysteresis counter: small ripple does not count)."""
+    count, direction = 0, 0
+    extreme = float(delta[0]) if len(delta) else 0.0
+    for d in delta:
+        if direction >= 0 and d < extreme - REVERSAL_MIN_SWING_RAD:
+            count += direction > 0
+            direction, extreme = -1, d
+        elif direction <= 0 and d > extreme + REVERSAL_MIN_SWING_RAD:
+            count += direction < 0
+            direction, extreme = 1, d
+        elif (direction > 0 and d > extreme) or (direction < 0 and d < extreme):
+            extreme = d
+    return int(count)
+
+
+def figures(sc: Scenario, path: Path2D, rec: dict[str, np.ndarray]
             ) -> tuple[Figures, np.ndarray, np.ndarray]:
-    """Figures, and the e_d and e_φ series (for the plot)."""
+    """Figures, and the e_d and e_φ series (for the plot). The cycle time is the recording's."""
     c = sc.criteria
     t = rec["t"]
+    dt_s = float(np.median(np.diff(t))) if len(t) > 1 else 0.01
     if not len(t):  # latctld refused to start: nothing was driven
         nan = float("nan")
         empty = np.zeros(0)
@@ -97,10 +115,10 @@ def figures(sc: Scenario, path: Path2D, rec: dict[str, np.ndarray], dt_s: float 
     both_active = active[1:] & active[:-1]
     cmd_rate = cmd_rate[both_active]
     wheel_rate = np.diff(rec["delta"]) / dt_s
-    smooth = np.convolve(rec["delta_cmd"], np.ones(REVERSAL_SMOOTH_CYCLES) / REVERSAL_SMOOTH_CYCLES,
-                         mode="valid")
-    smooth_rate = (np.diff(smooth) / dt_s)[both_active[REVERSAL_SMOOTH_CYCLES - 1:]]
-    sig = np.sign(smooth_rate[np.abs(smooth_rate) > REVERSAL_MIN_RATE_RAD_S])
+    n_avg = max(1, round(REVERSAL_SMOOTH_S / dt_s))
+    smooth = np.convolve(rec["delta_cmd"], np.ones(n_avg) / n_avg, mode="valid")
+    on = active[n_avg - 1:]
+    reversals = _reversals(smooth[on]) if on.any() else 0
     steady = (t >= c.steady_from_s) if c.steady_from_s is not None else np.zeros_like(win)
     settle = t >= t[-1] - c.settle_s
     past_init = rec["state"] != 0  # INIT names the streams it still waits for: not faults
@@ -113,7 +131,7 @@ def figures(sc: Scenario, path: Path2D, rec: dict[str, np.ndarray], dt_s: float 
         max_wheel_rate_rad_s=amax(wheel_rate),
         steady_max_abs_e_d_m=amax(e_d[steady]) if steady.any() else float("nan"),
         settle_max_abs_e_d_m=amax(e_d[settle]),
-        steering_reversals=int(np.count_nonzero(np.diff(sig))) if len(sig) else 0,
+        steering_reversals=reversals,
         peak_lat_accel_m_s2=amax(rec["vx"] ** 2 * kap),
         engaged_at_s=float(t[np.argmax(active)]) if active.any() else float("nan"),
         faults_seen=int(np.bitwise_or.reduce(rec["faults"][past_init].astype(np.int64), initial=0)),

@@ -6,8 +6,10 @@ import csv
 import json
 import math
 import os
+import shutil
 import signal
 import subprocess
+import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
@@ -35,6 +37,7 @@ class RunOptions:
     latctld: Path = field(default_factory=lambda: repo_root() / "build" / "bin" / "latctld")
     can: str = "vcan0"
     mode: str = "lockstep"                # "lockstep", "realtime" or "offline"
+    realtime_hz: float = 100.0            # real time: latctld --rate and the sample rate
     actuator: ActuatorParams = field(default_factory=ActuatorParams)
     noise: bool = False
     tuning: dict[str, object] = field(default_factory=dict)  # offline: VehicleFile overrides
@@ -141,7 +144,8 @@ def plot_outputs(json_path: Path) -> Path:
     return png
 
 
-HEARTBEAT_CYCLES = 20   # republish the trajectory every 200 ms (latctld's stale age is 1 s)
+SCRATCH = Path("/dev/shm")
+HEARTBEAT_S = 0.2   # republish the trajectory every 200 ms (latctld's stale age is 1 s)
 WARMUP_TIMEOUT_S = 30.0
 
 
@@ -177,15 +181,22 @@ def run_can(sc: Scenario, opts: RunOptions, work_dir: Path,
     work_dir.mkdir(parents=True, exist_ok=True)
     traj_name = f"/latctl_hil_{os.getpid()}"
     stem = result_stem(sc, opts.mode)
-    trace = work_dir / f"{stem}.trace.csv"
+    # latctld's trace and log go to a tmpfs while it runs: in the VM work_dir is the host's
+    # disk over 9p, and a flush there can stall the daemon's loop for tens of milliseconds
+    scratch = Path(tempfile.mkdtemp(prefix="latctl-hil-", dir=SCRATCH if SCRATCH.is_dir() else None))
+    trace = scratch / f"{stem}.trace.csv"
     table = corrupt_table_copy(opts.table, work_dir) if sc.daemon_table == "corrupt" \
         else opts.table
     writer = traj_shm.TrajShmWriter(traj_name, capacity=len(path) + 16)
     writer.publish(path.as_array())
+    hz = sc.realtime_hz or opts.realtime_hz
+    dt_s = 1.0 / hz if realtime else 0.01
     cmd = [str(opts.latctld), "--can", opts.can, "--vehicle", str(opts.vehicle),
            "--table", str(table), "--traj", traj_name,
            "--trigger", "timer" if realtime else "frame", "--trace", str(trace)]
-    log_path = work_dir / f"{stem}.latctld.log"
+    if realtime:
+        cmd += ["--rate", f"{hz:g}"]
+    log_path = scratch / f"{stem}.latctld.log"
     notes: dict[str, object] = {"latctld": " ".join(cmd)}
     extra: list[str] = []
     with log_path.open("w") as log, VehicleBus(opts.can) as bus:
@@ -209,20 +220,24 @@ def run_can(sc: Scenario, opts: RunOptions, work_dir: Path,
             notes["warmup_answers"] = warm
             user_inj = sc.injector()
 
+            heartbeat_cycles = max(1, round(HEARTBEAT_S / dt_s))
+
             def injector(k: int, t: float) -> Injection:
                 if sc.event is not None:
                     sc.event(ctx, k)
-                if heartbeat["on"] and k % HEARTBEAT_CYCLES == 0 and k > 0:
+                if heartbeat["on"] and k % heartbeat_cycles == 0:  # k = 0: fresh at the start
                     writer.touch()
                 return user_inj(k, t) if user_inj else NO_INJECTION
 
             t_run = time.monotonic()
             if realtime:
-                rec = run_realtime(plant, bus, sc.duration_s, injector=injector)
+                rec = run_realtime(plant, bus, sc.duration_s, dt_s, injector=injector)
             else:
                 rec = run_lockstep(plant, CanController(bus), sc.duration_s,
                                    injector=injector, progress=progress)
             notes["wall_s"] = round(time.monotonic() - t_run, 2)
+            if realtime:
+                notes["late_ticks"] = rec.late_ticks
             if daemon.poll() is not None:
                 raise DaemonError(f"latctld exited with {daemon.returncode} during the run "
                                   f"(log: {log_path})")
@@ -240,15 +255,22 @@ def run_can(sc: Scenario, opts: RunOptions, work_dir: Path,
                 daemon.wait()
             writer.close()
             traj_shm.unlink(traj_name)
+            for f in (trace, log_path):
+                if f.exists():
+                    shutil.move(str(f), str(work_dir / f.name))
+            shutil.rmtree(scratch, ignore_errors=True)
+    trace, log_path = work_dir / trace.name, work_dir / log_path.name
     data = rec.array()
     tr = _read_csv_columns(trace) if trace.exists() else {}
     delta_ff = None
     if "delta_ff" in tr:
         # frame mode: trace row i is the daemon's i-th closed sample, the warm-up ones first;
         # timer mode: rows are 10 ms apart from the daemon's start
-        skip = warm if not realtime else int(round((t_run - t_start) / 0.01))
+        skip = warm if not realtime else int(round((t_run - t_start) / dt_s))
         delta_ff = tr["delta_ff"][skip:skip + len(data["t"])]
-    extra += faultcheck.check(sc, data, vehicle.load(opts.vehicle).max_steer_rate, notes)
+    extra += faultcheck.check(sc, data, rec.commands, vehicle.load(opts.vehicle).max_steer_rate,
+                              notes, dt_s)
+    notes["cycle_s"] = dt_s
     return finish(sc, opts.mode, path, data, delta_ff, extra, notes)
 
 
