@@ -4,9 +4,10 @@
  * with kernel receive stamps (SO_TIMESTAMPNS), every frame of the IDs asked for. C so that the
  * sender costs the machine (or the VM under emulation) next to nothing and keeps its period.
  *
- *   bench-can-probe IFACE FRAMES.bin GROUP PERIOD_US OUT.csv ID[,ID...]
+ *   bench-can-probe IFACE FRAMES.bin GROUP PERIOD_US OUT.csv ID[,ID...] [UNTIL_ID:COUNT]
  *
- * FRAMES.bin: struct can_frame records (16 bytes each, as SocketCAN), GROUP of them per period.
+ * FRAMES.bin: struct can_frame records (16 bytes each, as SocketCAN), GROUP of them per period,
+ * played to the end or until COUNT frames of UNTIL_ID have been recorded.
  * OUT.csv: id,stamp_ns,byte2 per recorded frame (stamps CLOCK_REALTIME as the kernel gives
  * them; only differences matter). Exit 0 ok, 1 bad use, 2 I/O or socket error.
  */
@@ -24,7 +25,7 @@
 #include <unistd.h>
 
 #define MAX_IDS 8
-#define DRAIN_NS 200000000LL /* after the last group: wait this long for the last replies */
+#define DRAIN_NS 1000000000LL /* after the last group: wait this long for the last replies */
 
 typedef struct {
     uint32_t id;
@@ -91,10 +92,16 @@ static size_t drain(int fd, record_t *recs, size_t n, size_t cap)
 
 int main(int argc, char **argv)
 {
-    if (argc != 7) {
-        fputs("usage: bench-can-probe IFACE FRAMES.bin GROUP PERIOD_US OUT.csv ID[,ID...]\n",
-              stderr);
+    if (argc != 7 && argc != 8) {
+        fputs("usage: bench-can-probe IFACE FRAMES.bin GROUP PERIOD_US OUT.csv ID[,ID...] "
+              "[UNTIL_ID:COUNT]\n", stderr);
         return 1;
+    }
+    unsigned long until_id = 0, until_count = 0;
+    if (argc == 8) {
+        char *colon = NULL;
+        until_id = strtoul(argv[7], &colon, 0);
+        until_count = colon != NULL && *colon == ':' ? strtoul(colon + 1, NULL, 10) : 0;
     }
     const long group = strtol(argv[3], NULL, 10), period_us = strtol(argv[4], NULL, 10);
     struct can_filter filters[MAX_IDS];
@@ -132,6 +139,7 @@ int main(int argc, char **argv)
     }
     const size_t cap = 4 * n_frames + 64;
     size_t n = 0;
+    unsigned long seen = 0; /* recorded frames of until_id */
     struct timespec next;
     (void)clock_gettime(CLOCK_MONOTONIC, &next);
     for (size_t i = 0; i < n_frames; i += (size_t)group) {
@@ -140,7 +148,14 @@ int main(int argc, char **argv)
                 return fail("write");
             }
         }
+        const size_t before = n;
         n = drain(rx, recs, n, cap);
+        for (size_t k = before; k < n; k++) {
+            seen += recs[k].id == until_id;
+        }
+        if (until_count > 0 && seen >= until_count) {
+            break;
+        }
         next.tv_nsec += period_us * 1000L;
         while (next.tv_nsec >= 1000000000L) {
             next.tv_nsec -= 1000000000L;

@@ -1,8 +1,9 @@
 """Benchmark 4: latctld end to end on vcan — from the kernel receive timestamp of the frame that
 closes a sample (POSE_HEADING) to the transmit of STEERING_CMD, and the timer's cycle jitter.
 
-  e2e_vcan.py frames --cycles N --out FRAMES.bin      (the vehicle's frames, encoded beforehand)
-  e2e_vcan.py measure --frames FRAMES.bin --out R.json (inside build/bin/vcan-run: needs vcan0)
+  e2e_vcan.py frames --cycles N --out FRAMES.bin      (the vehicle's frames, encoded beforehand:
+                                                       room for 2·N + the warm-up samples)
+  e2e_vcan.py measure --cycles N --frames FRAMES.bin --out R.json  (inside build/bin/vcan-run)
   e2e_vcan.py report R.json                            (formats build/bench/4-e2e.md)
   e2e_vcan.py skipped WHY                              (says in 4-e2e.md why it did not run)
 
@@ -76,9 +77,9 @@ def publish_trajectory(length_m: float) -> None:
         w.publish(pts)
 
 
-def run_daemon(trigger: str, frames: Path, table: str) -> tuple[list, str]:
-    """latctld in one trigger mode while bench-can-probe plays the frames at 100 Hz and
-    records POSE_HEADING and STEERING_CMD with their kernel stamps."""
+def run_daemon(trigger: str, frames: Path, table: str, commands: int) -> tuple[list, str]:
+    """latctld in one trigger mode while bench-can-probe plays the frames at 100 Hz, until it
+    has recorded `commands` STEERING_CMD (with POSE_HEADING, kernel stamps)."""
     log = Path(f"/tmp/latctld-bench-{trigger}.log")
     stamps = Path(f"/tmp/latctld-bench-{trigger}.csv")
     with open(log, "w") as f:
@@ -90,7 +91,8 @@ def run_daemon(trigger: str, frames: Path, table: str) -> tuple[list, str]:
     time.sleep(0.5)  # the daemon's socket is bound
     subprocess.run([str(ROOT / "build" / "bin" / "bench-can-probe"), "vcan0", str(frames), "4",
                     str(int(PERIOD_S * 1e6)), str(stamps),
-                    f"{POSE_HEADING_ID:#x},{STEERING_CMD_ID:#x}"], check=True)
+                    f"{POSE_HEADING_ID:#x},{STEERING_CMD_ID:#x}",
+                    f"{STEERING_CMD_ID:#x}:{commands}"], check=True)
     daemon.send_signal(signal.SIGTERM)
     daemon.wait(timeout=10)
     rows = np.loadtxt(stamps, delimiter=",", skiprows=1, dtype=np.int64, ndmin=2)
@@ -115,8 +117,9 @@ def measure(args: argparse.Namespace) -> int:
     frames = Path(args.frames)
     samples = frames.stat().st_size // (4 * CAN_FRAME.size)
     publish_trajectory(SPEED * PERIOD_S * samples + 200.0)
-    frame_events, frame_log = run_daemon("frame", frames, args.table)
-    timer_events, timer_log = run_daemon("timer", frames, args.table)
+    commands = args.cycles + WARMUP + 1
+    frame_events, frame_log = run_daemon("frame", frames, args.table, commands)
+    timer_events, timer_log = run_daemon("timer", frames, args.table, commands)
     lat, active = latencies(frame_events)
     cmd = np.array([s for i, s, _ in timer_events if i == STEERING_CMD_ID], dtype=float)
     intervals = np.diff(cmd)[WARMUP:]
@@ -125,7 +128,7 @@ def measure(args: argparse.Namespace) -> int:
     result = {
         "kernel": platform.release(),
         "in_vm": " hypervisor" in cpu_flags,
-        "cycles": samples - WARMUP,
+        "cycles": args.cycles,
         "latency_ns": lat.tolist(),
         "active_commands": active,
         "intervals_ns": intervals.tolist(),
@@ -190,6 +193,7 @@ def main() -> int:
     f.add_argument("--cycles", type=int, default=10000)
     f.add_argument("--out", required=True)
     m = sub.add_parser("measure")
+    m.add_argument("--cycles", type=int, default=10000)
     m.add_argument("--frames", required=True)
     m.add_argument("--table", default=str(ROOT / "build" / "tables" / "sedan.bin"))
     m.add_argument("--out", required=True)
@@ -197,7 +201,9 @@ def main() -> int:
     sub.add_parser("skipped").add_argument("why")
     args = ap.parse_args()
     if args.cmd == "frames":
-        Path(args.out).write_bytes(vehicle_frames(args.cycles + WARMUP))
+        # twice what is asked: the timer run plays on until the daemon has sent enough
+        # commands, and a tick it misses merges two periods into one
+        Path(args.out).write_bytes(vehicle_frames(2 * args.cycles + WARMUP))
         return 0
     return {"measure": measure, "report": report, "skipped": skipped}[args.cmd](args)
 

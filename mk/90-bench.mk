@@ -48,7 +48,7 @@ bench-e2e: $(BENCH_CAN_PROBE) $(BENCH_TABLE) $(DEPS_STAMP)
 	@if [ ! -x $(BIN)/latctld ] || [ ! -x $(BIN)/vcan-run ]; then \
 	    $(PY) bench/e2e_vcan.py skipped "build/bin/latctld or build/bin/vcan-run is missing"; \
 	elif ! $(PY) bench/e2e_vcan.py frames --cycles $(E2E_CYCLES) --out $(BENCH_DIR)/e2e-frames.bin || \
-	     ! $(BIN)/vcan-run --timeout 900 -- $(PY) bench/e2e_vcan.py measure \
+	     ! $(BIN)/vcan-run --timeout 900 -- $(PY) bench/e2e_vcan.py measure --cycles $(E2E_CYCLES) \
 	         --frames $(BENCH_DIR)/e2e-frames.bin --table $(BENCH_TABLE) \
 	         --out $(BENCH_DIR)/e2e.json; then \
 	    $(PY) bench/e2e_vcan.py skipped "the vcan run failed (see the output of make bench-e2e)"; \
