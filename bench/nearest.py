@@ -34,8 +34,9 @@ def main() -> int:
         "the minimum is inside the window); *full* scans every point (what a new trajectory or "
         "an untrusted window costs). *Cycle* is the whole `lat_cycle_run`: steady state vs a new "
         "trajectory id every cycle (so every cycle searches fully). Fallbacks: windowed searches "
-        "that went full (the first cycle always does; with the vehicle file's preview the cycle "
-        "also falls back a few times near the path's start).",
+        "that went full (the first cycle always does; the cycle's last few, whose predicted "
+        "position — the vehicle file's preview time — lies beyond the last point, do too: a "
+        "window is never trusted on a path end).",
         table(["points", "float windowed", "float full", "full / windowed", "fixed windowed",
                "fixed full", "cycle steady", "cycle full search", "fallbacks (search / cycle)"],
               rows),

@@ -34,8 +34,10 @@ latq_nearest_t latq_nearest_find(const latq_traj_t *traj, const latq_ctx_t *ctx,
         const uint32_t lo = m > LAT_NEAREST_HALF_WINDOW ? m - LAT_NEAREST_HALF_WINDOW : 0u;
         const uint32_t hi = end - m > LAT_NEAREST_HALF_WINDOW ? m + LAT_NEAREST_HALF_WINDOW : end;
         const latq_nearest_t w = latq_nearest_in_range(traj->points, lo, hi, x_q16, y_q16);
-        const bool on_open_edge = (w.index == lo && lo > 0u) || (w.index == hi && hi < end);
-        if (!on_open_edge) {
+        /* an edge minimum is trusted only when the window is the whole trajectory (past a
+         * path end the nearest point may be the other end: lat_nearest.h) */
+        const bool whole = lo == 0u && hi == end;
+        if (whole || (w.index != lo && w.index != hi)) {
             return w;
         }
     }

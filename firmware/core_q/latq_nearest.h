@@ -1,8 +1,9 @@
 /*
  * latq_nearest.h — the nearest trajectory point in integers, with the float search's window
  * rules (lat_nearest.h: LAT_NEAREST_HALF_WINDOW each side of the last match, trusted only when
- * the minimum is strictly inside the window or on a window edge that is the trajectory's end;
- * otherwise, and without a usable last match, the full O(N) search; lowest index wins a tie).
+ * the minimum is strictly inside the window or the window spans the whole trajectory, so a
+ * minimum on the first or last point is re-checked by a full search; otherwise, and without a
+ * usable last match, the full O(N) search; lowest index wins a tie).
  *
  * Squared distances are exact: Q16 differences squared in Q32, summed in a uint64 (positions
  * stay within ±LATQ_POS_LIMIT, latq_types.h, so nothing can overflow).

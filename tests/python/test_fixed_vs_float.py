@@ -154,6 +154,23 @@ def test_fixed_matches_float_and_reference_with_lecture_gains(tmp_path: Path, na
     compare_on_path(tmp_path, name, LECTURE, LECTURE_TABLE, f"{name} lecture")
 
 
+def test_driving_past_the_path_end_searches_alike(tmp_path: Path) -> None:
+    """Beyond the last point neither core trusts its window (a path end may meet the other
+    end): FULL_SEARCH and PATH_END must come out the same, row by row, as well as δ."""
+    pts = fv.far_away(paths.straight(100.0, 0.5))
+    traj_csv = tmp_path / "straight.csv"
+    write_traj(traj_csv, pts)
+    c, s = np.cos(fv.HEADING_RAD), np.sin(fv.HEADING_RAD)
+    states = [ref.quantise_state(pts[0, 0] + c * u - s * 0.3, pts[0, 1] + s * u + c * 0.3,
+                                 fv.HEADING_RAD, 10.0, 0.0, 0.0)
+              for u in np.arange(80.0, 120.0, 10.0 * DT)]
+    cols = run_compare(SEDAN, traj_csv, states)
+    flags = cols["flags"].astype(int)
+    assert np.any(flags & ref.FLAG_FULL_SEARCH) and np.any(flags & ref.FLAG_PATH_END)
+    check(cols, states, vehicle.load(SEDAN), ref.Trajectory.from_map(pts),
+          table_file.load(require(TABLE)), "past the end", independent=False)
+
+
 def test_far_and_extreme_inputs_are_refused_not_saturated(tmp_path: Path) -> None:
     """Inputs outside the Q formats (a speed of 3000 m/s, a pose 40 km from the trajectory
     origin) get BAD_INPUT with the output held and no saturation; the float core takes them."""
