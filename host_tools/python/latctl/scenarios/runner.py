@@ -212,7 +212,7 @@ def run_can(sc: Scenario, opts: RunOptions, work_dir: Path,
                 resume_heartbeat=lambda: heartbeat.update(on=True))
             plant = make_plant(sc, opts, init)
             try:
-                warm = _warm_up(bus, plant, daemon, realtime)
+                warm = _warm_up(bus, plant, daemon, realtime, log_path)
             except DaemonError:
                 if sc.refusal_exit_status is None or daemon.poll() is None:
                     raise
@@ -293,10 +293,24 @@ def _refused(sc: Scenario, mode: str, path: Path2D, rc: int, log_path: Path, tab
                   {"latctld_exit": rc, "latctld_message": message.splitlines()[-1:]})
 
 
-def _warm_up(bus: VehicleBus, plant: Plant, daemon: subprocess.Popen, realtime: bool) -> int:
-    """Until latctld answers: frame mode, offer the start sample every 0.1 s (the vehicle does
+def _wait_listening(daemon: subprocess.Popen, log_path: Path, deadline: float) -> None:
+    """Until latctld prints its start line, which it does once its CAN socket is bound: a sample
+    sent before could be heard in part (a lock-step run would then not be reproducible)."""
+    while time.monotonic() < deadline:
+        if daemon.poll() is not None:
+            raise DaemonError(f"latctld exited with {daemon.returncode} at start")
+        if " trigger" in log_path.read_text(errors="replace"):
+            return
+        time.sleep(0.02)
+    raise DaemonError(f"latctld did not start within {WARMUP_TIMEOUT_S:g} s")
+
+
+def _warm_up(bus: VehicleBus, plant: Plant, daemon: subprocess.Popen, realtime: bool,
+             log_path: Path) -> int:
+    """Once latctld listens: frame mode, offer the start sample every 0.1 s (the vehicle does
     not move) and count the answered ones; timer mode, wait for its first LATCTL_STATUS."""
     deadline = time.monotonic() + WARMUP_TIMEOUT_S
+    _wait_listening(daemon, log_path, deadline)
     answered = 0
     while time.monotonic() < deadline:
         if daemon.poll() is not None:
