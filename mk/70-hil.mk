@@ -18,9 +18,6 @@ demo: $(DEPS_STAMP)
 	$(VCAN_RUN) --timeout 900 -- $(VENV)/bin/latctl-scenario run $(DEMO_SCENARIO) --no-plot \
 	    --out $(DEMO_OUT)
 	@$(VENV)/bin/latctl-scenario plot $(DEMO_OUT) > /dev/null
-	@echo
-	@$(VENV)/bin/latctl-scenario report $(DEMO_OUT)
-	@echo
 	@echo "plot: $(DEMO_OUT)/$(DEMO_SCENARIO).png   (every cycle: $(DEMO_OUT)/$(DEMO_SCENARIO).csv)"
 
 TESTS += test-hil

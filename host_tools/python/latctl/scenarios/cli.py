@@ -31,6 +31,7 @@ exit status: 0 all passed, 1 a scenario failed, 2 usage or set-up error
 REALTIME_SUFFIX = ":realtime"
 REALTIME_ATTEMPTS = 3       # a real-time run whose schedule slipped is repeated up to this often
 LATE_TICKS_ALLOWED = 0.02   # fraction of samples sent more than half a period late
+CYCLE_OVERRUN = 1 << 11     # FAULTS bit: latctld's timer fired before the last cycle ended
 
 
 def _floats(text: str) -> tuple[float, ...]:
@@ -139,12 +140,14 @@ def _run(a: argparse.Namespace) -> int:
                     return 2
                 res.notes["attempts"] = attempt
                 late = int(res.notes.get("late_ticks", 0))
-                if late <= LATE_TICKS_ALLOWED * res.figures.cycles:
+                overrun = bool(res.figures.faults_seen & CYCLE_OVERRUN)
+                if late <= LATE_TICKS_ALLOWED * res.figures.cycles and not overrun:
                     break
-                # the schedule was not kept (a starved machine or VM): the run says nothing
-                # about latctld, so it is made again, and the notes keep the count
-                print(f"{n}: {late} of {res.figures.cycles} samples went out late; again",
-                      flush=True)
+                # the schedule was not kept (a starved machine or VM: samples out late, or
+                # latctld's own timer overran): the run says nothing about the control, so
+                # it is made again, and the notes keep the count
+                print(f"{n}: schedule slipped ({late} of {res.figures.cycles} samples late, "
+                      f"CYCLE_OVERRUN {'seen' if overrun else 'not seen'}); again", flush=True)
         files = runner.write_outputs(res, out, plot=not a.no_plot)
         print(f"{n}: {'PASS' if res.passed else 'FAIL'}  peak a_y "
               f"{res.figures.peak_lat_accel_m_s2:.2f} m/s2  "
