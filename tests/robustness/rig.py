@@ -43,7 +43,7 @@ OUTPUT_IDS = (STEERING.frame_id, STATUS.frame_id)
 # fault name -> bit mask, from the DBC's VAL_ table of LATCTL_STATUS.FAULTS (the CAN contract)
 FAULT = {str(name): int(value) for value, name in STATUS.get_signal_by_name("FAULTS").choices.items()}
 STATE = {str(name): int(value) for value, name in STATUS.get_signal_by_name("STATE").choices.items()}
-ADVISORY = FAULT["TRAJ_INVALID"]  # reported, does not stop steering (firmware/daemon/faults.h)
+ADVISORY = FAULT["TRAJ_INVALID"]  # reported, does not stop steering (firmware/app/faults.h)
 
 # One STEER_ANGLE quantum (DBC factor): two commands this close are the same angle.
 STEER_LSB = STEERING.get_signal_by_name("STEER_ANGLE").scale
@@ -476,3 +476,49 @@ def first(cycles: list[Cycle], pred, start: int = 0) -> int | None:
 
 def isclose(a: float, b: float) -> bool:
     return math.isclose(a, b, abs_tol=STEER_LSB)
+
+
+class ReactionProbe(threading.Thread):
+    """Lock-step's cycle deadline, seen from the bus: for every POSE_HEADING (which runs a cycle)
+    the time until latctld's STEERING_CMD, both stamped by the kernel on this probe's own
+    socket. A cycle is late when its command comes more than one cycle time after the sample."""
+
+    def __init__(self) -> None:
+        super().__init__(daemon=True)
+        heading = DBC.get_message_by_name("POSE_HEADING").frame_id
+        self.ids = (heading, STEERING.frame_id)
+        self.bus = can.interface.Bus(channel=IFACE, interface="socketcan", can_filters=[
+            {"can_id": i, "can_mask": 0x7FF, "extended": False} for i in self.ids])
+        self.latency_s: list[float] = []
+        self.quit = threading.Event()
+
+    def run(self) -> None:
+        pending = None
+        while not self.quit.is_set():
+            m = self.bus.recv(0.2)
+            # python-can sets the kernel filter after bind: foreign frames can slip in first
+            if m is None or m.is_extended_id or m.is_remote_frame or m.is_error_frame:
+                continue
+            if m.arbitration_id == self.ids[0]:
+                pending = m.timestamp
+            elif m.arbitration_id == self.ids[1] and pending is not None:
+                self.latency_s.append(m.timestamp - pending)
+                pending = None
+
+    def __enter__(self) -> "ReactionProbe":
+        self.start()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        time.sleep(0.3)
+        self.quit.set()
+        self.join(10.0)
+        self.bus.shutdown()
+
+    def figures(self, lo: int = 0, hi: int | None = None) -> dict[str, float]:
+        lat = sorted(self.latency_s[lo:hi])
+        assert lat, "no cycle seen by the reaction probe"
+        return {"cycles": len(lat), "median_ms": round(lat[len(lat) // 2] * 1e3, 3),
+                "p99_ms": round(lat[min(len(lat) - 1, int(0.99 * len(lat)))] * 1e3, 3),
+                "max_ms": round(lat[-1] * 1e3, 3),
+                "late": sum(1 for x in lat if x > CYCLE_S)}

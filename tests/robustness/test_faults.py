@@ -288,9 +288,12 @@ class Realtime:
         rep = self.daemon.stop()
         time.sleep(0.3)
         self.sender.stop()
-        cycles = self.recorder.stop().cycles(self.check)
+        rec = self.recorder.stop()
+        cycles = rec.cycles(self.check)
         assert rep.returncode == 0, rep.log
-        assert not cycles[-1].active, "the final STEERING_CMD must be ACTIVE=0"
+        final = [data for _, fid, data in rec.raw if fid == rig.STEERING.frame_id][-1]
+        assert int(rig.STEERING.decode(final, decode_choices=False)["ACTIVE"]) == 0, \
+            "the final STEERING_CMD must be ACTIVE=0"
         self.check.assert_clean()
         return cycles, self.daemon.trace()
 
