@@ -80,11 +80,12 @@ $(CONFIG_ASAN_TEST): tests/unit/config/test_vehicle_file.c firmware/config/vehic
 test-unit-config-asan: $(CONFIG_ASAN_TEST)
 	$(CONFIG_ASAN_TEST)
 
+# Also part of test-python (which runs all of tests/python), so not in TESTS a second time.
 test-table-files: $(TABLE_TOOL) $(TABLE_BINS) $(DEPS_STAMP)
 	$(VENV)/bin/pytest -q tests/python/test_table_files.py
 
 BINS += $(CONFIG_LIB) $(TABLE_TOOL) $(STEP_TOOL) $(TABLE_BINS)
-TESTS += test-unit-config test-unit-config-asan test-table-files
+TESTS += test-unit-config test-unit-config-asan
 HELP_LINES += latctl-table:gen/dump/info-gain-tables-(build/bin/latctl-table) \
               latctl-step:run-the-core-over-CSV-rows-(build/bin/latctl-step) \
               tables:solve-every-tables/NAME.toml-into-build/tables/NAME.bin \
