@@ -22,7 +22,9 @@ Inputs (latctl.fixed_vectors): five standard paths placed far from the map origi
 −987 km local-frame origin: the mm → local step matters), driven along at 1 … 40 m/s with noisy
 pose and velocities (windowed search, rate limit), and independent random states (fresh
 context, full search each time); the tuned sedan with preview on and off and both θ_r modes,
-and the lecture's vehicle file (larger gains) with its own table.
+and the lecture's vehicle file (larger gains) with its own table; and the HIL scenarios'
+closed-loop inputs (latctl.scenarios, driven by the offline runner, CAN-quantised) — no
+recorded HIL inputs are committed, so these are regenerated each run.
 """
 
 import io
@@ -34,6 +36,7 @@ import numpy as np
 import pytest
 
 from latctl import fixed_vectors as fv, paths, reference as ref, table_file, vehicle
+from latctl.scenarios import registry, runner
 from test_core_vs_reference import vehicle_variant  # sedan.toml with controller keys replaced
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -152,6 +155,36 @@ def test_fixed_matches_float_and_reference(tmp_path: Path, name: str, variant: d
 @pytest.mark.parametrize("name", sorted(PATHS))
 def test_fixed_matches_float_and_reference_with_lecture_gains(tmp_path: Path, name: str) -> None:
     compare_on_path(tmp_path, name, LECTURE, LECTURE_TABLE, f"{name} lecture")
+
+
+def can_quantised(rec: dict, k: int) -> ref.State:
+    """Row k of a scenario recording as latctld would receive it over CAN (dbc/latctl.dbc
+    resolutions: pose 1 mm, heading 1e-4 rad wrapped, VX/VY 0.01 m/s, yaw rate 1e-4 rad/s)."""
+    q = lambda v, lsb: round(float(v) / lsb) * lsb  # noqa: E731
+    return ref.quantise_state(float(rec["x"][k]), float(rec["y"][k]),
+                              q(ref.wrap(float(rec["phi"][k])), 1e-4), q(rec["vx"][k], 0.01),
+                              q(rec["vy"][k], 0.01), q(rec["yaw_rate"][k], 1e-4))
+
+
+HIL_SCENARIOS = sorted(name for name, sc in registry.all_scenarios().items()
+                       if sc.offline_ok and not sc.faults and sc.event is None)
+
+
+@pytest.mark.parametrize("name", HIL_SCENARIOS)
+def test_fixed_matches_float_over_the_hil_scenarios(tmp_path: Path, name: str) -> None:
+    """The HIL scenarios' inputs (latctl.scenarios: each path, speed profile and start, driven
+    closed-loop by the offline runner, as tests/hil plays them to latctld), CAN-quantised, run
+    through both cores in one persistent context."""
+    sc = registry.get(name)
+    res = runner.run_offline(sc, runner.RunOptions(mode="offline"))
+    pts = res.path.as_array()
+    traj_csv = tmp_path / f"{name}.csv"
+    write_traj(traj_csv, pts)
+    states = [can_quantised(res.rec, k) for k in range(len(res.rec["t"]))]
+    cols = run_compare(SEDAN, traj_csv, states)
+    worst = check(cols, states, vehicle.load(SEDAN), ref.Trajectory.from_map(pts),
+                  table_file.load(require(TABLE)), f"scenario {name}", independent=False)
+    print(f"scenario {name}: {len(states)} cycles, worst |δ_fixed − δ_float| = {worst:.2e} rad")
 
 
 def test_driving_past_the_path_end_searches_alike(tmp_path: Path) -> None:
