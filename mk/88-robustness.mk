@@ -51,15 +51,16 @@ TESTS += test-valgrind
 HELP_LINES += test-valgrind:every-C-unit-test-(can,shm,daemon,config,flash)-under-valgrind-memcheck
 
 # ---- end to end on vcan: one VM boot runs the whole directory (booting costs up to a minute) --
-# pytest gets a base temp dir of its own (other pytest runs on the host rotate /tmp/pytest-of-*),
-# and TMPDIR=/dev/shm (set inside the VM, where it is a tmpfs of its own) for its capture files: an unlinked temporary file
-# on the 9p-shared /tmp was seen to vanish under the bus flood. The flood test runs last.
+# pytest gets a base temp dir of its own (other pytest runs on the host rotate /tmp/pytest-of-*)
+# and TMPDIR=/dev/shm, set inside the VM where that is a tmpfs, for its capture files: an
+# unlinked temporary file on the 9p-shared /tmp was seen to vanish under the bus flood. The
+# flood test runs last. test-robustness and soak share $(ROBUSTNESS_DIR): run one at a time.
 ROBUSTNESS_DIR := $(BUILD)/robustness
 SOAK_MINUTES ?= 30
 ROBUSTNESS_SOAK_S ?= 120
 ROBUSTNESS_PYTEST = PYTHONPATH=$(CURDIR)/host_tools/python ROBUSTNESS_OUT=$(CURDIR)/$(ROBUSTNESS_DIR) \
-    $(VCAN_RUN) --timeout $(1) -- env TMPDIR=/dev/shm $(VENV)/bin/pytest -q -p no:cacheprovider --durations=8 \
-    --basetemp=$(CURDIR)/$(ROBUSTNESS_DIR)/pytest-tmp
+    $(VCAN_RUN) --timeout $(1) -- env TMPDIR=/dev/shm $(VENV)/bin/pytest -q -p no:cacheprovider \
+    --durations=8 --basetemp=$(CURDIR)/$(ROBUSTNESS_DIR)/pytest-tmp
 
 .PHONY: test-robustness soak
 test-robustness: $(LATCTLD) $(VCAN_RUN) $(DEPS_STAMP)
