@@ -53,9 +53,9 @@ FRAME_FAULTS = {
     # POSE_HEADING still closes each sample, but without its POSE_XY the pose is not updated
     "pose-xy-missing": InputFault("POSE_TIMEOUT", Inject(drop=frozenset({"POSE_XY"})), 6, 3, 0),
     "pose-halves-unpaired": InputFault("POSE_TIMEOUT", Inject(counter_offset={"POSE_HEADING": 8}), 6, 3, 0),
-    "bad-crc-yaw-rate": InputFault("CHECKSUM_ERROR", Inject(bad_crc=frozenset({"YAW_RATE"})), 1, 0, 0),
-    "bad-crc-heading": InputFault("CHECKSUM_ERROR", Inject(bad_crc=frozenset({"POSE_HEADING"})), 1, 0, 0),
-    "vx-above-range": InputFault("RANGE_ERROR", Inject(override={"VEHICLE_SPEED.VX": 100.0}), 1, 0, 0),
+    # CHECKSUM_ERROR (YAW_RATE and POSE_HEADING), VX out of range, a frozen VEHICLE_SPEED
+    # counter, the pose stopping in real time, a stale or killed trajectory and a corrupt
+    # table are tests/hil/test_faults.py's (the emulator's fault scenarios); not repeated here
     "yaw-rate-below-range": InputFault("RANGE_ERROR", Inject(override={"YAW_RATE.YAW_RATE": -3.0}), 1, 0, 0),
     "short-dlc": InputFault("RANGE_ERROR", Inject(length={"POSE_XY": 6}), 1, 0, 0),
     # every frame one ahead (a lost frame each time): the score reaches 5 on the 5th; five good
@@ -80,19 +80,6 @@ def test_input_fault(session, case):
     assert not early, f"a fault before it was due: {early}"
     assert all(not c.active for c in hit[f.due:])
     assert_reengages(drive, f.bit, f.clear_by)
-
-
-def test_frozen_counter_data_discarded_then_counter_fault(session):
-    """A repeated COUNTER is a stuck sender: its data is discarded (so the stream ages into
-    SPEED_TIMEOUT on the 4th repeat) and the repeats fault the counter check."""
-    session.start()
-    drive = session.drive
-    drive.until_active()
-    hit = drive.run(10, Inject(freeze=frozenset({"VEHICLE_SPEED"})))
-    assert [c.has("SPEED_TIMEOUT") for c in hit[:4]] == [False, False, False, True]
-    assert any(c.has("COUNTER_ERROR") for c in hit), [rig.fault_names(c.faults) for c in hit]
-    assert not any(c.active for c in hit[3:])
-    assert_reengages(drive, "COUNTER_ERROR", 5)
 
 
 def test_duplicate_frames_are_discarded(session):
@@ -214,29 +201,11 @@ def test_invalid_trajectory_keeps_last_good_until_stale(session):
         assert f"rejected: {why}" in log, f"no rejection line naming {why}:\n{log}"
 
 
-def test_stale_trajectory(session):
-    """The planner stops publishing: TRAJ_STALE once the trajectory is older than the stale age
-    (ages count samples in frame mode), cleared by its next heartbeat."""
-    session.start(traj_stale_ms=STALE_MS)
-    drive = session.drive
-    drive.until_active()
-    session.traj.touch()
-    drive.step()  # the cycle that takes the touched trajectory
-    rest = drive.run(STALE_MS // 10 + 3)
-    stale = rig.first(rest, lambda c: c.has("TRAJ_STALE"))
-    assert stale == STALE_MS // 10, f"stale after {stale} cycles, expected {STALE_MS // 10}"
-    assert not rest[stale].active
-    session.traj.touch()
-    assert_reengages(drive, "TRAJ_STALE", 0)
-
-
 # ---- the gain table ----------------------------------------------------------------------------
 def corrupt_tables(tmp_path):
     data = rig.TABLE_FILE.read_bytes()
-    flipped = bytearray(data)
-    flipped[len(data) // 2] ^= 0x01
-    cases = {"truncated": data[: len(data) // 3], "one-bit-flipped": bytes(flipped),
-             "not-a-table": b"# just text\n" * 40, "empty": b""}
+    cases = {"truncated": data[: len(data) // 3], "not-a-table": b"# just text\n" * 40,
+             "empty": b"", "header-only": data[:64]}
     out = {}
     for name, content in cases.items():
         p = tmp_path / f"{name}.bin"
@@ -247,7 +216,8 @@ def corrupt_tables(tmp_path):
 
 def test_bad_table_at_start_exits_2_and_never_steers(tmp_path, bus, traj):
     """TABLE_INVALID at start-up is the documented exit status 2 with one line about the table
-    (the daemon never runs a cycle without a valid table, so the bit is never on the bus)."""
+    (the daemon never runs a cycle without a valid table, so the bit is never on the bus).
+    The HIL fault scenario has a table with a flipped byte; these are other broken files."""
     traj.publish()
     for name, path in corrupt_tables(tmp_path).items():
         rig_dir = tmp_path / name
