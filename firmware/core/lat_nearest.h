@@ -8,8 +8,9 @@
  * the true nearest point, so an interior window minimum is the global one and a minimum on the
  * edge means the vehicle has moved past the window. A minimum on the trajectory's first or last
  * point is not trusted either: past the end of a closed path (a lap) the nearest point may be
- * the other end. So a vehicle beyond either end of the path costs a full search per cycle (it
- * is off the path then: PATH_END is flagged). Everything else — no
+ * the other end. So while the nearest point is the first or the last one (the vehicle near or
+ * beyond an end of the path, e.g. waiting at its start) each cycle costs a full search.
+ * Everything else — no
  * previous match, a new trajectory id, a stale index, an untrusted window — is answered by the
  * full O(N) search. Both use the same distance arithmetic and the same tie rule (the lowest
  * index among equal squared distances), so a trusted windowed answer is exactly what the full

@@ -402,7 +402,11 @@ def test_sequential_drive_windowed_search_and_limits(tmp_path, name, capsys):
     compare(rows, states, vehicle.load(veh), ref.Trajectory.from_map(mp),
             table_file.load(require(TABLE)), False, worst)
     flags = rows[:, 12].astype(int)
-    full = np.count_nonzero(flags & ref.FLAG_FULL_SEARCH)
+    # Matched to a path end (standing at the first point), every cycle is a full search by
+    # design (the core trusts no window minimum on an end: a lap may continue at the other end).
+    index = rows[:, 11].astype(int)
+    at_end = (index == 0) | (index == len(mp) - 1)
+    full = np.count_nonzero(((flags & ref.FLAG_FULL_SEARCH) != 0) & ~at_end)
     limited = np.count_nonzero(flags & ref.FLAG_RATE_LIMIT)
     held = np.count_nonzero(flags & ref.HOLD_FLAGS)
     with capsys.disabled():
