@@ -1,35 +1,20 @@
 """Inside the vcan VM: record one lock-step scenario for test_replay_telemetry.py.
 
-Runs the ISO 3888-1 lane change through the real latctld (the harness's runner, unchanged) while
-python-can's logger records every frame on vcan0 into a candump-format log, and latctld itself
-publishes its LCM telemetry into an LCM log file (file:// provider: no network). Writes into
-OUT_DIR: can.log, telemetry.lcmlog, path.csv, and the runner's own result files.
+Runs the ISO 3888-1 lane change through the real latctld with the harness's runner, which
+records every run's CAN log (candump format) and latctld's LCM telemetry log (file provider: no
+network). Writes into OUT_DIR the runner's files (iso-dlc-60.can.log, iso-dlc-60.lcmlog,
+iso-dlc-60.trace.csv, ...) and path.csv, the published trajectory at full double precision.
 
     vcan-run -- .venv/bin/python tests/hil/replay_session.py OUT_DIR
 """
 import os
-import stat
 import sys
-import time
 from pathlib import Path
-
-import can
 
 from latctl import paths
 from latctl.scenarios import registry, runner
 
-REPO = Path(__file__).resolve().parents[2]
 SCENARIO = "iso-dlc-60"
-
-
-def latctld_with_telemetry(out: Path) -> Path:
-    """A wrapper that starts the real latctld with --lcm added, so the runner stays as it is."""
-    wrapper = out / "latctld-lcm"
-    wrapper.write_text("#!/bin/sh\n"
-                       f"exec '{REPO / 'build' / 'bin' / 'latctld'}' \"$@\" "
-                       f"--lcm 'file://{out / 'telemetry.lcmlog'}?mode=w'\n")
-    wrapper.chmod(wrapper.stat().st_mode | stat.S_IXUSR)
-    return wrapper
 
 
 def main() -> int:
@@ -37,23 +22,13 @@ def main() -> int:
     out.mkdir(parents=True, exist_ok=True)
     sc = registry.get(SCENARIO)
     path, _ = runner.prepare(sc)
-    # Full double precision (paths.write_csv keeps 12 digits): the replay must see exactly the
-    # float32 points the shm publisher made from these doubles.
+    # paths.write_csv keeps 12 digits; the replay must see exactly the float32 points the shm
+    # publisher made from these doubles, so every digit goes into the file.
     with (out / "path.csv").open("w") as f:
         f.write(",".join(paths.CSV_HEADER) + "\n")
         for row in path.as_array():
             f.write(",".join(repr(float(v)) for v in row) + "\n")
-    opts = runner.RunOptions(latctld=latctld_with_telemetry(out), mode="lockstep")
-    bus = can.Bus(interface="socketcan", channel="vcan0", receive_own_messages=False)
-    logger = can.Logger(str(out / "can.log"))
-    notifier = can.Notifier(bus, [logger])
-    try:
-        res = runner.run_can(sc, opts, out)
-        time.sleep(0.2)  # the final ACTIVE=0 frame reaches the logger
-    finally:
-        notifier.stop()
-        logger.stop()
-        bus.shutdown()
+    res = runner.run_can(sc, runner.RunOptions(mode="lockstep"), out)
     runner.write_outputs(res, out, plot=False)
     print(f"{SCENARIO}: passed={res.passed} failures={res.failures}")
     os.sync()

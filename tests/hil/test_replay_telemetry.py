@@ -1,7 +1,8 @@
 """Bit-exact replay of a recorded session, and latctld's LCM telemetry of it (issue 6).
 
 One VM boot (replay_session.py) runs the ISO 3888-1 lane change lock-step through the real
-latctld with --lcm into an LCM log file, while python-can records the bus. Then, on the host:
+latctld with the harness, which records the bus (candump log) and latctld's LCM telemetry
+(--lcm into a log file). Then, on the host:
 - latctl-replay re-runs the recorded CAN log offline and must reproduce every STEERING_CMD bit
   for bit; a log with one input frame altered must be reported at the right cycle;
 - the LCM log, decoded with the PyPI lcm package's generated types, must hold one LATCTL_CYCLE
@@ -26,6 +27,8 @@ REPLAY = REPO / "build" / "bin" / "latctl-replay"
 OUT = REPO / "build" / "hil-replay"
 DB = cantools.database.load_file(str(REPO / "dbc" / "latctl.dbc"))
 STEERING = DB.get_message_by_name("STEERING_CMD")
+CAN_LOG = "iso-dlc-60.can.log"
+LCM_LOG = "iso-dlc-60.lcmlog"
 
 
 @pytest.fixture(scope="module")
@@ -60,16 +63,16 @@ def steering_frames(log: Path) -> list[tuple[int, bytes]]:
 
 
 def test_replay_reproduces_every_steering_frame_bit_for_bit(session):
-    r = replay(session, session / "can.log")
+    r = replay(session, session / CAN_LOG)
     assert r.returncode == 0, r.stderr
-    n = len(steering_frames(session / "can.log"))
+    n = len(steering_frames(session / CAN_LOG))
     assert n > 800, "the session is too short to prove anything"
     assert "identical bit for bit" in r.stdout
 
 
 def test_replay_names_the_first_cycle_that_differs(session, tmp_path):
-    lines = (session / "can.log").read_text().splitlines()
-    steer = steering_frames(session / "can.log")
+    lines = (session / CAN_LOG).read_text().splitlines()
+    steer = steering_frames(session / CAN_LOG)
     # Alter the yaw-rate frame of a sample in the middle of the run (a valid frame, resealed by
     # nothing: its checksum now fails), so the replayed cycle differs from the recorded one.
     target_line = steer[len(steer) // 2][0]
@@ -97,8 +100,8 @@ def read_lcm(path: Path) -> tuple[list, list]:
 
 
 def test_telemetry_has_one_record_per_cycle_matching_the_bus(session):
-    cycles, events = read_lcm(session / "telemetry.lcmlog")
-    steer = steering_frames(session / "can.log")
+    cycles, events = read_lcm(session / LCM_LOG)
+    steer = steering_frames(session / CAN_LOG)
     # every cycle sent one STEERING_CMD; the last frame on the bus is the shutdown command
     assert len(cycles) == len(steer) - 1
     assert [c.cycle for c in cycles] == list(range(len(cycles)))
@@ -116,8 +119,8 @@ def test_telemetry_has_one_record_per_cycle_matching_the_bus(session):
 
 
 def test_telemetry_agrees_with_the_trace(session):
-    cycles, _ = read_lcm(session / "telemetry.lcmlog")
-    trace = next(session.glob("*.trace.csv"))
+    cycles, _ = read_lcm(session / LCM_LOG)
+    trace = session / "iso-dlc-60.trace.csv"
     tr = np.genfromtxt(trace, delimiter=",", names=True)
     assert len(tr) == len(cycles)
     e_d = np.array([c.e[0] for c in cycles])
@@ -130,9 +133,9 @@ def test_telemetry_agrees_with_the_trace(session):
 
 def test_telemetry_summary_cli_reads_the_log(session):
     out = subprocess.run([str(REPO / ".venv/bin/latctl-telemetry"), "summary",
-                          str(session / "telemetry.lcmlog")], capture_output=True, text=True)
+                          str(session / LCM_LOG)], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
-    cycles, _ = read_lcm(session / "telemetry.lcmlog")
+    cycles, _ = read_lcm(session / LCM_LOG)
     n_active = sum(1 for c in cycles if c.active)
     assert f"{len(cycles)} cycles:" in out.stdout and f"{n_active} ACTIVE" in out.stdout
     assert "fault bits seen: 0x0000" in out.stdout

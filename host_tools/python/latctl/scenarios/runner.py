@@ -145,6 +145,7 @@ def plot_outputs(json_path: Path) -> Path:
 
 
 SCRATCH = Path("/dev/shm")
+CANDUMP_START_S = 0.2  # candump binds its socket before latctld starts, and drains at the end
 HEARTBEAT_S = 0.2   # republish the trajectory every 200 ms (latctld's stale age is 1 s)
 WARMUP_TIMEOUT_S = 30.0
 
@@ -160,6 +161,20 @@ def corrupt_table_copy(table: Path, out_dir: Path) -> Path:
     bad = out_dir / "corrupt-table.bin"
     bad.write_bytes(bytes(data))
     return bad
+
+
+def _lcm_delta_ff(path: Path) -> np.ndarray:
+    """δ_f of every LATCTL_CYCLE record of a latctld LCM log (NaN where the core did not run)."""
+    if not path.exists():
+        return np.array([])
+    import lcm  # the generated types exist once built; offline runs never get here
+    from ..lcmtypes.latctl_lcm import cycle_t
+    ff = []
+    for ev in lcm.EventLog(str(path), "r"):
+        if ev.channel == "LATCTL_CYCLE":
+            c = cycle_t.decode(ev.data)
+            ff.append(c.delta_ff_rad if c.match_index >= 0 else math.nan)
+    return np.array(ff)
 
 
 def _read_csv_columns(path: Path) -> dict[str, np.ndarray]:
@@ -196,10 +211,18 @@ def run_can(sc: Scenario, opts: RunOptions, work_dir: Path,
            "--trigger", "timer" if realtime else "frame", "--trace", str(trace)]
     if realtime:
         cmd += ["--rate", f"{hz:g}"]
+    # Every run leaves its LCM telemetry log (latctld --lcm, file provider: no network) and a
+    # CAN log of the bus (candump's log format: canplayer, cantools and latctl-replay read it).
+    lcm_log = scratch / f"{stem}.lcmlog"
+    can_log = scratch / f"{stem}.can.log"
+    cmd += ["--lcm", f"file://{lcm_log}?mode=w"]
     log_path = scratch / f"{stem}.latctld.log"
     notes: dict[str, object] = {"latctld": " ".join(cmd)}
     extra: list[str] = []
-    with log_path.open("w") as log, VehicleBus(opts.can) as bus:
+    with log_path.open("w") as log, can_log.open("w") as can_out, VehicleBus(opts.can) as bus:
+        candump = subprocess.Popen(["candump", "-L", opts.can], stdout=can_out,
+                                   stderr=subprocess.DEVNULL)
+        time.sleep(CANDUMP_START_S)
         t_start = time.monotonic()
         daemon = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT)
         try:
@@ -253,21 +276,22 @@ def run_can(sc: Scenario, opts: RunOptions, work_dir: Path,
             if daemon.poll() is None:
                 daemon.kill()
                 daemon.wait()
+            time.sleep(CANDUMP_START_S)  # the last frames reach the log
+            candump.terminate()
+            candump.wait()
             writer.close()
             traj_shm.unlink(traj_name)
-            for f in (trace, log_path):
+            for f in (trace, log_path, lcm_log, can_log):
                 if f.exists():
                     shutil.move(str(f), str(work_dir / f.name))
             shutil.rmtree(scratch, ignore_errors=True)
-    trace, log_path = work_dir / trace.name, work_dir / log_path.name
     data = rec.array()
-    tr = _read_csv_columns(trace) if trace.exists() else {}
-    delta_ff = None
-    if "delta_ff" in tr:
-        # frame mode: trace row i is the daemon's i-th closed sample, the warm-up ones first;
-        # timer mode: rows are 10 ms apart from the daemon's start
-        skip = warm if not realtime else int(round((t_run - t_start) / dt_s))
-        delta_ff = tr["delta_ff"][skip:skip + len(data["t"])]
+    # δ_f for the plots comes from latctld's telemetry. Frame mode: record i is the daemon's
+    # i-th closed sample, the warm-up ones first; timer mode: records are one period apart
+    # from the daemon's start.
+    ff = _lcm_delta_ff(work_dir / lcm_log.name)
+    skip = warm if not realtime else int(round((t_run - t_start) / dt_s))
+    delta_ff = ff[skip:skip + len(data["t"])] if len(ff) else None
     extra += faultcheck.check(sc, data, rec.commands, vehicle.load(opts.vehicle).max_steer_rate,
                               notes, dt_s)
     notes["cycle_s"] = dt_s
