@@ -220,7 +220,9 @@ def run_can(sc: Scenario, opts: RunOptions, work_dir: Path,
     notes: dict[str, object] = {"latctld": " ".join(cmd)}
     extra: list[str] = []
     with log_path.open("w") as log, can_log.open("w") as can_out, VehicleBus(opts.can) as bus:
-        candump = subprocess.Popen(["candump", "-L", opts.can], stdout=can_out,
+        # only the DBC's frames: a bus-load test's flood of foreign IDs stays out of the log
+        ids = ",".join(f"{fid:03X}:7FF" for fid in sorted(bus.codec.by_id))
+        candump = subprocess.Popen(["candump", "-L", f"{opts.can},{ids}"], stdout=can_out,
                                    stderr=subprocess.DEVNULL)
         time.sleep(CANDUMP_START_S)
         t_start = time.monotonic()
