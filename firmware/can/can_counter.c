@@ -22,7 +22,12 @@ static can_counter_result_t classify(const can_counter_rx_t *rx, uint8_t counter
     if (counter == can_counter_next(rx->last)) {
         return CAN_COUNTER_OK;
     }
-    return counter == rx->last ? CAN_COUNTER_REPEAT : CAN_COUNTER_SKIP;
+    if (counter == rx->last) {
+        return CAN_COUNTER_REPEAT;
+    }
+    /* One behind: the frame before the last one, delivered late (a skip of 14 would look the
+     * same, and is far less likely than a reordering). */
+    return can_counter_next(counter) == rx->last ? CAN_COUNTER_LATE : CAN_COUNTER_SKIP;
 }
 
 can_counter_result_t can_counter_rx_check(can_counter_rx_t *rx, uint8_t counter)
@@ -40,6 +45,7 @@ can_counter_result_t can_counter_rx_check(can_counter_rx_t *rx, uint8_t counter)
         }
         break;
     case CAN_COUNTER_REPEAT:
+    case CAN_COUNTER_LATE:
     case CAN_COUNTER_SKIP:
     case CAN_COUNTER_INVALID:
         if (rx->error_score < CAN_COUNTER_FAULT_SCORE) {
@@ -53,8 +59,8 @@ can_counter_result_t can_counter_rx_check(can_counter_rx_t *rx, uint8_t counter)
         }
         break;
     }
-    /* An invalid value cannot be a reference for the next frame. */
-    if (result != CAN_COUNTER_INVALID) {
+    /* An invalid value cannot be a reference for the next frame, nor can a late, older one. */
+    if (result != CAN_COUNTER_INVALID && result != CAN_COUNTER_LATE) {
         rx->last = counter;
         rx->have_last = true;
     }
@@ -74,6 +80,7 @@ bool can_counter_result_usable(can_counter_result_t result)
     case CAN_COUNTER_SKIP:
         return true;
     case CAN_COUNTER_REPEAT:
+    case CAN_COUNTER_LATE:
     case CAN_COUNTER_INVALID:
         return false;
     }
@@ -93,6 +100,8 @@ const char *can_counter_result_name(can_counter_result_t result)
         return "SKIP";
     case CAN_COUNTER_INVALID:
         return "INVALID";
+    case CAN_COUNTER_LATE:
+        return "LATE";
     }
     return "?";
 }

@@ -9,11 +9,13 @@
  *      equal           -> CAN_COUNTER_OK
  *      equal to last   -> CAN_COUNTER_REPEAT: the same frame again (stuck or replaying sender);
  *                         the caller must DISCARD its data.
- *      anything else   -> CAN_COUNTER_SKIP: 1..14 frames were lost (or a restart); the data is
+ *      last − 1        -> CAN_COUNTER_LATE: an older frame arriving after a newer one (out of
+ *                         order); the caller must DISCARD it, and `last` stays the newer one.
+ *      anything else   -> CAN_COUNTER_SKIP: 1..13 frames were lost (or a restart); the data is
  *                         fresh and may be used, the gap is an error.
- *    In every case the received value becomes `last`, so one lost frame is one error, not a
- *    permanent mismatch.
- *  - Error score (a leaky bucket, as openpilot's CAN parser does): +1 per REPEAT or SKIP,
+ *    Except for LATE (and INVALID) the received value becomes `last`, so one lost frame is one
+ *    error, not a permanent mismatch.
+ *  - Error score (a leaky bucket, as openpilot's CAN parser does): +1 per REPEAT, LATE or SKIP,
  *    -1 per OK (never below 0). The stream is FAULTED once the score reaches
  *    CAN_COUNTER_FAULT_SCORE (5): five errors in a row from a clean stream, or a sustained error
  *    rate above one frame in two. It stays faulted until the score is back to 0 (at least five
@@ -37,7 +39,8 @@ typedef enum {
     CAN_COUNTER_OK = 1,     /**< last + 1 */
     CAN_COUNTER_REPEAT = 2, /**< equal to last: discard the frame; an error */
     CAN_COUNTER_SKIP = 3,   /**< neither: frames lost; data usable; an error */
-    CAN_COUNTER_INVALID = 4 /**< value > 15 (cannot come from a 4-bit field): discard; an error */
+    CAN_COUNTER_INVALID = 4, /**< value > 15 (cannot come from a 4-bit field): discard; an error */
+    CAN_COUNTER_LATE = 5     /**< last − 1: an out-of-order older frame: discard; an error */
 } can_counter_result_t;
 
 /** Receive-side state of one stream. Zero-initialised == freshly reset. */
@@ -46,7 +49,7 @@ typedef struct {
     uint8_t last;
     uint8_t error_score;   /**< 0..CAN_COUNTER_FAULT_SCORE */
     bool faulted;
-    uint32_t errors_total; /**< REPEAT + SKIP + INVALID since init (saturating), for telemetry */
+    uint32_t errors_total; /**< REPEAT + LATE + SKIP + INVALID since init (saturating) */
 } can_counter_rx_t;
 
 /** Forget the stream (the next frame is FIRST) and clear the fault and the score. */

@@ -53,6 +53,8 @@ def test_counter_policy_helpers():
     assert can_checksum.classify_counter(15, 0) == "OK"
     assert can_checksum.classify_counter(4, 4) == "REPEAT"
     assert can_checksum.classify_counter(4, 6) == "SKIP"
+    assert can_checksum.classify_counter(4, 3) == "LATE"
+    assert can_checksum.classify_counter(0, 15) == "LATE"
     assert can_checksum.classify_counter(4, 16) == "INVALID"
     mon = can_checksum.CounterMonitor()
     results = [mon.check(c) for c in (0, 0, 0, 0, 0)]

@@ -7,7 +7,8 @@ other:
     payload byte except the checksum byte (byte 7 in every latctl frame).
   * COUNTER: 4 bits, +1 mod 16 per frame sent. The receiver's policy (as latctld applies it,
     firmware/can/can_counter.h): the first frame is accepted; then last + 1 is OK, last again is a
-    REPEAT (data discarded), anything else a SKIP (data used); each REPEAT/SKIP adds 1 to an
+    REPEAT (data discarded), last − 1 is LATE (an out-of-order older frame: discarded, the
+    reference stays), anything else a SKIP (data used); each REPEAT/LATE/SKIP adds 1 to an
     error score, each OK takes 1 off (not below 0); the stream is faulted from a score of 5
     until the score is back to 0.
 """
@@ -76,14 +77,16 @@ def next_counter(counter: int) -> int:
 
 
 def classify_counter(last: int | None, received: int) -> str:
-    """'FIRST', 'OK', 'REPEAT', 'SKIP' or 'INVALID' (> 15) for a received COUNTER."""
+    """'FIRST', 'OK', 'REPEAT', 'LATE' (last − 1: out of order), 'SKIP' or 'INVALID' (> 15)."""
     if not 0 <= received < COUNTER_MODULUS:
         return "INVALID"
     if last is None:
         return "FIRST"
     if received == next_counter(last):
         return "OK"
-    return "REPEAT" if received == last else "SKIP"
+    if received == last:
+        return "REPEAT"
+    return "LATE" if next_counter(received) == last else "SKIP"
 
 
 @dataclass
@@ -104,6 +107,6 @@ class CounterMonitor:
             self.score = min(COUNTER_FAULT_SCORE, self.score + 1)
             if self.score >= COUNTER_FAULT_SCORE:
                 self.faulted = True
-        if result != "INVALID":
+        if result not in ("INVALID", "LATE"):
             self.last = received
         return result

@@ -50,6 +50,22 @@ static void repeat_is_discarded_skip_is_used_both_are_errors(void **state)
     assert_int_equal(can_counter_rx_check(&rx, 1), CAN_COUNTER_SKIP);
 }
 
+static void late_frame_is_discarded_and_keeps_the_newer_reference(void **state)
+{
+    (void)state;
+    can_counter_rx_t rx = {0};
+    const uint8_t run[] = {0, 1, 2};
+    (void)feed(&rx, run, sizeof run);
+    const can_counter_result_t late = can_counter_rx_check(&rx, 1); /* 2 then 1: reordered */
+    assert_int_equal(late, CAN_COUNTER_LATE);
+    assert_false(can_counter_result_usable(late));
+    assert_int_equal(rx.errors_total, 1);
+    assert_int_equal(can_counter_rx_check(&rx, 3), CAN_COUNTER_OK); /* 2 is still the last */
+    (void)can_counter_rx_check(&rx, 15); /* a skip; then 14 is late across the wrap */
+    assert_int_equal(can_counter_rx_check(&rx, 14), CAN_COUNTER_LATE);
+    assert_string_equal(can_counter_result_name(CAN_COUNTER_LATE), "LATE");
+}
+
 static void value_above_15_is_invalid_and_keeps_the_reference(void **state)
 {
     (void)state;
@@ -149,6 +165,7 @@ int main(void)
         cmocka_unit_test(first_frame_is_accepted_then_plus_one_mod_16),
         cmocka_unit_test(repeat_is_discarded_skip_is_used_both_are_errors),
         cmocka_unit_test(value_above_15_is_invalid_and_keeps_the_reference),
+        cmocka_unit_test(late_frame_is_discarded_and_keeps_the_newer_reference),
         cmocka_unit_test(five_errors_in_a_row_fault_four_do_not),
         cmocka_unit_test(fault_clears_after_five_good_frames),
         cmocka_unit_test(one_error_in_two_never_faults_two_in_three_does),
