@@ -1,6 +1,6 @@
 # mk/88-robustness.mk — memcheck of every C unit test, and latctld end to end under faults, bus
 # load and a long run (tests/robustness/, pytest inside one vcan-run VM boot).
-#   test-valgrind      every cmocka binary of can, shm, daemon, config and flash under valgrind
+#   test-valgrind      every cmocka binary of can, shm, app, daemon, config, flash under valgrind
 #                      memcheck: any error or definitely lost block fails (the core's binary has
 #                      its own target, test-unit-core-valgrind, not run twice)
 #   test-robustness    tests/robustness/ in one VM boot: every fault bit provoked on vcan, a
@@ -48,7 +48,7 @@ test-valgrind: $(VG_PLAIN_BINS) $(VG_DIR)/test_table_source $(VG_DIR)/test_table
 	@echo "test-valgrind: every binary ran under memcheck with no error and nothing definitely lost"
 
 TESTS += test-valgrind
-HELP_LINES += test-valgrind:every-C-unit-test-(can,shm,daemon,config,flash)-under-valgrind-memcheck
+HELP_LINES += test-valgrind:every-C-unit-test-(can,shm,app,daemon,config,flash)-under-valgrind-memcheck
 
 # ---- end to end on vcan: one VM boot runs the whole directory (booting costs up to a minute) --
 # pytest gets a base temp dir of its own (other pytest runs on the host rotate /tmp/pytest-of-*)
