@@ -88,9 +88,12 @@ class FrameCodec:
         return can.Message(arbitration_id=msg.frame_id, data=bytes(data), is_extended_id=False)
 
     def unpack(self, frame: can.Message) -> tuple[str, dict[str, float], bool] | None:
-        """(name, signals, crc_ok), or None for a frame this DBC does not know."""
+        """(name, signals, crc_ok), or None for a frame this DBC does not know: another ID, an
+        extended, remote or error frame with a matching number, or one of the wrong length
+        (a socket's kernel filter applies only from its bind on, so strays do arrive)."""
         msg = self.by_id.get(frame.arbitration_id)
-        if msg is None:
+        if (msg is None or frame.is_extended_id or frame.is_remote_frame or frame.is_error_frame
+                or len(frame.data) != msg.length):
             return None
         data = bytes(frame.data)
         sig = msg.decode(data, decode_choices=False, scaling=True)
