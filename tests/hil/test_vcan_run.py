@@ -144,3 +144,13 @@ def test_timeout_kills_and_returns_124():
     assert run.returncode == 124
     assert "timeout" in run.stderr and "3 s" in run.stderr
     assert time.monotonic() - started < 60
+
+
+def test_output_survives_a_closed_stdin():
+    """Started with no standard input at all (fd 0 closed, as a CI runner may), the command's
+    stdout and stderr still arrive separately and its status is passed through."""
+    run = subprocess.run(f"exec {VCAN_RUN} -- sh -c 'echo out1; echo out2; echo err >&2; exit 4' <&-",
+                         shell=True, capture_output=True, text=True, timeout=BOOT_TIMEOUT)
+    assert run.returncode == 4, run.stderr
+    assert run.stdout == "out1\nout2\n"
+    assert run.stderr == "err\n"
