@@ -49,7 +49,7 @@ void cycle_run(cycle_t *c, int64_t now_ns, const lat_traj_t *traj, uint16_t loop
         if (c->faults.state != CAN_STATE_ACTIVE) {
             /* not steering: anchor the core's rate limit at the angle STEER_ANGLE holds, so
              * the first active command is at most max_steer_rate·dt away from it */
-            c->core.last_delta_rad = c->out.last_active_angle_rad;
+            lat_cycle_hold(&c->core, c->out.last_active_angle_rad);
         }
         lat_cycle_run(&c->core, c->vehicle, c->table, traj, inputs_sample(&c->inputs), c->dt_s,
                       &out->result);

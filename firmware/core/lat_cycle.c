@@ -18,6 +18,17 @@
 void lat_cycle_reset(lat_ctx_t *ctx)
 {
     memset(ctx, 0, sizeof *ctx);
+    ctx->blend = 1.0f;
+}
+
+void lat_cycle_hold(lat_ctx_t *ctx, float angle_rad)
+{
+    ctx->last_delta_rad = angle_rad;
+    for (uint32_t i = 0; i < LAT_MAX_DELAY_STATES; i++) {
+        ctx->cmd_hist_rad[i] = angle_rad;
+    }
+    ctx->act_delta_rad = angle_rad;
+    ctx->act_pred_rad = angle_rad;
 }
 
 static bool state_finite(const lat_state_t *s)

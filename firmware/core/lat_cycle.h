@@ -10,8 +10,18 @@
 #include "lat_table.h"
 #include "lat_types.h"
 
-/** Clear what persists between cycles (no match, last δ = 0). */
+/** Clear what persists between cycles: no match, last δ, history and estimate 0, no measured
+ *  angle, blend 1. O(1). */
 void lat_cycle_reset(lat_ctx_t *ctx);
+
+/**
+ * While not steering: make `angle_rad` (the angle the wheel is held at, rad) the last output,
+ * every command of the history and the actuator estimate and prediction, so the first active
+ * cycle starts from it (bumpless: its rate limit and its augmented state begin there). The
+ * match and the caller's fields (blend, measured angle) are kept. A non-finite angle is stored
+ * as it is and holds the next cycle's output (LAT_FLAG_BAD_INPUT). O(LAT_MAX_DELAY_STATES).
+ */
+void lat_cycle_hold(lat_ctx_t *ctx, float angle_rad);
 
 /**
  * Run one cycle. dt_s is the time since the previous cycle (the rate limit allows

@@ -20,6 +20,16 @@
 /** Error-state indices of e = [e_d, ė_d, e_φ, ė_φ]. */
 enum { LAT_E_D = 0, LAT_E_D_DOT = 1, LAT_E_PHI = 2, LAT_E_PHI_DOT = 3, LAT_N_STATES = 4 };
 
+/**
+ * The actuator-augmented state of a dare-actuator table: x = [e (4), δ (1), c (n_delay)], where
+ * δ is the road-wheel angle and c = [u[k−1], …, u[k−n_delay]] the commands already sent.
+ * LAT_MAX_DELAY_STATES bounds n_delay (a 0.16 s EPS delay at 10 ms), LAT_MAX_GAINS the row.
+ */
+#define LAT_MAX_DELAY_STATES 16
+#define LAT_X_DELTA 4 /**< index of δ in x (and of its gain) */
+#define LAT_X_HIST 5  /**< index of c_0 = u[k−1] in x */
+#define LAT_MAX_GAINS (LAT_N_STATES + 1 + LAT_MAX_DELAY_STATES)
+
 /** How the reference heading θ_r is taken at the matched point. */
 typedef enum {
     LAT_THETA_REF_SEED = 0,   /**< θ_r = θ_dmin + κ_dmin·e_s (default) */
@@ -39,6 +49,7 @@ typedef struct {
     float preview_time_s;       /**< prediction horizon t_s, ≥ 0 (0 disables) */
     float engage_speed_m_s;     /**< below this the output is held, ≥ table v_min */
     lat_theta_ref_t theta_ref;
+    float max_feedback_lat_error_m; /**< |e_d| fed back by a dare-actuator table, > 0 (0.3) */
 } lat_vehicle_t;
 
 /** One trajectory point in the trajectory's local frame. 16 bytes, as in shared memory. */
@@ -84,22 +95,41 @@ enum {
     LAT_FLAG_BAD_INPUT = 1u << 7,    /**< non-finite or out-of-range input: output held */
 };
 
-/** What persists between cycles. Zero-initialise (or call lat_cycle_reset) before first use. */
+/**
+ * What persists between cycles. Call lat_cycle_reset before first use (it sets blend = 1; a
+ * zeroed ctx has blend 0, i.e. no error feedback). The caller sets blend and the measured angle
+ * before each cycle; the rest is the core's.
+ */
 typedef struct {
     uint32_t match_index;  /**< last matched trajectory point */
     uint32_t traj_id;      /**< id of the trajectory match_index belongs to */
     bool have_match;
-    float last_delta_rad;  /**< last output δ (after limits) */
+    float last_delta_rad;  /**< last output δ (after limits) = cmd_hist_rad[0] */
+    float blend;           /**< caller, per cycle: weight α ∈ [0, 1] of the error feedback
+                                (dare-actuator; the engage blend); outside [0, 1] is clamped,
+                                NaN holds the output (LAT_FLAG_BAD_INPUT) */
+    bool measured_valid;   /**< caller, per cycle: measured_delta_rad is fresh */
+    float measured_delta_rad; /**< caller: measured road-wheel angle, rad (non-finite while
+                                   measured_valid holds the output, LAT_FLAG_BAD_INPUT) */
+    float act_delta_rad;   /**< road-wheel angle estimate δ̂ used by the last cycle, rad */
+    float act_pred_rad;    /**< the actuator model's prediction of δ at the next cycle, rad */
+    float cmd_hist_rad[LAT_MAX_DELAY_STATES]; /**< u[k−1], u[k−2], … as sent (after limits) */
 } lat_ctx_t;
 
 /** Everything one cycle produced. */
 typedef struct {
     float delta_rad;           /**< output δ after limits */
-    float delta_unlimited_rad; /**< −K·e + δ_f before limits */
-    float delta_ff_rad;        /**< feedforward δ_f */
+    float delta_unlimited_rad; /**< −K·e + δ_f (dare-actuator: c_0 + Δu) before limits */
+    float delta_ff_rad;        /**< feedforward δ_f (dare-actuator: the steady-state δ_ss) */
     float e[LAT_N_STATES];     /**< e_d, ė_d, e_φ, ė_φ */
     float k_r_1_m;             /**< reference curvature */
-    float k[LAT_N_STATES];     /**< the K used (interpolated at vx) */
+    float k[LAT_MAX_GAINS];    /**< the K used (interpolated at vx), n_gains entries */
+    uint32_t n_gains;          /**< 4 (care, dare) or 5 + n_delay (dare-actuator) */
+    uint32_t preview_index;    /**< the point whose κ gave delta_ff (dare-actuator: walked
+                                    ahead of match_index; else match_index) */
+    float act_pred_rad;        /**< δ of this cycle as the model predicted it last cycle */
+    float act_delta_rad;       /**< δ̂ used this cycle: the measured angle when one was given,
+                                    else act_pred_rad */
     float pred_x_m, pred_y_m, pred_phi_rad; /**< predicted pose, local frame */
     uint32_t match_index;
     uint32_t flags;
