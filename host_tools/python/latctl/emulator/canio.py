@@ -103,11 +103,17 @@ class FrameCodec:
 class VehicleBus:
     """The vehicle's end of the bus: sends samples, collects latctld's replies."""
 
-    def __init__(self, channel: str = "vcan0", dbc: str | Path | None = None) -> None:
+    def __init__(self, channel: str = "vcan0", dbc: str | Path | None = None,
+                 bus: can.BusABC | None = None) -> None:
+        """SocketCAN on `channel`, or the given `bus` (e.g. latctl.emulator.c_cycle.SimBus)."""
         self.codec = FrameCodec(dbc)
         filters = [{"can_id": self.codec.by_name[n].frame_id, "can_mask": 0x7FF,
                     "extended": False} for n in OUTPUTS]
-        self.bus = can.Bus(interface="socketcan", channel=channel, can_filters=filters)
+        if bus is None:
+            bus = can.Bus(interface="socketcan", channel=channel, can_filters=filters)
+        else:
+            bus.set_filters(filters)
+        self.bus = bus
         self._tx_counter = {n: 0 for n in INPUTS}
         self._rx_counter: dict[str, int] = {}
         self._pose_counter = 0
