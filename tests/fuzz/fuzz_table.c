@@ -3,7 +3,8 @@
  *
  * Invariants: lat_table_open never reads outside the buffer (exactly sized heap copy under
  * ASan) and, when it accepts a table, lookups at any speed — including NaN, ±Inf and speeds far
- * outside the grid — return finite gains. Half of the inputs (odd last byte) get their CRC
+ * outside the grid — return finite gains in exactly n_gains entries (the rest untouched), and
+ * every certificate row is inside its documented ranges. Half of the inputs (odd last byte) get their CRC
  * recomputed after mutation, so the layout checks behind the CRC are fuzzed too.
  */
 #include <math.h>
@@ -31,11 +32,24 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         const float speeds[] = {NAN, -INFINITY, -1.0f, 0.0f, 0.01f, 1.0f, 7.3f, 30.0f, 50.0f,
                                 1e30f, INFINITY, t.v_min_m_s, t.v_max_m_s};
         for (size_t i = 0; i < sizeof speeds / sizeof speeds[0]; i++) {
-            float k[LAT_N_STATES];
+            float k[LAT_MAX_GAINS + 1];
+            for (size_t j = 0; j <= LAT_MAX_GAINS; j++) {
+                k[j] = -1.0f;
+            }
             lat_table_gain_at(&t, speeds[i], k);
-            for (int j = 0; j < LAT_N_STATES; j++) {
+            FUZZ_CHECK(t.n_gains <= LAT_MAX_GAINS);
+            for (size_t j = 0; j < t.n_gains; j++) {
                 FUZZ_CHECK(isfinite(k[j]));
             }
+            for (size_t j = t.n_gains; j <= LAT_MAX_GAINS; j++) {
+                FUZZ_CHECK(k[j] == -1.0f);
+            }
+        }
+        for (uint32_t r = 0; r < t.n_rows; r++) {
+            const lat_table_certificate_t c = t.certificate[r];
+            FUZZ_CHECK(c.spectral_radius >= 0.0f && c.spectral_radius < 1.0f);
+            FUZZ_CHECK(c.stiffness_factor_low > 0.0f && c.stiffness_factor_low <= 1.0f);
+            FUZZ_CHECK(c.stiffness_factor_high >= 1.0f && c.delay_margin_s >= 0.0f);
         }
     }
     free(copy);

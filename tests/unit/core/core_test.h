@@ -55,16 +55,26 @@ typedef struct {
     uint32_t n_points;
 } test_segment_t;
 
-/** Gain i (0..3) the test table stores at grid speed v. */
+/** Gain i (0..n_gains−1) the test table stores at grid speed v. */
 typedef double (*test_gain_fn)(double v, unsigned i);
 
 /**
- * Write a format-v1 table with the given segments into buf (capacity cap_bytes, 4-byte aligned)
- * with the sedan's parameters, rows gain(v) and a zlib CRC. Returns its length (0 if it does
- * not fit).
+ * Write a format-v2 CARE table (4 gains) with the given segments into buf (capacity cap_bytes,
+ * 4-byte aligned) with the sedan's parameters, ts = 0.01 s, one weight row q = [1, 2, 3, 4],
+ * r = 10, a 30 ms / 0.1 s actuator, rows gain(v), a certificate row {0.5, 0.1, 0.5, 2} per row
+ * and a zlib CRC. Returns its length (0 if it does not fit).
  */
 size_t test_table_build(uint32_t *buf, size_t cap_bytes, const test_segment_t *segs,
                         unsigned n_segs, test_gain_fn gain);
+
+/**
+ * The same for any method and actuator delay (lag 0.1 s, ts 0.01 s): the actuator fields are
+ * computed here in double (m = whole periods of delay_s, θ the rest; n_delay = max(⌈D/ts⌉, 1)
+ * and 5 + n_delay gains for LAT_METHOD_DARE_ACTUATOR; 4 gains and n_delay 0 otherwise).
+ */
+size_t test_table_build_method(uint32_t *buf, size_t cap_bytes, const test_segment_t *segs,
+                               unsigned n_segs, lat_method_t method, double delay_s,
+                               test_gain_fn gain);
 
 /** Recompute the trailing CRC (zlib) after a deliberate edit of a table image. */
 void test_table_reseal(uint8_t *bytes, size_t len);

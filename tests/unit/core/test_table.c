@@ -6,7 +6,7 @@
 
 #include "lat_crc32.h"
 
-#define TABLE_CAP_BYTES 8192u
+#define TABLE_CAP_BYTES 16384u
 
 /* Two segments: 0.01 … 2.01 by 0.25 (9 points), then 2.01 … 50.01 by 4 (13 points). */
 static const test_segment_t two_segments[] = { { 0.01, 0.25, 9 }, { 2.01, 4.0, 13 } };
@@ -67,11 +67,23 @@ static void open_parses_header(void **state)
     assert_near(t->params.a_m, 1.015, 1e-7);
     assert_near(t->params.cf_n_rad, -110000.0, 0.0);
     assert_near(t->params.iz_kg_m2, 1536.7, 1e-4);
-    assert_near(t->params.q[3], 4.0, 0.0);
-    assert_near(t->params.r, 10.0, 0.0);
+    assert_int_equal(t->params.n_weights, 1);
+    assert_near(t->params.q[0][3], 4.0, 0.0);
+    assert_near(t->params.r[0], 10.0, 0.0);
     assert_near(t->params.ts_s, 0.01, 1e-9);
     assert_int_equal(t->params.method, LAT_METHOD_CARE);
+    assert_int_equal(t->n_gains, 4);
+    assert_int_equal(t->n_delay, 0);
+    assert_near(t->params.actuator_delay_s, 0.03, 1e-8);
+    assert_near(t->params.actuator_lag_s, 0.1, 1e-8);
+    assert_near(t->act_phi, exp(-0.1), 1e-7);
+    assert_near(t->act_g0, 1.0 - exp(-0.1), 1e-7);
+    assert_near(t->act_g1, 0.0, 0.0);
+    assert_int_equal(t->act_m, 3);
+    assert_near(t->certificate[21].spectral_radius, 0.5, 0.0);
+    assert_near(t->certificate[21].stiffness_factor_high, 2.0, 0.0);
     assert_ptr_equal(t->bytes, (const uint8_t *)f->words);
+    assert_ptr_equal((const void *)t->certificate, (const uint8_t *)f->words + 404 + 16 * 22);
 }
 
 /* The oracle: find the bracketing grid speeds by scanning every grid point in double, and
@@ -101,7 +113,7 @@ static void lookup_interpolates_and_clamps(void **state)
     table_fixture_t *f = *state;
     assert_int_equal(lat_table_open(&f->table, f->words, f->len), LAT_TABLE_OK);
     test_rng_t rng = { 42 };
-    float k[LAT_N_STATES];
+    float k[LAT_MAX_GAINS];
     for (int n = 0; n < 20000; n++) {
         const float v = (float)test_rng_uniform(&rng, -5.0, 60.0);
         lat_table_gain_at(&f->table, v, k);
@@ -137,7 +149,7 @@ static void lookup_exact_for_linear_gains(void **state)
     const size_t len = test_table_build(words, sizeof words, uniform, 1, linear_gain);
     lat_table_t t;
     assert_int_equal(lat_table_open(&t, words, len), LAT_TABLE_OK);
-    float k[LAT_N_STATES];
+    float k[LAT_MAX_GAINS];
     for (float v = 0.01f; v < 4.0f; v += 0.0037f) {
         lat_table_gain_at(&t, v, k);
         for (unsigned i = 0; i < LAT_N_STATES; i++) {
@@ -151,46 +163,90 @@ static void lookup_exact_for_linear_gains(void **state)
 typedef void (*mutate_fn)(uint8_t *bytes, size_t *len);
 
 static void bad_magic(uint8_t *b, size_t *len) { (void)len; b[3] = 'X'; }
-static void bad_version(uint8_t *b, size_t *len) { (void)len; test_put_u16(b + 4, 2); }
+static void bad_version(uint8_t *b, size_t *len) { (void)len; test_put_u16(b + 4, 1); }
 static void truncated(uint8_t *b, size_t *len) { (void)b; *len -= 16; }
-static void too_short(uint8_t *b, size_t *len) { (void)b; *len = 100; }
+static void too_short(uint8_t *b, size_t *len) { (void)b; *len = 300; }
 static void total_bytes_off(uint8_t *b, size_t *len) { test_put_u32(b + 8, (uint32_t)*len + 16); }
-static void flipped_row_bit(uint8_t *b, size_t *len) { (void)len; b[204 + 37] ^= 0x10; }
+static void flipped_row_bit(uint8_t *b, size_t *len) { (void)len; b[404 + 37] ^= 0x10; }
 static void flipped_header_bit(uint8_t *b, size_t *len) { (void)len; b[30] ^= 0x01; }
 static void flipped_crc_bit(uint8_t *b, size_t *len) { b[*len - 1] ^= 0x80; }
-static void header_bytes_wrong(uint8_t *b, size_t *len) { (void)len; test_put_u16(b + 6, 208); }
+static void header_bytes_wrong(uint8_t *b, size_t *len) { (void)len; test_put_u16(b + 6, 408); }
 static void n_rows_wrong(uint8_t *b, size_t *len) { (void)len; test_put_u32(b + 12, 21); }
 static void no_segments(uint8_t *b, size_t *len) { (void)len; b[17] = 0; }
 static void too_many_segments(uint8_t *b, size_t *len) { (void)len; b[17] = 9; }
-static void bad_method(uint8_t *b, size_t *len) { (void)len; b[16] = 2; }
-static void reserved_set(uint8_t *b, size_t *len) { (void)len; b[18] = 1; }
-static void rows_gap(uint8_t *b, size_t *len) { (void)len; test_put_u32(b + 76 + 16 + 12, 10); }
-static void rows_overlap(uint8_t *b, size_t *len) { (void)len; test_put_u32(b + 76 + 16 + 12, 8); }
+static void bad_method(uint8_t *b, size_t *len) { (void)len; b[16] = 3; }
+static void care_with_n_delay(uint8_t *b, size_t *len) { (void)len; b[19] = 1; }
+static void rows_gap(uint8_t *b, size_t *len) { (void)len; test_put_u32(b + 276 + 16 + 12, 10); }
+static void rows_overlap(uint8_t *b, size_t *len) { (void)len; test_put_u32(b + 276 + 16 + 12, 8); }
 static void one_point_segment(uint8_t *b, size_t *len)
 {
     (void)len;
-    test_put_u32(b + 76 + 8, 1);
+    test_put_u32(b + 276 + 8, 1);
 }
-static void speed_gap(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 76 + 16, 2.5f); }
+static void speed_gap(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 276 + 16, 2.5f); }
 static void speeds_decreasing(uint8_t *b, size_t *len)
 {
     (void)len;
-    test_put_f32(b + 76 + 16, 1.0f);
+    test_put_f32(b + 276 + 16, 1.0f);
 }
-static void zero_dv(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 76 + 4, 0.0f); }
-static void negative_dv(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 76 + 20, -4.0f); }
-static void nan_v0(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 76, NAN); }
-static void v_min_mismatch(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 68, 0.5f); }
-static void v_max_mismatch(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 72, 40.0f); }
+static void zero_dv(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 276 + 4, 0.0f); }
+static void negative_dv(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 276 + 20, -4.0f); }
+static void nan_v0(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 276, NAN); }
+static void v_min_mismatch(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 48, 0.5f); }
+static void v_max_mismatch(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 52, 40.0f); }
 static void unused_segment_set(uint8_t *b, size_t *len)
 {
     (void)len;
-    test_put_f32(b + 76 + 2 * 16, 50.01f);
+    test_put_f32(b + 276 + 2 * 16, 50.01f);
 }
-static void nan_gain(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 204 + 16 * 5 + 8, NAN); }
+static void nan_gain(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 404 + 16 * 5 + 8, NAN); }
 static void inf_gain(uint8_t *b, size_t *len)
 {
-    test_put_f32(b + *len - 8, -INFINITY); /* the last gain of the last row */
+    (void)len;
+    test_put_f32(b + 404 + 16 * 22 - 4, -INFINITY); /* the last gain of the last row */
+}
+static void negative_delay(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 56, -0.01f); }
+static void zero_lag(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 60, 0.0f); }
+static void act_m_too_few(uint8_t *b, size_t *len) { (void)len; test_put_u32(b + 76, 1); }
+static void act_m_too_many(uint8_t *b, size_t *len) { (void)len; test_put_u32(b + 76, 4); }
+static void act_m_too_large(uint8_t *b, size_t *len)
+{
+    (void)len;
+    test_put_u32(b + 76, 17);
+    test_put_f32(b + 56, 0.17f);
+}
+static void dc_gain_not_one(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 68, 0.1f); }
+static void phi_nan(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 64, NAN); }
+static void no_weights(uint8_t *b, size_t *len) { (void)len; test_put_u32(b + 80, 0); }
+static void nine_weights(uint8_t *b, size_t *len) { (void)len; test_put_u32(b + 80, 9); }
+static void unused_weight_set(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 244 + 4, 1.0f); }
+static void zero_r(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 244, 0.0f); }
+static void negative_q(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 116 + 4, -1.0f); }
+/* two weight rows at the same speed */
+static void weight_speeds_not_increasing(uint8_t *b, size_t *len)
+{
+    (void)len;
+    test_put_u32(b + 80, 2);
+    test_put_f32(b + 116 + 16, 1.0f);
+    test_put_f32(b + 244 + 4, 1.0f);
+}
+static uint8_t *cert_row(uint8_t *b, unsigned row) { return b + 404 + 16 * 22 + 16 * row; }
+static void cert_unstable(uint8_t *b, size_t *len) { (void)len; test_put_f32(cert_row(b, 3), 1.0f); }
+static void cert_nan(uint8_t *b, size_t *len) { (void)len; test_put_f32(cert_row(b, 0) + 4, NAN); }
+static void cert_negative_margin(uint8_t *b, size_t *len)
+{
+    (void)len;
+    test_put_f32(cert_row(b, 7) + 4, -0.001f);
+}
+static void cert_low_above_one(uint8_t *b, size_t *len)
+{
+    (void)len;
+    test_put_f32(cert_row(b, 21) + 8, 1.1f);
+}
+static void cert_high_below_one(uint8_t *b, size_t *len)
+{
+    (void)len;
+    test_put_f32(cert_row(b, 21) + 12, 0.9f);
 }
 
 typedef struct {
@@ -213,8 +269,8 @@ static const corruption_t corruptions[] = {
     { "n_rows wrong", n_rows_wrong, true, LAT_TABLE_ERR_LAYOUT },
     { "no segments", no_segments, true, LAT_TABLE_ERR_LAYOUT },
     { "9 segments", too_many_segments, true, LAT_TABLE_ERR_LAYOUT },
-    { "method 2", bad_method, true, LAT_TABLE_ERR_LAYOUT },
-    { "reserved set", reserved_set, true, LAT_TABLE_ERR_LAYOUT },
+    { "method 3", bad_method, true, LAT_TABLE_ERR_LAYOUT },
+    { "CARE with n_delay 1", care_with_n_delay, true, LAT_TABLE_ERR_LAYOUT },
     { "row gap", rows_gap, true, LAT_TABLE_ERR_LAYOUT },
     { "row overlap", rows_overlap, true, LAT_TABLE_ERR_LAYOUT },
     { "1-point segment", one_point_segment, true, LAT_TABLE_ERR_LAYOUT },
@@ -228,6 +284,24 @@ static const corruption_t corruptions[] = {
     { "unused segment set", unused_segment_set, true, LAT_TABLE_ERR_LAYOUT },
     { "NaN gain", nan_gain, true, LAT_TABLE_ERR_LAYOUT },
     { "-inf gain", inf_gain, true, LAT_TABLE_ERR_LAYOUT },
+    { "negative delay", negative_delay, true, LAT_TABLE_ERR_LAYOUT },
+    { "zero lag", zero_lag, true, LAT_TABLE_ERR_LAYOUT },
+    { "act_m 1 for 30 ms", act_m_too_few, true, LAT_TABLE_ERR_LAYOUT },
+    { "act_m 4 for 30 ms", act_m_too_many, true, LAT_TABLE_ERR_LAYOUT },
+    { "act_m 17", act_m_too_large, true, LAT_TABLE_ERR_LAYOUT },
+    { "phi + g0 + g1 != 1", dc_gain_not_one, true, LAT_TABLE_ERR_LAYOUT },
+    { "phi NaN", phi_nan, true, LAT_TABLE_ERR_LAYOUT },
+    { "no weights", no_weights, true, LAT_TABLE_ERR_LAYOUT },
+    { "9 weights", nine_weights, true, LAT_TABLE_ERR_LAYOUT },
+    { "unused weight set", unused_weight_set, true, LAT_TABLE_ERR_LAYOUT },
+    { "r = 0", zero_r, true, LAT_TABLE_ERR_LAYOUT },
+    { "q < 0", negative_q, true, LAT_TABLE_ERR_LAYOUT },
+    { "weight speeds not increasing", weight_speeds_not_increasing, true, LAT_TABLE_ERR_LAYOUT },
+    { "certificate rho = 1", cert_unstable, true, LAT_TABLE_ERR_LAYOUT },
+    { "certificate NaN", cert_nan, true, LAT_TABLE_ERR_LAYOUT },
+    { "certificate margin < 0", cert_negative_margin, true, LAT_TABLE_ERR_LAYOUT },
+    { "certificate low > 1", cert_low_above_one, true, LAT_TABLE_ERR_LAYOUT },
+    { "certificate high < 1", cert_high_below_one, true, LAT_TABLE_ERR_LAYOUT },
 };
 
 static void open_rejects_each_corruption(void **state)
@@ -267,6 +341,57 @@ static void open_rejects_null_and_misaligned(void **state)
     assert_int_equal(t.n_rows, 0);
 }
 
+/* gain i of a dare-actuator row: distinct per gain, linear in v (exactly interpolated) */
+static double actuator_gain(double v, unsigned i) { return 0.25 * (i + 1) + 0.01 * i * v; }
+
+static void actuator_table_opens_and_fills_n_gains(void **state)
+{
+    (void)state;
+    static uint32_t words[TABLE_CAP_BYTES / 4];
+    const test_segment_t seg[] = { { 0.5, 0.5, 40 } };
+    /* 25 ms at 10 ms: m = 2, θ = 5 ms, three history states, g1 ≠ 0 */
+    const size_t len = test_table_build_method(words, sizeof words, seg, 1,
+                                               LAT_METHOD_DARE_ACTUATOR, 0.025, actuator_gain);
+    lat_table_t t;
+    assert_int_equal(lat_table_open(&t, words, len), LAT_TABLE_OK);
+    assert_int_equal(t.params.method, LAT_METHOD_DARE_ACTUATOR);
+    assert_int_equal(t.n_delay, 3);
+    assert_int_equal(t.n_gains, 8);
+    assert_int_equal(t.act_m, 2);
+    assert_near(t.act_g1, exp(-0.05) * (1.0 - exp(-0.05)), 1e-7);
+    assert_near(t.act_phi + t.act_g0 + t.act_g1, 1.0, 1e-6);
+    float k[LAT_MAX_GAINS];
+    for (unsigned i = 0; i < LAT_MAX_GAINS; i++) {
+        k[i] = -7.0f;
+    }
+    lat_table_gain_at(&t, 7.3f, k);
+    for (unsigned i = 0; i < LAT_MAX_GAINS; i++) {
+        if (i < 8u) {
+            assert_near(k[i], actuator_gain(7.3, i), 2e-6);
+        } else {
+            assert_near(k[i], -7.0, 0.0); /* beyond n_gains: untouched */
+        }
+    }
+    assert_string_equal(lat_table_method_name(t.params.method), "dare-actuator");
+
+    /* the delay chain must hold u[k−m−1] when g1 ≠ 0, and n_gains must be 5 + n_delay */
+    static uint32_t copy[TABLE_CAP_BYTES / 4];
+    memcpy(copy, words, len);
+    uint8_t *b = (uint8_t *)copy;
+    test_put_u32(b + 76, 3); /* act_m = n_delay with g1 ≠ 0 (and D < 3·ts) */
+    test_table_reseal(b, len);
+    assert_int_equal(lat_table_open(&t, copy, len), LAT_TABLE_ERR_LAYOUT);
+    memcpy(copy, words, len);
+    b[19] = 2; /* n_delay 2 with 8 gains */
+    test_table_reseal(b, len);
+    assert_int_equal(lat_table_open(&t, copy, len), LAT_TABLE_ERR_LAYOUT);
+    memcpy(copy, words, len);
+    b[19] = 0;
+    b[18] = 5; /* no history at all */
+    test_table_reseal(b, len);
+    assert_int_equal(lat_table_open(&t, copy, len), LAT_TABLE_ERR_LAYOUT);
+}
+
 static void status_names_are_distinct(void **state)
 {
     (void)state;
@@ -290,6 +415,7 @@ int run_table_tests(void)
         cmocka_unit_test(lookup_exact_for_linear_gains),
         cmocka_unit_test_setup(open_rejects_each_corruption, setup_table),
         cmocka_unit_test_setup(open_rejects_null_and_misaligned, setup_table),
+        cmocka_unit_test(actuator_table_opens_and_fills_n_gains),
         cmocka_unit_test(status_names_are_distinct),
     };
     return cmocka_run_group_tests_name("table", tests, NULL, NULL);
