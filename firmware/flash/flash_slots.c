@@ -68,7 +68,8 @@ static bool payload_crc(const flash_dev_t *dev, uint32_t offset, uint32_t len, u
 {
     uint8_t chunk[CHUNK_BYTES];
     uint32_t c = 0;
-    for (uint32_t done = 0; done < len;) {
+    uint32_t done = 0;
+    while (done < len) {
         const uint32_t n = len - done < CHUNK_BYTES ? len - done : CHUNK_BYTES;
         if (!dev->read(dev->ctx, offset + done, chunk, n)) {
             return false;
@@ -96,20 +97,20 @@ static flash_slot_state_t decode_header(const uint8_t *h, uint32_t slot_bytes,
     if (header_erased(h)) {
         return FLASH_SLOT_ERASED;
     }
-    if (memcmp(h + OFF_MAGIC, FLASH_SLOT_MAGIC, MAGIC_BYTES) != 0 ||
-        get_u16(h + OFF_VERSION) != FLASH_SLOT_VERSION ||
-        get_u16(h + OFF_HEADER_BYTES) != FLASH_SLOT_HEADER_BYTES ||
-        get_u32(h + OFF_HEADER_CRC) != lat_crc32_update(0, h, OFF_HEADER_CRC)) {
+    if (memcmp(&h[OFF_MAGIC], FLASH_SLOT_MAGIC, MAGIC_BYTES) != 0 ||
+        get_u16(&h[OFF_VERSION]) != FLASH_SLOT_VERSION ||
+        get_u16(&h[OFF_HEADER_BYTES]) != FLASH_SLOT_HEADER_BYTES ||
+        get_u32(&h[OFF_HEADER_CRC]) != lat_crc32_update(0, h, OFF_HEADER_CRC)) {
         return FLASH_SLOT_BAD_HEADER;
     }
-    const uint32_t payload_bytes = get_u32(h + OFF_PAYLOAD_BYTES);
-    if (get_u32(h + OFF_SLOT_BYTES) != slot_bytes || get_u32(h + OFF_RESERVED) != 0u ||
+    const uint32_t payload_bytes = get_u32(&h[OFF_PAYLOAD_BYTES]);
+    if (get_u32(&h[OFF_SLOT_BYTES]) != slot_bytes || get_u32(&h[OFF_RESERVED]) != 0u ||
         payload_bytes == 0u || payload_bytes > slot_bytes - FLASH_SLOT_HEADER_BYTES) {
         return FLASH_SLOT_BAD_HEADER;
     }
-    info->sequence = get_u32(h + OFF_SEQUENCE);
+    info->sequence = get_u32(&h[OFF_SEQUENCE]);
     info->payload_bytes = payload_bytes;
-    info->payload_crc = get_u32(h + OFF_PAYLOAD_CRC);
+    info->payload_crc = get_u32(&h[OFF_PAYLOAD_CRC]);
     return FLASH_SLOT_BAD_PAYLOAD; /* until the payload CRC is checked */
 }
 
@@ -135,7 +136,7 @@ static bool scan_slot(const flash_dev_t *dev, uint32_t slot_bytes, flash_slot_in
 
 flash_status_t flash_slots_scan(const flash_dev_t *dev, flash_slots_t *out)
 {
-    memset(out, 0, sizeof *out);
+    (void)memset(out, 0, sizeof *out);
     out->active = FLASH_SLOT_COUNT;
     out->slot_bytes = flash_slots_slot_bytes(dev);
     if (out->slot_bytes == 0u) {
@@ -186,8 +187,8 @@ static bool write_padded(const flash_dev_t *dev, uint32_t offset, const uint8_t 
         return true;
     }
     uint8_t tail[FLASH_SLOT_HEADER_BYTES];
-    memset(tail, FLASH_ERASED_BYTE, sizeof tail);
-    memcpy(tail, src + whole, len - whole);
+    (void)memset(tail, FLASH_ERASED_BYTE, sizeof tail);
+    (void)memcpy(tail, &src[whole], len - whole);
     return dev->write(dev->ctx, offset + whole, tail, dev->write_bytes);
 }
 
@@ -195,12 +196,13 @@ static flash_status_t compare_with_device(const flash_dev_t *dev, uint32_t offse
                                           const uint8_t *expected, uint32_t len)
 {
     uint8_t chunk[CHUNK_BYTES];
-    for (uint32_t done = 0; done < len;) {
+    uint32_t done = 0;
+    while (done < len) {
         const uint32_t n = len - done < CHUNK_BYTES ? len - done : CHUNK_BYTES;
         if (!dev->read(dev->ctx, offset + done, chunk, n)) {
             return FLASH_ERR_READ;
         }
-        if (memcmp(chunk, expected + done, n) != 0) {
+        if (memcmp(chunk, &expected[done], n) != 0) {
             return FLASH_ERR_VERIFY;
         }
         done += n;
@@ -211,15 +213,15 @@ static flash_status_t compare_with_device(const flash_dev_t *dev, uint32_t offse
 static void encode_header(uint8_t h[FLASH_SLOT_HEADER_BYTES], uint32_t sequence,
                           const void *payload, uint32_t len, uint32_t slot_bytes)
 {
-    memcpy(h + OFF_MAGIC, FLASH_SLOT_MAGIC, MAGIC_BYTES);
-    put_u16(h + OFF_VERSION, FLASH_SLOT_VERSION);
-    put_u16(h + OFF_HEADER_BYTES, FLASH_SLOT_HEADER_BYTES);
-    put_u32(h + OFF_SEQUENCE, sequence);
-    put_u32(h + OFF_PAYLOAD_BYTES, len);
-    put_u32(h + OFF_PAYLOAD_CRC, lat_crc32_update(0, payload, len));
-    put_u32(h + OFF_SLOT_BYTES, slot_bytes);
-    put_u32(h + OFF_RESERVED, 0);
-    put_u32(h + OFF_HEADER_CRC, lat_crc32_update(0, h, OFF_HEADER_CRC));
+    (void)memcpy(&h[OFF_MAGIC], FLASH_SLOT_MAGIC, MAGIC_BYTES);
+    put_u16(&h[OFF_VERSION], FLASH_SLOT_VERSION);
+    put_u16(&h[OFF_HEADER_BYTES], FLASH_SLOT_HEADER_BYTES);
+    put_u32(&h[OFF_SEQUENCE], sequence);
+    put_u32(&h[OFF_PAYLOAD_BYTES], len);
+    put_u32(&h[OFF_PAYLOAD_CRC], lat_crc32_update(0, payload, len));
+    put_u32(&h[OFF_SLOT_BYTES], slot_bytes);
+    put_u32(&h[OFF_RESERVED], 0);
+    put_u32(&h[OFF_HEADER_CRC], lat_crc32_update(0, h, OFF_HEADER_CRC));
 }
 
 flash_status_t flash_slots_write(const flash_dev_t *dev, const void *payload, uint32_t len,
@@ -287,6 +289,7 @@ const char *flash_status_name(flash_status_t status)
     case FLASH_ERR_VERIFY: return "read-back differs from what was written";
     case FLASH_ERR_NO_VALID_SLOT: return "no valid slot";
     case FLASH_ERR_BUFFER: return "buffer smaller than the payload";
+    default: break;
     }
     return "unknown flash status";
 }
@@ -298,6 +301,7 @@ const char *flash_slot_state_name(flash_slot_state_t state)
     case FLASH_SLOT_VALID: return "valid";
     case FLASH_SLOT_BAD_HEADER: return "bad header";
     case FLASH_SLOT_BAD_PAYLOAD: return "bad payload CRC";
+    default: break;
     }
     return "unknown slot state";
 }

@@ -19,13 +19,11 @@ enum {
     MAX_FILE_BYTES = 16 * 1024 * 1024, /* far above any grid; bounds the allocation */
 };
 
-static const char SLOT_NAMES[FLASH_SLOT_COUNT] = {'A', 'B'};
-
 static bool open_table(table_source_t *out, const char *spec, char *err, size_t err_len)
 {
     const lat_table_status_t st = lat_table_open(&out->table, out->bytes, out->len);
     if (st != LAT_TABLE_OK) {
-        snprintf(err, err_len, "%s: %s", spec, lat_table_status_name(st));
+        (void)snprintf(err, err_len, "%s: %s", spec, lat_table_status_name(st));
         return false;
     }
     return true;
@@ -33,20 +31,22 @@ static bool open_table(table_source_t *out, const char *spec, char *err, size_t 
 
 static bool load_builtin(table_source_t *out, char *err, size_t err_len)
 {
-    const uint8_t *const p = latctl_builtin_table + OFF_TOTAL_BYTES;
+    const uint8_t *const p = &latctl_builtin_table[OFF_TOTAL_BYTES];
     const uint32_t total = (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 |
                            (uint32_t)p[3] << 24;
     out->kind = TABLE_SOURCE_KIND_BUILTIN;
     out->bytes = latctl_builtin_table;
     /* a header claiming more than the section holds is refused by lat_table_open as a size error */
-    out->len = total <= LATCTL_BUILTIN_TABLE_CAPACITY ? total : LATCTL_BUILTIN_TABLE_CAPACITY;
+    const uint32_t capacity = (uint32_t)LATCTL_BUILTIN_TABLE_CAPACITY;
+    out->len = total <= capacity ? total : capacity;
     return open_table(out, TABLE_SOURCE_BUILTIN, err, err_len);
 }
 
 static bool read_whole(int fd, uint8_t *buf, size_t len)
 {
-    for (size_t done = 0; done < len;) {
-        const ssize_t n = read(fd, buf + done, len - done);
+    size_t done = 0;
+    while (done < len) {
+        const ssize_t n = read(fd, &buf[done], len - done);
         if (n < 0 && errno == EINTR) {
             continue;
         }
@@ -65,17 +65,17 @@ static bool load_file(table_source_t *out, const char *path, int fd, size_t size
                       size_t err_len)
 {
     if (size > MAX_FILE_BYTES) {
-        snprintf(err, err_len, "%s: %zu bytes is too large for a gain table", path, size);
+        (void)snprintf(err, err_len, "%s: %zu bytes is too large for a gain table", path, size);
         return false;
     }
     uint8_t *const buf = malloc(size == 0u ? 1u : size);
     if (buf == NULL) {
-        snprintf(err, err_len, "%s: out of memory", path);
+        (void)snprintf(err, err_len, "%s: out of memory", path);
         return false;
     }
     out->owned = buf;
     if (lseek(fd, 0, SEEK_SET) != 0 || !read_whole(fd, buf, size)) {
-        snprintf(err, err_len, "read %s: %s", path, strerror(errno));
+        (void)snprintf(err, err_len, "read %s: %s", path, strerror(errno));
         return false;
     }
     out->kind = TABLE_SOURCE_KIND_FILE;
@@ -88,18 +88,19 @@ static bool load_file(table_source_t *out, const char *path, int fd, size_t size
 static bool load_slot(table_source_t *out, flash_posix_t *dev, const flash_slots_t *scan,
                       uint32_t index, char *why, size_t why_len)
 {
+    static const char slot_names[FLASH_SLOT_COUNT] = {'A', 'B'};
     const uint32_t n = scan->slot[index].payload_bytes;
     uint8_t *const buf = malloc(n);
     if (buf == NULL) {
-        snprintf(why, why_len, "out of memory");
+        (void)snprintf(why, why_len, "out of memory");
         return false;
     }
     const flash_status_t fs = flash_slots_read_payload(&dev->dev, scan, index, buf, n);
     const lat_table_status_t ts =
         fs == FLASH_OK ? lat_table_open(&out->table, buf, n) : LAT_TABLE_ERR_SIZE;
     if (fs != FLASH_OK || ts != LAT_TABLE_OK) {
-        snprintf(why, why_len, "slot %c: %s", SLOT_NAMES[index],
-                 fs != FLASH_OK ? flash_status_name(fs) : lat_table_status_name(ts));
+        (void)snprintf(why, why_len, "slot %c: %s", slot_names[index],
+                       fs != FLASH_OK ? flash_status_name(fs) : lat_table_status_name(ts));
         free(buf);
         return false;
     }
@@ -131,22 +132,24 @@ static bool load_slots(table_source_t *out, const char *path, char *err, size_t 
             ok = load_slot(out, &dev, &scan, other, why_other, sizeof why_other);
             out->slot_fallback = ok;
             if (!ok) {
-                snprintf(err, err_len, "%s: %s; %s", path, why, why_other);
+                (void)snprintf(err, err_len, "%s: %s; %s", path, why, why_other);
             }
         } else if (!ok) {
-            snprintf(err, err_len, "%s: %s", path, why);
+            (void)snprintf(err, err_len, "%s: %s", path, why);
+        } else {
+            /* the newest slot loaded */
         }
     } else if (st == FLASH_ERR_NO_VALID_SLOT) {
-        snprintf(err, err_len, "%s: no valid slot (A: %s, B: %s)", path,
-                 flash_slot_state_name(scan.slot[0].state),
-                 flash_slot_state_name(scan.slot[1].state));
+        (void)snprintf(err, err_len, "%s: no valid slot (A: %s, B: %s)", path,
+                       flash_slot_state_name(scan.slot[0].state),
+                       flash_slot_state_name(scan.slot[1].state));
     } else {
         char io[96];
         flash_posix_describe_error(&dev, io, sizeof io);
-        snprintf(err, err_len, "%s: %s (%s)", path, flash_status_name(st), io);
+        (void)snprintf(err, err_len, "%s: %s (%s)", path, flash_status_name(st), io);
     }
     if (!flash_posix_close(&dev) && ok) {
-        snprintf(err, err_len, "close %s: %s", path, strerror(errno));
+        (void)snprintf(err, err_len, "close %s: %s", path, strerror(errno));
         table_source_release(out);
         ok = false;
     }
@@ -155,7 +158,7 @@ static bool load_slots(table_source_t *out, const char *path, char *err, size_t 
 
 bool table_source_load(const char *spec, table_source_t *out, char *err, size_t err_len)
 {
-    memset(out, 0, sizeof *out);
+    (void)memset(out, 0, sizeof *out);
     bool ok;
     if (strcmp(spec, TABLE_SOURCE_BUILTIN) == 0) {
         ok = load_builtin(out, err, err_len);
@@ -163,7 +166,7 @@ bool table_source_load(const char *spec, table_source_t *out, char *err, size_t 
         const int fd = open(spec, O_RDONLY | O_CLOEXEC);
         struct stat st;
         if (fd < 0 || fstat(fd, &st) != 0) {
-            snprintf(err, err_len, "%s: %s", spec, strerror(errno));
+            (void)snprintf(err, err_len, "%s: %s", spec, strerror(errno));
             if (fd >= 0) {
                 (void)close(fd);
             }
@@ -175,7 +178,7 @@ bool table_source_load(const char *spec, table_source_t *out, char *err, size_t 
                                    memcmp(magic, LAT_TABLE_MAGIC, MAGIC_BYTES) == 0;
         ok = is_table_file ? load_file(out, spec, fd, (size_t)st.st_size, err, err_len) : true;
         if (close(fd) != 0 && ok) {
-            snprintf(err, err_len, "close %s: %s", spec, strerror(errno));
+            (void)snprintf(err, err_len, "close %s: %s", spec, strerror(errno));
             ok = false;
         }
         if (ok && !is_table_file) {
@@ -183,9 +186,10 @@ bool table_source_load(const char *spec, table_source_t *out, char *err, size_t 
             if (!ok && S_ISREG(st.st_mode)) {
                 /* a table file with a damaged start would otherwise read as a bad slot image */
                 char as_image[256];
-                snprintf(as_image, sizeof as_image, "%s", err);
-                snprintf(err, err_len, "%s: not a gain table (no \"%s\" magic) nor a slot image "
-                         "(%s)", spec, LAT_TABLE_MAGIC, as_image);
+                (void)snprintf(as_image, sizeof as_image, "%s", err);
+                (void)snprintf(err, err_len,
+                               "%s: not a gain table (no \"%s\" magic) nor a slot image (%s)", spec,
+                               LAT_TABLE_MAGIC, as_image);
             }
         }
     }
@@ -198,7 +202,7 @@ bool table_source_load(const char *spec, table_source_t *out, char *err, size_t 
 void table_source_release(table_source_t *src)
 {
     free(src->owned);
-    memset(src, 0, sizeof *src);
+    (void)memset(src, 0, sizeof *src);
 }
 
 const char *table_source_kind_name(table_source_kind_t kind)
@@ -207,6 +211,7 @@ const char *table_source_kind_name(table_source_kind_t kind)
     case TABLE_SOURCE_KIND_BUILTIN: return "builtin";
     case TABLE_SOURCE_KIND_FILE: return "file";
     case TABLE_SOURCE_KIND_SLOT: return "slot";
+    default: break;
     }
     return "unknown";
 }

@@ -37,6 +37,8 @@ const char *traj_shm_status_name(traj_shm_status_t status)
         return "ZERO_SEGMENT";
     case TRAJ_SHM_BAD_KAPPA:
         return "BAD_KAPPA";
+    default:
+        break;
     }
     return "?";
 }

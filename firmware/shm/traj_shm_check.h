@@ -20,7 +20,7 @@
 #include "traj_shm.h"
 
 /** Largest capacity a reader maps: 1 Mi points = 16 MiB (a 100 km path at 0.1 m spacing). */
-#define TRAJ_SHM_MAX_CAPACITY (1u << 20)
+#define TRAJ_SHM_MAX_CAPACITY 0x100000u /* 2^20 */
 
 /**
  * Shortest accepted segment, m. Catches duplicated points (and float noise around them) while

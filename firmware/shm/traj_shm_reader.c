@@ -94,9 +94,9 @@ static bool copy_consistent(traj_shm_reader_t *r, traj_shm_header_t *hdr,
     if ((s1 & 1u) != 0u) {
         return false;
     }
-    memcpy(hdr, r->header, sizeof *hdr);
+    (void)memcpy(hdr, r->header, sizeof *hdr);
     const uint32_t n = min_u32(min_u32(hdr->count, points_cap), mapped_capacity(r));
-    memcpy(points, r->header->points, (size_t)n * sizeof *points);
+    (void)memcpy(points, r->header->points, (size_t)n * sizeof *points);
     atomic_thread_fence(memory_order_acquire);
     const uint64_t s2 = traj_shm_seq_load(r->header, memory_order_relaxed);
     hdr->seq = s1;

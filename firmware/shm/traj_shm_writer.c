@@ -26,7 +26,7 @@ void traj_shm_writer_close(traj_shm_writer_t *w)
     *w = (traj_shm_writer_t){.fd = -1, .header = NULL, .map_bytes = 0};
 }
 
-static traj_shm_status_t fail(traj_shm_writer_t *w)
+static traj_shm_status_t writer_fail(traj_shm_writer_t *w)
 {
     const int saved = errno;
     traj_shm_writer_close(w);
@@ -49,23 +49,23 @@ traj_shm_status_t traj_shm_writer_open(traj_shm_writer_t *w, const char *name, u
     if (capacity == 0u || capacity > TRAJ_SHM_MAX_CAPACITY) {
         return TRAJ_SHM_BAD_CAPACITY;
     }
-    w->fd = shm_open(name, O_RDWR | O_CREAT, 0644);
+    w->fd = shm_open(name, O_RDWR | O_CREAT, S_IRUSR | S_IWUSR | S_IRGRP | S_IROTH);
     if (w->fd < 0) {
-        return fail(w);
+        return writer_fail(w);
     }
     struct stat st;
     if (fstat(w->fd, &st) != 0) {
-        return fail(w);
+        return writer_fail(w);
     }
     const size_t old_bytes = (size_t)st.st_size;
     const size_t new_bytes = old_bytes > object_bytes(capacity) ? old_bytes : object_bytes(capacity);
     /* Grow before anyone can read the larger capacity; never shrink (readers would SIGBUS). */
     if (new_bytes > old_bytes && ftruncate(w->fd, (off_t)new_bytes) != 0) {
-        return fail(w);
+        return writer_fail(w);
     }
     void *const map = mmap(NULL, new_bytes, PROT_READ | PROT_WRITE, MAP_SHARED, w->fd, 0);
     if (map == MAP_FAILED) {
-        return fail(w);
+        return writer_fail(w);
     }
     w->header = map;
     w->map_bytes = new_bytes;
@@ -83,8 +83,8 @@ traj_shm_status_t traj_shm_writer_open(traj_shm_writer_t *w, const char *name, u
         return TRAJ_SHM_OK;
     }
     /* New (all zero after ftruncate) or foreign content: start afresh, seq 0 = never published. */
-    memset(h, 0, TRAJ_SHM_HEADER_BYTES);
-    memcpy(h->magic, TRAJ_SHM_MAGIC, sizeof h->magic);
+    (void)memset(h, 0, TRAJ_SHM_HEADER_BYTES);
+    (void)memcpy(h->magic, TRAJ_SHM_MAGIC, sizeof h->magic);
     h->version = (uint16_t)TRAJ_SHM_VERSION;
     h->header_bytes = (uint16_t)TRAJ_SHM_HEADER_BYTES;
     h->capacity = new_capacity;
@@ -110,7 +110,7 @@ traj_shm_status_t traj_shm_writer_publish(traj_shm_writer_t *w, const lat_traj_p
     h->publish_time_ns = publish_time_ns;
     h->origin_x_mm = origin_x_mm;
     h->origin_y_mm = origin_y_mm;
-    memcpy(h->points, points, (size_t)count * sizeof *points);
+    (void)memcpy(h->points, points, (size_t)count * sizeof *points);
     traj_shm_write_end(h, busy);
     return TRAJ_SHM_OK;
 }

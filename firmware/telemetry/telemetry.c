@@ -96,18 +96,19 @@ telemetry_t *telemetry_open(const char *url, char *err, size_t err_len)
 {
     telemetry_t *tel = calloc(1, sizeof *tel);
     if (tel == NULL) {
-        snprintf(err, err_len, "telemetry: out of memory");
+        (void)snprintf(err, err_len, "telemetry: out of memory");
         return NULL;
     }
     tel->lcm = lcm_create(url);
     if (tel->lcm == NULL) {
-        snprintf(err, err_len, "telemetry: LCM could not open provider '%s'", url);
+        (void)snprintf(err, err_len, "telemetry: LCM could not open provider '%s'", url);
         free(tel);
         return NULL;
     }
     const int rc = pthread_create(&tel->worker, NULL, worker_main, tel);
     if (rc != 0) {
-        snprintf(err, err_len, "telemetry: cannot start the publisher thread: %s", strerror(rc));
+        (void)snprintf(err, err_len, "telemetry: cannot start the publisher thread: %s",
+                       strerror(rc));
         lcm_destroy(tel->lcm);
         free(tel);
         return NULL;
@@ -136,7 +137,7 @@ bool telemetry_push_traj_event(telemetry_t *tel, int64_t utime, int64_t seq, int
     }
     rec->kind = RECORD_TRAJ;
     rec->traj = (latctl_lcm_traj_event_t){.utime = utime, .seq = seq, .count = count, .kind = kind};
-    snprintf(rec->reason, sizeof rec->reason, "%s", reason != NULL ? reason : "");
+    (void)snprintf(rec->reason, sizeof rec->reason, "%s", reason != NULL ? reason : "");
     ring_commit(tel);
     return true;
 }
