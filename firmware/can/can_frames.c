@@ -13,6 +13,7 @@
 
 const uint32_t can_steering_cmd_frame_id = LATCTL_STEERING_CMD_FRAME_ID;
 const uint32_t can_latctl_status_frame_id = LATCTL_LATCTL_STATUS_FRAME_ID;
+const uint32_t can_latctl_engage_status_frame_id = LATCTL_LATCTL_ENGAGE_STATUS_FRAME_ID;
 
 static can_frame_status_t out_of_range(can_input_frame_t *out, const char *signal)
 {
@@ -91,6 +92,42 @@ static can_frame_status_t decode_pose_heading(const uint8_t *data, can_input_fra
     return CAN_FRAME_OK;
 }
 
+static can_frame_status_t decode_steering_status(const uint8_t *data, can_input_frame_t *out)
+{
+    struct latctl_steering_status_t m;
+    if (latctl_steering_status_unpack(&m, data, CAN_FRAME_DLC) != 0) {
+        return CAN_FRAME_BAD_DLC;
+    }
+    out->counter = m.counter;
+    can_steering_status_t *st = &out->u.steering_status;
+    st->road_wheel_angle_rad =
+        (float)latctl_steering_status_road_wheel_angle_decode(m.road_wheel_angle);
+    st->driver_torque_nm = (float)latctl_steering_status_driver_torque_decode(m.driver_torque);
+    st->eps_state = (can_eps_state_t)m.eps_state;
+    if (!latctl_steering_status_road_wheel_angle_is_in_range(m.road_wheel_angle)) {
+        return out_of_range(out, LATCTL_STEERING_STATUS_ROAD_WHEEL_ANGLE_NAME);
+    }
+    if (!latctl_steering_status_driver_torque_is_in_range(m.driver_torque)) {
+        return out_of_range(out, LATCTL_STEERING_STATUS_DRIVER_TORQUE_NAME);
+    }
+    if (!latctl_steering_status_eps_state_is_in_range(m.eps_state)) {
+        return out_of_range(out, LATCTL_STEERING_STATUS_EPS_STATE_NAME);
+    }
+    return CAN_FRAME_OK;
+}
+
+static can_frame_status_t decode_adas_request(const uint8_t *data, can_input_frame_t *out)
+{
+    struct latctl_adas_request_t m;
+    if (latctl_adas_request_unpack(&m, data, CAN_FRAME_DLC) != 0) {
+        return CAN_FRAME_BAD_DLC;
+    }
+    out->counter = m.counter;
+    out->u.adas_request.engage = m.engage == LATCTL_ADAS_REQUEST_ENGAGE_ON_CHOICE;
+    /* a 1-bit field cannot leave [0|1]: no range check to make */
+    return CAN_FRAME_OK;
+}
+
 /* One row per input message, indexed by can_input_kind_t. */
 static const struct {
     uint32_t id;
@@ -106,6 +143,10 @@ static const struct {
                            decode_pose_xy},
     [CAN_INPUT_POSE_HEADING] = {LATCTL_POSE_HEADING_FRAME_ID, LATCTL_POSE_HEADING_LENGTH,
                                 LATCTL_POSE_HEADING_NAME, decode_pose_heading},
+    [CAN_INPUT_STEERING_STATUS] = {LATCTL_STEERING_STATUS_FRAME_ID, LATCTL_STEERING_STATUS_LENGTH,
+                                   LATCTL_STEERING_STATUS_NAME, decode_steering_status},
+    [CAN_INPUT_ADAS_REQUEST] = {LATCTL_ADAS_REQUEST_FRAME_ID, LATCTL_ADAS_REQUEST_LENGTH,
+                                LATCTL_ADAS_REQUEST_NAME, decode_adas_request},
 };
 
 can_frame_status_t can_frame_decode_input(uint32_t can_id, const uint8_t *data, size_t len,
@@ -175,10 +216,24 @@ static double saturate(double value, double lo, double hi)
     return value < lo ? lo : (value > hi ? hi : value);
 }
 
-can_frame_status_t can_frame_encode_steering_cmd(const can_steering_cmd_t *cmd, uint8_t counter,
-                                                 uint8_t out[CAN_FRAME_DLC])
+double can_steer_angle_lsb_rad(void)
 {
-    const double angle = (double)cmd->steer_angle_rad;
+    return latctl_steering_cmd_steer_angle_decode(1) - latctl_steering_cmd_steer_angle_decode(0);
+}
+
+int32_t can_steer_angle_raw_max(void)
+{
+    return (int32_t)lround(LATCTL_STEERING_CMD_STEER_ANGLE_MAX / can_steer_angle_lsb_rad());
+}
+
+double can_steer_angle_from_raw(int32_t raw)
+{
+    return latctl_steering_cmd_steer_angle_decode((int16_t)raw);
+}
+
+can_frame_status_t can_steer_angle_to_raw(float angle_rad, int32_t *raw)
+{
+    const double angle = (double)angle_rad;
     const double raw0 = latctl_steering_cmd_steer_angle_decode(0);
     const double raw1 = latctl_steering_cmd_steer_angle_decode(1);
     const double step = raw1 - raw0;
@@ -188,14 +243,26 @@ can_frame_status_t can_frame_encode_steering_cmd(const can_steering_cmd_t *cmd, 
         angle > LATCTL_STEERING_CMD_STEER_ANGLE_MAX + step) {
         return CAN_FRAME_OUT_OF_RANGE;
     }
-    struct latctl_steering_cmd_t m;
-    (void)latctl_steering_cmd_init(&m);
-    m.steer_angle = latctl_steering_cmd_steer_angle_encode(to_nearest_step(angle, raw0, raw1));
-    if (!latctl_steering_cmd_steer_angle_is_in_range(m.steer_angle)) {
+    const int16_t r = latctl_steering_cmd_steer_angle_encode(to_nearest_step(angle, raw0, raw1));
+    if (!latctl_steering_cmd_steer_angle_is_in_range(r)) {
         return CAN_FRAME_OUT_OF_RANGE;
     }
-    m.active = cmd->active ? LATCTL_STEERING_CMD_ACTIVE_ACTIVE_CHOICE
-                           : LATCTL_STEERING_CMD_ACTIVE_INACTIVE_CHOICE;
+    *raw = r;
+    return CAN_FRAME_OK;
+}
+
+can_frame_status_t can_frame_encode_steering_cmd_raw(int32_t raw, bool active, uint8_t counter,
+                                                     uint8_t out[CAN_FRAME_DLC])
+{
+    if (raw < INT16_MIN || raw > INT16_MAX ||
+        !latctl_steering_cmd_steer_angle_is_in_range((int16_t)raw)) {
+        return CAN_FRAME_OUT_OF_RANGE;
+    }
+    struct latctl_steering_cmd_t m;
+    (void)latctl_steering_cmd_init(&m);
+    m.steer_angle = (int16_t)raw;
+    m.active = active ? LATCTL_STEERING_CMD_ACTIVE_ACTIVE_CHOICE
+                      : LATCTL_STEERING_CMD_ACTIVE_INACTIVE_CHOICE;
     m.counter = (uint8_t)(counter & 0x0Fu);
     m.checksum = 0u;
     uint8_t frame[CAN_FRAME_DLC];
@@ -209,6 +276,17 @@ can_frame_status_t can_frame_encode_steering_cmd(const can_steering_cmd_t *cmd, 
     }
     memcpy(out, frame, sizeof frame);
     return CAN_FRAME_OK;
+}
+
+can_frame_status_t can_frame_encode_steering_cmd(const can_steering_cmd_t *cmd, uint8_t counter,
+                                                 uint8_t out[CAN_FRAME_DLC])
+{
+    int32_t raw = 0;
+    const can_frame_status_t st = can_steer_angle_to_raw(cmd->steer_angle_rad, &raw);
+    if (st != CAN_FRAME_OK) {
+        return st;
+    }
+    return can_frame_encode_steering_cmd_raw(raw, cmd->active, counter, out);
 }
 
 can_frame_status_t can_frame_encode_latctl_status(const can_latctl_status_t *status,
@@ -241,6 +319,47 @@ can_frame_status_t can_frame_encode_latctl_status(const can_latctl_status_t *sta
     }
     m.checksum = can_checksum_compute(can_latctl_status_frame_id, frame);
     if (latctl_latctl_status_pack(frame, &m, sizeof frame) != (int)sizeof frame) {
+        return CAN_FRAME_OUT_OF_RANGE;
+    }
+    memcpy(out, frame, sizeof frame);
+    return CAN_FRAME_OK;
+}
+
+can_frame_status_t can_frame_encode_latctl_engage_status(const can_latctl_engage_status_t *st,
+                                                         uint8_t counter,
+                                                         uint8_t out[CAN_FRAME_DLC])
+{
+    const unsigned reason = (unsigned)st->reason;
+    if (reason > 0xFFu ||
+        !latctl_latctl_engage_status_inactive_reason_is_in_range((uint8_t)reason)) {
+        return CAN_FRAME_OUT_OF_RANGE;
+    }
+    const double blend = saturate((double)st->engage_blend,
+                                  LATCTL_LATCTL_ENGAGE_STATUS_ENGAGE_BLEND_MIN,
+                                  LATCTL_LATCTL_ENGAGE_STATUS_ENGAGE_BLEND_MAX);
+    const double residual = saturate((double)st->actuator_residual_rad,
+                                     LATCTL_LATCTL_ENGAGE_STATUS_ACTUATOR_RESIDUAL_MIN,
+                                     LATCTL_LATCTL_ENGAGE_STATUS_ACTUATOR_RESIDUAL_MAX);
+    struct latctl_latctl_engage_status_t m;
+    (void)latctl_latctl_engage_status_init(&m);
+    m.inactive_reason = (uint8_t)reason;
+    m.envelope_clamp = st->envelope_clamp ? 1u : 0u;
+    m.envelope_clamp_count =
+        st->envelope_clamp_count > UINT16_MAX ? UINT16_MAX : (uint16_t)st->envelope_clamp_count;
+    m.engage_blend = latctl_latctl_engage_status_engage_blend_encode(
+        to_nearest_step(blend, latctl_latctl_engage_status_engage_blend_decode(0),
+                        latctl_latctl_engage_status_engage_blend_decode(1)));
+    m.actuator_residual = latctl_latctl_engage_status_actuator_residual_encode(
+        to_nearest_step(residual, latctl_latctl_engage_status_actuator_residual_decode(0),
+                        latctl_latctl_engage_status_actuator_residual_decode(1)));
+    m.counter = (uint8_t)(counter & 0x0Fu);
+    m.checksum = 0u;
+    uint8_t frame[CAN_FRAME_DLC];
+    if (latctl_latctl_engage_status_pack(frame, &m, sizeof frame) != (int)sizeof frame) {
+        return CAN_FRAME_OUT_OF_RANGE;
+    }
+    m.checksum = can_checksum_compute(can_latctl_engage_status_frame_id, frame);
+    if (latctl_latctl_engage_status_pack(frame, &m, sizeof frame) != (int)sizeof frame) {
         return CAN_FRAME_OUT_OF_RANGE;
     }
     memcpy(out, frame, sizeof frame);

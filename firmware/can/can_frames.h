@@ -32,13 +32,16 @@ const char *can_frame_status_name(can_frame_status_t status);
 
 /* ------------------------------------------------------------------ inputs (VEHICLE -> LATCTL) */
 
-/** The input messages, in the order the vehicle sends them within a cycle. */
+/** The input messages. The vehicle sends them in the order VEHICLE_SPEED, YAW_RATE,
+ * STEERING_STATUS, ADAS_REQUEST, POSE_XY, POSE_HEADING; the numbering is the DBC's ID order. */
 typedef enum {
     CAN_INPUT_VEHICLE_SPEED = 0,
     CAN_INPUT_YAW_RATE = 1,
     CAN_INPUT_POSE_XY = 2,
-    CAN_INPUT_POSE_HEADING = 3, /**< closes the sample */
-    CAN_INPUT_KINDS = 4
+    CAN_INPUT_POSE_HEADING = 3,  /**< closes the sample */
+    CAN_INPUT_STEERING_STATUS = 4, /**< latest value: the EPS's angle, driver torque, state */
+    CAN_INPUT_ADAS_REQUEST = 5,  /**< latest value: the driver's ENGAGE switch */
+    CAN_INPUT_KINDS = 6
 } can_input_kind_t;
 
 typedef struct {
@@ -59,6 +62,25 @@ typedef struct {
     float heading_rad; /**< CCW from +x (east), -3.1416..3.1416 */
 } can_pose_heading_t;
 
+/** STEERING_STATUS.EPS_STATE values (the DBC VAL_ table). */
+typedef enum {
+    CAN_EPS_NOT_READY = 0,
+    CAN_EPS_READY = 1,
+    CAN_EPS_ACTIVE = 2,
+    CAN_EPS_TEMP_FAULT = 3,
+    CAN_EPS_PERM_FAULT = 4
+} can_eps_state_t;
+
+typedef struct {
+    float road_wheel_angle_rad; /**< measured front-wheel δ, positive = left, -0.8..0.8 */
+    float driver_torque_nm;     /**< at the steering wheel, CCW positive, -50..50 */
+    can_eps_state_t eps_state;  /**< 0..4 (5..7 are out of range) */
+} can_steering_status_t;
+
+typedef struct {
+    bool engage; /**< ENGAGE = 1: the driver has switched lateral control on */
+} can_adas_request_t;
+
 /** One decoded input frame. */
 typedef struct {
     can_input_kind_t kind;  /**< set unless UNKNOWN_ID */
@@ -70,6 +92,8 @@ typedef struct {
         can_yaw_rate_t yaw_rate;
         can_pose_xy_t pose_xy;
         can_pose_heading_t pose_heading;
+        can_steering_status_t steering_status;
+        can_adas_request_t adas_request;
     } u; /**< the member named by kind; set for OK and OUT_OF_RANGE (the value as received,
               so a log can print it); it must not be used unless OK */
 } can_input_frame_t;
@@ -95,6 +119,23 @@ const char *can_input_name(can_input_kind_t kind);
 /** Frame IDs of the outputs (the generated LATCTL_*_FRAME_ID values). */
 extern const uint32_t can_steering_cmd_frame_id;
 extern const uint32_t can_latctl_status_frame_id;
+extern const uint32_t can_latctl_engage_status_frame_id;
+
+/** STEER_ANGLE's resolution, rad (the DBC factor, read off the generated decode). */
+double can_steer_angle_lsb_rad(void);
+
+/** |raw STEER_ANGLE| the DBC range allows (0.8 rad / 1e-4 rad = 8000). */
+int32_t can_steer_angle_raw_max(void);
+
+/**
+ * The raw STEER_ANGLE (units of can_steer_angle_lsb_rad) an angle encodes to: rounded to the
+ * nearest step. Returns CAN_FRAME_OUT_OF_RANGE (raw untouched) for a non-finite angle or one
+ * that does not round into the DBC range, as can_frame_encode_steering_cmd would.
+ */
+can_frame_status_t can_steer_angle_to_raw(float angle_rad, int32_t *raw);
+
+/** The angle a raw STEER_ANGLE stands for, rad. */
+double can_steer_angle_from_raw(int32_t raw);
 
 typedef struct {
     float steer_angle_rad; /**< front-wheel δ, positive = left, finite, -0.8..0.8 */
@@ -127,11 +168,53 @@ can_frame_status_t can_frame_encode_steering_cmd(const can_steering_cmd_t *cmd, 
                                                  uint8_t out[CAN_FRAME_DLC]);
 
 /**
+ * Fill `out` (8 bytes) with STEERING_CMD carrying exactly the raw angle `raw` (what the safety
+ * envelope checked), ACTIVE, COUNTER = counter & 15, CHECKSUM. Returns CAN_FRAME_OUT_OF_RANGE
+ * (out unchanged) when |raw| > can_steer_angle_raw_max().
+ */
+can_frame_status_t can_frame_encode_steering_cmd_raw(int32_t raw, bool active, uint8_t counter,
+                                                     uint8_t out[CAN_FRAME_DLC]);
+
+/**
  * Fill `out` (8 bytes) with LATCTL_STATUS: errors rounded to the resolution and saturated to
  * the DBC range (telemetry must always go out), COUNTER = counter & 15, CHECKSUM. Returns
  * CAN_FRAME_OUT_OF_RANGE (out unchanged) only for a state outside the VAL_ table.
  */
 can_frame_status_t can_frame_encode_latctl_status(const can_latctl_status_t *status,
                                                   uint8_t counter, uint8_t out[CAN_FRAME_DLC]);
+
+/** LATCTL_ENGAGE_STATUS.INACTIVE_REASON values (the DBC VAL_ table, in reporting order). */
+typedef enum {
+    CAN_REASON_NONE = 0, /**< ACTIVE */
+    CAN_REASON_INIT = 1,
+    CAN_REASON_EPS_PERM_FAULT = 2,
+    CAN_REASON_EPS_TEMP_FAULT = 3,
+    CAN_REASON_ACTUATOR_MISMATCH = 4,
+    CAN_REASON_FAULT = 5,
+    CAN_REASON_NOT_ENGAGED = 6,
+    CAN_REASON_EPS_NOT_READY = 7,
+    CAN_REASON_DRIVER_OVERRIDE = 8,
+    CAN_REASON_DRIVER_RELEASE = 9,
+    CAN_REASON_ENGAGE_HOLD = 10,
+    CAN_REASON_BELOW_ENGAGE_SPEED = 11,
+    CAN_REASON_ERROR_TOO_LARGE = 12,
+} can_inactive_reason_t;
+
+typedef struct {
+    can_inactive_reason_t reason;
+    bool envelope_clamp;          /**< this cycle's STEERING_CMD was clamped */
+    uint32_t envelope_clamp_count; /**< since start; sent saturated at 65535 */
+    float engage_blend;           /**< α, saturated to 0..1 (NaN sent as 0) */
+    float actuator_residual_rad;  /**< saturated to ±3.2767 (NaN sent as 0) */
+} can_latctl_engage_status_t;
+
+/**
+ * Fill `out` (8 bytes) with LATCTL_ENGAGE_STATUS: values rounded and saturated to their DBC
+ * ranges (telemetry always goes out), COUNTER = counter & 15, CHECKSUM. Returns
+ * CAN_FRAME_OUT_OF_RANGE (out unchanged) only for a reason outside the VAL_ table.
+ */
+can_frame_status_t can_frame_encode_latctl_engage_status(const can_latctl_engage_status_t *st,
+                                                         uint8_t counter,
+                                                         uint8_t out[CAN_FRAME_DLC]);
 
 #endif /* CAN_FRAMES_H */

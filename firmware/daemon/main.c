@@ -65,12 +65,10 @@ static int run(const daemon_config_t *cfg, daemon_t *d)
     if (table_load(cfg->table_path, &d->vf, &d->tables[0], err, sizeof err) != TABLE_LOAD_OK) {
         return start_error(d->log, EXIT_CONFIG, err);
     }
-    const uint32_t ids[CAN_INPUT_KINDS] = {
-        can_input_frame_id(CAN_INPUT_VEHICLE_SPEED),
-        can_input_frame_id(CAN_INPUT_YAW_RATE),
-        can_input_frame_id(CAN_INPUT_POSE_XY),
-        can_input_frame_id(CAN_INPUT_POSE_HEADING),
-    };
+    uint32_t ids[CAN_INPUT_KINDS];
+    for (unsigned k = 0; k < CAN_INPUT_KINDS; k++) {
+        ids[k] = can_input_frame_id((can_input_kind_t)k);
+    }
     if (can_socket_open(&d->can, cfg->can_iface, ids, CAN_INPUT_KINDS, err, sizeof err) !=
         CAN_OPEN_OK) {
         return start_error(d->log, EXIT_SYSTEM, err);

@@ -36,6 +36,15 @@ static void check_decoded(const can_input_frame_t *f)
         FUZZ_CHECK(isfinite(f->u.pose_heading.heading_rad));
         FUZZ_CHECK(fabsf(f->u.pose_heading.heading_rad) <= 3.1417f);
         break;
+    case CAN_INPUT_STEERING_STATUS:
+        FUZZ_CHECK(isfinite(f->u.steering_status.road_wheel_angle_rad));
+        FUZZ_CHECK(fabsf(f->u.steering_status.road_wheel_angle_rad) <= 0.8f);
+        FUZZ_CHECK(isfinite(f->u.steering_status.driver_torque_nm));
+        FUZZ_CHECK(fabsf(f->u.steering_status.driver_torque_nm) <= 50.0f);
+        FUZZ_CHECK((unsigned)f->u.steering_status.eps_state <= (unsigned)CAN_EPS_PERM_FAULT);
+        break;
+    case CAN_INPUT_ADAS_REQUEST:
+        break;
     case CAN_INPUT_KINDS:
         FUZZ_CHECK(0);
         break;

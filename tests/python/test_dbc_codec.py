@@ -22,12 +22,21 @@ from can_codec_cli import DBC, run
 from latctl import can_checksum
 
 INPUTS = {"VEHICLE_SPEED": ["VX", "VY"], "YAW_RATE": ["YAW_RATE"], "POSE_XY": ["X", "Y"],
-          "POSE_HEADING": ["HEADING"]}
+          "POSE_HEADING": ["HEADING"],
+          "STEERING_STATUS": ["ROAD_WHEEL_ANGLE", "DRIVER_TORQUE", "EPS_STATE"],
+          "ADAS_REQUEST": ["ENGAGE"]}
 OUTPUTS = {"STEERING_CMD": ["STEER_ANGLE", "ACTIVE"],
-           "LATCTL_STATUS": ["STATE", "FAULTS", "LAT_ERROR", "HEADING_ERROR"]}
+           "LATCTL_STATUS": ["STATE", "FAULTS", "LAT_ERROR", "HEADING_ERROR"],
+           "LATCTL_ENGAGE_STATUS": ["INACTIVE_REASON", "ENVELOPE_CLAMP", "ENVELOPE_CLAMP_COUNT",
+                                    "ENGAGE_BLEND", "ACTUATOR_RESIDUAL"]}
 FAULT_BITS = ["TABLE_INVALID", "SPEED_TIMEOUT", "YAW_RATE_TIMEOUT", "POSE_TIMEOUT",
               "CHECKSUM_ERROR", "COUNTER_ERROR", "RANGE_ERROR", "TRAJ_INVALID", "TRAJ_STALE",
-              "NO_TRAJ", "BUS_ERROR", "CYCLE_OVERRUN", "BAD_STATE", "TX_ERROR"]
+              "NO_TRAJ", "BUS_ERROR", "CYCLE_OVERRUN", "BAD_STATE", "TX_ERROR", "EPS_FAULT",
+              "INTEGRATION_TIMEOUT"]
+EPS_STATES = {0: "NOT_READY", 1: "READY", 2: "ACTIVE", 3: "TEMP_FAULT", 4: "PERM_FAULT"}
+INACTIVE_REASONS = ["NONE", "INIT", "EPS_PERM_FAULT", "EPS_TEMP_FAULT", "ACTUATOR_MISMATCH",
+                    "FAULT", "NOT_ENGAGED", "EPS_NOT_READY", "DRIVER_OVERRIDE",
+                    "DRIVER_RELEASE", "ENGAGE_HOLD", "BELOW_ENGAGE_SPEED", "ERROR_TOO_LARGE"]
 
 
 @pytest.fixture(scope="module")
@@ -94,6 +103,14 @@ def test_cycle_times_comments_and_value_tables(db):
     assert faults.length == 16
     assert {int(k): str(v) for k, v in faults.choices.items()} == \
         {1 << bit: name for bit, name in enumerate(FAULT_BITS)}
+    eps = db.get_message_by_name("STEERING_STATUS").get_signal_by_name("EPS_STATE")
+    assert {int(k): str(v) for k, v in eps.choices.items()} == EPS_STATES
+    engage = db.get_message_by_name("ADAS_REQUEST").get_signal_by_name("ENGAGE")
+    assert (engage.length, engage.minimum, engage.maximum) == (1, 0, 1)
+    reason = db.get_message_by_name("LATCTL_ENGAGE_STATUS").get_signal_by_name("INACTIVE_REASON")
+    assert {int(k): str(v) for k, v in reason.choices.items()} == dict(enumerate(INACTIVE_REASONS))
+    assert (db.get_message_by_name("STEERING_STATUS").frame_id,
+            db.get_message_by_name("ADAS_REQUEST").frame_id) == (0x104, 0x105)
 
 
 def test_ranges_and_resolutions_fit_a_real_car(db):
@@ -106,7 +123,9 @@ def test_ranges_and_resolutions_fit_a_real_car(db):
                               ("POSE_XY", "X", -33554.432, 33554.431, 1e-3),
                               ("POSE_XY", "Y", -33554.432, 33554.431, 1e-3),
                               ("POSE_HEADING", "HEADING", -3.1416, 3.1416, 1e-4),
-                              ("STEERING_CMD", "STEER_ANGLE", -0.8, 0.8, 1e-4)]:
+                              ("STEERING_CMD", "STEER_ANGLE", -0.8, 0.8, 1e-4),
+                              ("STEERING_STATUS", "ROAD_WHEEL_ANGLE", -0.8, 0.8, 1e-4),
+                              ("STEERING_STATUS", "DRIVER_TORQUE", -50, 50, 0.01)]:
         g = sig(m, s)
         assert (g.minimum, g.maximum, g.scale, g.offset) == (lo, hi, res, 0), (m, s)
         raw_lo, raw_hi = raw_bounds(g)
@@ -141,7 +160,7 @@ def test_cantools_encode_then_c_decode(db):
     for (msg, counter, data), ans in zip(frames, answers):
         assert ans["status"] == "OK", (msg.name, data.hex(), ans)
         assert ans["kind"] == msg.name and int(ans["counter"]) == counter
-        oracle = msg.decode(data)
+        oracle = msg.decode(data, decode_choices=False)
         for sig in INPUTS[msg.name]:
             if sig in ("X", "Y"):
                 assert int(ans[f"{sig}_MM"]) == round(oracle[sig] * 1000), (sig, data.hex())
@@ -167,7 +186,8 @@ def test_values_beyond_the_dbc_range_are_out_of_range_naming_the_signal(db):
                 lines.append(f"decode {msg.frame_id:#x} "
                              f"{sealed(msg, values, 0, strict=False).hex()}")
                 expected.append(sig_name)
-    assert len(expected) >= 8  # VX, VY, YAW_RATE, HEADING at both ends
+    assert len(expected) >= 13  # VX, VY, YAW_RATE, HEADING, the angle, torque at both ends; EPS_STATE
+    assert "EPS_STATE" in expected
     for ans, sig_name in zip(run(lines), expected):
         assert ans["status"] == "OUT_OF_RANGE" and ans["bad"] == sig_name, ans
 
@@ -252,3 +272,27 @@ def test_c_latctl_status_nan_and_bad_state(db):
     decoded = check_output_frame(msg, answers[0]["hex"], 4)
     assert decoded["LAT_ERROR"] == 0 and decoded["HEADING_ERROR"] == 0
     assert answers[1]["status"] == "OUT_OF_RANGE"
+
+
+def test_c_latctl_engage_status_then_cantools_decode(db):
+    msg = db.get_message_by_name("LATCTL_ENGAGE_STATUS")
+    res = msg.get_signal_by_name("ACTUATOR_RESIDUAL")
+    rng = random.Random(13)
+    cases = [(0, 0, 0, 0.0, 0.0), (12, 1, 70000, 1.7, -9.0),  # count and values saturated
+             (5, 1, 65535, float("nan"), float("nan"))]
+    for _ in range(300):
+        cases.append((rng.randrange(13), rng.randrange(2), rng.randrange(70000),
+                      f32(rng.uniform(-0.2, 1.2)), f32(rng.uniform(-4.0, 4.0))))
+    counters = [rng.randrange(16) for _ in cases]
+    answers = run([f"engage {r} {c} {n} {b!r} {e!r} {k}"
+                   for (r, c, n, b, e), k in zip(cases, counters)] + ["engage 13 0 0 0 0 0"])
+    assert answers[-1]["status"] == "OUT_OF_RANGE"
+    for (reason, clamp, count, blend, resid), counter, ans in zip(cases, counters, answers):
+        assert ans["status"] == "OK", ans
+        d = check_output_frame(msg, ans["hex"], counter)
+        assert d["INACTIVE_REASON"] == reason and d["ENVELOPE_CLAMP"] == clamp
+        assert d["ENVELOPE_CLAMP_COUNT"] == min(count, 65535)
+        b_sat = 0.0 if math.isnan(blend) else min(max(blend, 0.0), 1.0)
+        r_sat = 0.0 if math.isnan(resid) else min(max(resid, res.minimum), res.maximum)
+        assert abs(d["ENGAGE_BLEND"] - b_sat) <= 0.005 + 1e-9, (blend, d)
+        assert abs(d["ACTUATOR_RESIDUAL"] - r_sat) <= res.scale / 2 + 1e-12, (resid, d)

@@ -7,6 +7,7 @@
  *                             (X and Y printed as integer millimetres: X_MM=, Y_MM=)
  *   steer ANGLE ACTIVE CTR -> status=S [hex=HEX]
  *   status STATE FAULTS LAT_ERROR HEADING_ERROR CTR -> status=S [hex=HEX]
+ *   engage REASON CLAMP COUNT BLEND RESIDUAL CTR    -> status=S [hex=HEX] (LATCTL_ENGAGE_STATUS)
  *   crc HEX                -> crc=XX (CRC-8/SAE-J1850 of any number of bytes, may be empty: "crc -")
  *   frame_crc ID HEX       -> crc=XX (the CHECKSUM the frame must carry)
  * A malformed line answers "error=..."; the exit status is 0 when stdin ends.
@@ -71,6 +72,15 @@ static void do_decode(uint32_t id, const uint8_t *data, size_t len)
         case CAN_INPUT_POSE_HEADING:
             printf(" HEADING=%.9g", (double)f.u.pose_heading.heading_rad);
             break;
+        case CAN_INPUT_STEERING_STATUS:
+            printf(" ROAD_WHEEL_ANGLE=%.9g DRIVER_TORQUE=%.9g EPS_STATE=%u",
+                   (double)f.u.steering_status.road_wheel_angle_rad,
+                   (double)f.u.steering_status.driver_torque_nm,
+                   (unsigned)f.u.steering_status.eps_state);
+            break;
+        case CAN_INPUT_ADAS_REQUEST:
+            printf(" ENGAGE=%u", f.u.adas_request.engage ? 1u : 0u);
+            break;
         case CAN_INPUT_KINDS:
             break;
         }
@@ -93,8 +103,9 @@ static void print_encoded(can_frame_status_t st, const uint8_t frame[CAN_FRAME_D
 
 static void do_line(char *line)
 {
-    char cmd[16] = {0}, a[600] = {0}, b[600] = {0}, c[64] = {0}, d[64] = {0}, e[64] = {0};
-    const int n = sscanf(line, "%15s %599s %599s %63s %63s %63s", cmd, a, b, c, d, e);
+    char cmd[16] = {0}, a[600] = {0}, b[600] = {0}, c[64] = {0}, d[64] = {0}, e[64] = {0},
+         g[64] = {0};
+    const int n = sscanf(line, "%15s %599s %599s %63s %63s %63s %63s", cmd, a, b, c, d, e, g);
     uint8_t bytes[MAX_BYTES];
     uint8_t frame[CAN_FRAME_DLC] = {0};
     if (n >= 3 && strcmp(cmd, "decode") == 0) {
@@ -116,6 +127,16 @@ static void do_line(char *line)
                                         .heading_error_rad = strtof(d, NULL)};
         print_encoded(can_frame_encode_latctl_status(&st, (uint8_t)strtoul(e, NULL, 0), frame),
                       frame);
+    } else if (n >= 7 && strcmp(cmd, "engage") == 0) {
+        const can_latctl_engage_status_t st = {
+            .reason = (can_inactive_reason_t)strtol(a, NULL, 0),
+            .envelope_clamp = strtol(b, NULL, 0) != 0,
+            .envelope_clamp_count = (uint32_t)strtoul(c, NULL, 0),
+            .engage_blend = strtof(d, NULL),
+            .actuator_residual_rad = strtof(e, NULL)};
+        print_encoded(
+            can_frame_encode_latctl_engage_status(&st, (uint8_t)strtoul(g, NULL, 0), frame),
+            frame);
     } else if (n >= 2 && strcmp(cmd, "crc") == 0) {
         const long len = parse_hex(a, bytes, MAX_BYTES);
         if (len < 0) {

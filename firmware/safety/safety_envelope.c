@@ -1,0 +1,89 @@
+/* safety_envelope.c — the ISO 11270 envelope on the encoded steering command (see the header). */
+#include "safety_envelope.h"
+
+#include <math.h>
+#include <string.h>
+
+static bool positive(float x)
+{
+    return isfinite(x) && x > 0.0f;
+}
+
+static bool negative(float x)
+{
+    return isfinite(x) && x < 0.0f;
+}
+
+bool safety_limits_init(safety_limits_t *out, const safety_vehicle_t *v)
+{
+    memset(out, 0, sizeof *out);
+    if (!positive(v->a_m) || !positive(v->b_m) || !negative(v->cf_n_rad) ||
+        !negative(v->cr_n_rad) || !positive(v->m_kg) || !positive(v->max_lat_accel_m_s2) ||
+        !positive(v->max_lat_jerk_m_s3) || !positive(v->max_steer_rad) ||
+        !positive(v->max_steer_rate_rad_s) || !positive(v->cycle_s) ||
+        !positive(v->angle_lsb_rad)) {
+        return false;
+    }
+    const double l = (double)v->a_m + (double)v->b_m;
+    const double k = (double)v->m_kg / l *
+                     ((double)v->b_m / -(double)v->cf_n_rad - (double)v->a_m / -(double)v->cr_n_rad);
+    *out = (safety_limits_t){
+        .wheelbase_m = (float)l,
+        .understeer_gradient_rad_m_s2 = (float)k,
+        .max_lat_accel_m_s2 = v->max_lat_accel_m_s2,
+        .max_lat_jerk_m_s3 = v->max_lat_jerk_m_s3,
+        .max_steer_rad = v->max_steer_rad,
+        .max_steer_rate_rad_s = v->max_steer_rate_rad_s,
+        .cycle_s = v->cycle_s,
+        .angle_lsb_rad = v->angle_lsb_rad,
+    };
+    return true;
+}
+
+float safety_rad_per_lat_accel(const safety_limits_t *lim, float vx_m_s)
+{
+    const float k = lim->understeer_gradient_rad_m_s2;
+    const float v = fabsf(vx_m_s);
+    if (!isfinite(v)) {
+        return k > 0.0f ? k : 0.0f;
+    }
+    if (!(v > 0.0f)) { /* standing: no lateral acceleration from any angle */
+        return INFINITY;
+    }
+    const float v2 = v * v;
+    const float num = lim->wheelbase_m + k * v2;
+    return num > 0.0f ? num / v2 : 0.0f;
+}
+
+/** floor(bound / lsb) as a raw step count, never negative; +∞ saturates at INT32_MAX / 4. */
+static int32_t raw_floor(float bound_rad, float lsb_rad)
+{
+    const float steps = floorf(bound_rad / lsb_rad);
+    const float cap = (float)(INT32_MAX / 4);
+    if (!(steps > 0.0f)) {
+        return 0;
+    }
+    return steps >= cap ? INT32_MAX / 4 : (int32_t)steps;
+}
+
+static int32_t clamp_i32(int32_t x, int32_t lo, int32_t hi)
+{
+    return x < lo ? lo : (x > hi ? hi : x);
+}
+
+int32_t safety_envelope_check_raw(const safety_limits_t *lim, float vx_m_s, int32_t raw,
+                                  int32_t prev_raw, bool *clamped)
+{
+    const float g = safety_rad_per_lat_accel(lim, vx_m_s);
+    const float angle_bound = fminf(lim->max_steer_rad, lim->max_lat_accel_m_s2 * g);
+    const float step_bound = fminf(lim->max_steer_rate_rad_s * lim->cycle_s,
+                                   lim->max_lat_jerk_m_s3 * lim->cycle_s * g);
+    const int32_t a_raw = raw_floor(angle_bound, lim->angle_lsb_rad);
+    const int32_t s_raw = raw_floor(step_bound, lim->angle_lsb_rad);
+    /* the raw values are 16-bit CAN fields: the sums below cannot overflow int32 */
+    const int32_t prev = clamp_i32(prev_raw, -(INT32_MAX / 4), INT32_MAX / 4);
+    int32_t out = clamp_i32(raw, prev - s_raw, prev + s_raw);
+    out = clamp_i32(out, -a_raw, a_raw);
+    *clamped = out != raw;
+    return out;
+}

@@ -1,0 +1,23 @@
+# mk/36-safety.mk — firmware/safety/: the ISO 11270 envelope at the transmit point (portable C,
+# no dependency on the core, the CAN layer or the vehicle-file parser).
+#   SAFETY_SRC + SAFETY_INC  compiled into the app library (mk/35-app.mk) and its tests
+#   $(SAFETY_CLI)            the envelope over stdin/stdout, for the independent Python oracle
+#                            tests/python/test_safety_envelope.py (≥ 10 000 random triples; it
+#                            runs in test-python; `make test-safety` runs it alone)
+
+SAFETY_SRC := $(sort $(wildcard firmware/safety/*.c))
+SAFETY_HDRS := $(wildcard firmware/safety/*.h)
+SAFETY_INC := -Ifirmware/safety
+SAFETY_CLI := $(BUILD)/tests/envelope_cli
+
+$(SAFETY_CLI): tests/unit/safety/envelope_cli.c $(SAFETY_SRC) $(SAFETY_HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -fsanitize=undefined -fno-sanitize-recover=all $(SAFETY_INC) $< $(SAFETY_SRC) \
+	    $(LDLIBS) -o $@
+
+.PHONY: test-safety
+test-safety: $(DEPS_STAMP) $(SAFETY_CLI)
+	PYTHONPATH=$(CURDIR)/host_tools/python $(VENV)/bin/pytest -q tests/python/test_safety_envelope.py
+
+BINS += $(SAFETY_CLI)
+HELP_LINES += test-safety:the-envelope-against-its-Python-oracle-(also-in-test-python)

@@ -1,0 +1,167 @@
+"""The safety envelope (firmware/safety/safety_envelope.h) against an independent float64
+oracle of the same steady-state bicycle relation, a_y = v²·δ / (L + K·v²), on random
+(speed, command, previous command) triples in raw STEER_ANGLE steps (the DBC's 1e-4 rad).
+
+The oracle derives L and K itself from the vehicle parameters and checks two things:
+- the C answer is the oracle's clamp of the command (exactly, except where a bound lands within
+  1e-4 of a raw step, where float32 and float64 may floor to neighbouring steps);
+- whatever it answers is inside the envelope: its steady-state lateral acceleration ≤
+  max_lat_accel and its change from the previous frame ≤ max_lat_jerk·cycle (in a_y), both
+  within max_steer / max_steer_rate — unless the previous frame itself was beyond the angle
+  bound, where only the angle bound is required.
+"""
+from __future__ import annotations
+
+import math
+import subprocess
+from pathlib import Path
+
+import cantools
+import numpy as np
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+CLI = REPO / "build" / "tests" / "envelope_cli"
+N_TRIPLES = 12000
+
+SEDAN = dict(a=1.015, b=1.895, cf=-110000.0, cr=-110000.0, m=1412.0, max_lat_accel=3.0 + 9.81 * 0.06,
+             max_lat_jerk=5.0, max_steer=0.6, max_steer_rate=0.4, cycle=0.01)
+# stiffer rear than front: strong understeer; and a front-heavy oversteering car whose critical
+# speed (~29 m/s) lies inside the DBC's speed range
+UNDERSTEER = dict(SEDAN, a=1.2, b=1.5, cf=-60000.0, cr=-180000.0, m=2200.0)
+OVERSTEER = dict(SEDAN, a=1.8, b=1.0, cf=-150000.0, cr=-70000.0, m=1500.0, max_lat_accel=6.0,
+                 max_lat_jerk=12.0, max_steer=0.5, max_steer_rate=0.8, cycle=0.02)
+
+
+def steer_lsb() -> float:
+    db = cantools.database.load_file(str(REPO / "dbc" / "latctl.dbc"))
+    return float(db.get_message_by_name("STEERING_CMD").get_signal_by_name("STEER_ANGLE").scale)
+
+
+def f32(x: float) -> float:
+    return float(np.float32(x))
+
+
+def run_cli(p: dict, lsb: float, triples: np.ndarray) -> np.ndarray:
+    args = [str(CLI)] + [repr(f32(p[k])) for k in ("a", "b", "cf", "cr", "m", "max_lat_accel",
+                                                   "max_lat_jerk", "max_steer", "max_steer_rate",
+                                                   "cycle")] + [repr(lsb)]
+    text = "".join(f"{float(v)!r} {int(r)} {int(q)}\n" for v, r, q in triples)
+    out = subprocess.run(args, input=text, capture_output=True, text=True, check=True).stdout
+    return np.array([[int(t) for t in line.split()] for line in out.splitlines()])
+
+
+def oracle_geom(p: dict, v: float) -> float:
+    """rad of δ per m/s² of steady-state lateral acceleration at speed v (float64)."""
+    a, b, cf, cr, m = (f32(p[k]) for k in ("a", "b", "cf", "cr", "m"))
+    L = a + b
+    K = m / L * (b / -cf - a / -cr)  # understeer gradient (cornering stiffness negative)
+    v = abs(v)
+    if v == 0.0:
+        return math.inf
+    return max(L + K * v * v, 0.0) / (v * v)
+
+
+def oracle_bounds(p: dict, lsb: float, v: float) -> tuple[float, float]:
+    """(angle bound, step bound) in raw steps, before flooring."""
+    g = oracle_geom(p, v)
+    A = min(f32(p["max_steer"]), f32(p["max_lat_accel"]) * g)
+    S = min(f32(p["max_steer_rate"]) * f32(p["cycle"]), f32(p["max_lat_jerk"]) * f32(p["cycle"]) * g)
+    return A / lsb, S / lsb
+
+
+def clamp(x: int, lo: int, hi: int) -> int:
+    return min(max(x, lo), hi)
+
+
+def oracle_outputs(p: dict, lsb: float, v: float, raw: int, prev: int) -> set[int]:
+    A, S = oracle_bounds(p, lsb, v)
+    near = 1e-4  # float32 and float64 may floor a bound this close to a step differently
+    outs = set()
+    for a in {math.floor(A - near), math.floor(A + near)}:
+        for s in {math.floor(S - near), math.floor(S + near)}:
+            a_, s_ = max(a, 0), max(s, 0)
+            outs.add(clamp(clamp(raw, prev - s_, prev + s_), -a_, a_))
+    return outs
+
+
+def random_triples(rng: np.random.Generator, n: int) -> np.ndarray:
+    v = rng.uniform(-10.0, 70.0, n).astype(np.float32).astype(float)
+    v[: n // 50] = 0.0                                   # standing
+    v[n // 50: n // 25] = rng.uniform(0.0, 0.5, n // 25 - n // 50)  # creeping
+    raw = rng.integers(-8000, 8001, n)
+    prev = np.where(rng.random(n) < 0.5, raw + rng.integers(-60, 61, n), rng.integers(-8000, 8001, n))
+    prev = np.clip(prev, -8000, 8000)
+    return np.stack([v, raw, prev], axis=1)
+
+
+@pytest.fixture(scope="module")
+def lsb() -> float:
+    assert CLI.exists(), f"{CLI} not built (make {CLI.relative_to(REPO)})"
+    return steer_lsb()
+
+
+@pytest.mark.parametrize("name,p", [("sedan", SEDAN), ("understeer", UNDERSTEER),
+                                    ("oversteer", OVERSTEER)])
+def test_envelope_matches_the_oracle_on_random_triples(lsb, name, p):
+    rng = np.random.default_rng(11270 + len(name))
+    triples = random_triples(rng, N_TRIPLES)
+    got = run_cli(p, lsb, triples)
+    assert got.shape == (N_TRIPLES, 2)
+    a_max, j_max = f32(p["max_lat_accel"]), f32(p["max_lat_jerk"])
+    cyc, max_steer, max_rate = f32(p["cycle"]), f32(p["max_steer"]), f32(p["max_steer_rate"])
+    n_clamped = 0
+    for (v, raw, prev), (out, flag) in zip(triples, got):
+        raw, prev = int(raw), int(prev)
+        assert out in oracle_outputs(p, lsb, v, raw, prev), (v, raw, prev, out)
+        assert flag == int(out != raw)
+        n_clamped += flag
+        g = oracle_geom(p, v)
+        delta = out * lsb
+        assert abs(delta) <= max_steer * (1 + 1e-6)
+        if math.isfinite(g):
+            ay = abs(delta) / g if g > 0 else (0.0 if out == 0 else math.inf)
+            assert ay <= a_max * (1 + 1e-5), (v, raw, prev, out, ay)
+        A, _ = oracle_bounds(p, lsb, v)
+        if abs(prev) <= math.floor(A - 1e-3):  # the previous frame was inside: step bound holds
+            step = abs(out - prev) * lsb
+            assert step <= max_rate * cyc * (1 + 1e-5) + 1e-12
+            if math.isfinite(g) and g > 0:
+                assert step / g / cyc <= j_max * (1 + 1e-5), (v, raw, prev, out)
+    # the random draw exercised both sides of the envelope
+    assert 0.2 * N_TRIPLES < n_clamped < 0.98 * N_TRIPLES, n_clamped
+
+
+def test_inside_commands_pass_unchanged(lsb):
+    """Commands strictly inside both bounds are sent as asked (no needless clamping)."""
+    rng = np.random.default_rng(7)
+    rows = []
+    for v in rng.uniform(0.5, 60.0, 2000):
+        A, S = oracle_bounds(SEDAN, lsb, v)
+        a, s = int(math.floor(A)) - 1, int(math.floor(S)) - 1
+        if a < 1 or s < 1:
+            continue
+        prev = int(rng.integers(-a, a + 1))
+        raw = clamp(prev + int(rng.integers(-s, s + 1)), -a, a)
+        rows.append((f32(v), raw, prev))
+    got = run_cli(SEDAN, lsb, np.array(rows, dtype=float))
+    assert len(rows) > 1500
+    assert all(out == r[1] and flag == 0 for r, (out, flag) in zip(rows, got))
+
+
+def test_sedan_figures_at_30_m_s(lsb):
+    """The numbers the README quotes: at 30 m/s the sedan may hold 0.0255 rad (3.59 m/s²) and
+    move 3 steps (3e-4 rad, 4.2 m/s³ of the allowed 5) per 10 ms cycle."""
+    got = run_cli(SEDAN, lsb, np.array([[30.0, 8000, 0], [30.0, 8000, 8000], [30.0, -8000, 0]]))
+    assert got[0].tolist() == [3, 1]
+    A, _ = oracle_bounds(SEDAN, lsb, 30.0)
+    assert got[1].tolist() == [math.floor(A), 1] and math.floor(A) == 255
+    assert got[2].tolist() == [-3, 1]
+
+
+def test_refuses_bad_limits(lsb):
+    bad = dict(SEDAN, cf=110000.0)
+    proc = subprocess.run([str(CLI)] + [repr(bad[k]) for k in ("a", "b", "cf", "cr", "m",
+                          "max_lat_accel", "max_lat_jerk", "max_steer", "max_steer_rate",
+                          "cycle")] + [repr(lsb)], input="", capture_output=True, text=True)
+    assert proc.returncode == 2 and "refused" in proc.stdout
