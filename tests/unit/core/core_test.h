@@ -27,6 +27,7 @@ int run_errors_tests(void);
 int run_feedforward_tests(void);
 int run_output_tests(void);
 int run_cycle_tests(void);
+int run_cycle_actuator_tests(void);
 
 /** Fail the test unless |actual − expected| ≤ tol (compared in double). */
 #define assert_near(actual, expected, tol)                                                     \

@@ -240,11 +240,13 @@ static void composes_the_modules_on_a_drive(void **state)
         if ((c == 0 || c == 1500) != ((flags & LAT_FLAG_FULL_SEARCH) != 0)) {
             fail_msg("cycle %u: FULL_SEARCH flag %s", c, (flags & LAT_FLAG_FULL_SEARCH) ? "set" : "clear");
         }
-        /* the prediction step (0.3 s) */
+        /* the prediction step (0.3 s) on the arc of constant yaw rate: the chord
+         * 2·sin(φ̇t/2)/φ̇ along the mean heading φ + φ̇t/2 */
         const double x0 = st.x_mm / 1000.0, y0 = st.y_mm / 1000.0, ph = st.phi_rad;
-        const double ts = 0.3, vx = st.vx_m_s, vy = st.vy_m_s;
-        const double px = x0 + vx * ts * cos(ph) - vy * ts * sin(ph);
-        const double py = y0 + vy * ts * cos(ph) + vx * ts * sin(ph);
+        const double ts = 0.3, vx = st.vx_m_s, vy = st.vy_m_s, w = st.yaw_rate_rad_s;
+        const double chord = 2.0 * sin(w * ts / 2.0) / w, mean = ph + w * ts / 2.0;
+        const double px = x0 + chord * (vx * cos(mean) - vy * sin(mean));
+        const double py = y0 + chord * (vy * cos(mean) + vx * sin(mean));
         assert_near(out.pred_x_m, px, 1e-4);
         assert_near(out.pred_y_m, py, 1e-4);
         assert_near(out.pred_phi_rad, ph + st.yaw_rate_rad_s * ts, 1e-6);
@@ -276,6 +278,7 @@ static void reset_clears_the_context(void **state)
     assert_int_equal(ctx.match_index, 0);
     assert_false(ctx.have_match);
     assert_near(ctx.last_delta_rad, 0.0, 0.0);
+    assert_near(ctx.blend, 1.0, 0.0);
 }
 
 int run_cycle_tests(void)

@@ -13,5 +13,6 @@ int main(void)
     failed += run_feedforward_tests();
     failed += run_output_tests();
     failed += run_cycle_tests();
+    failed += run_cycle_actuator_tests();
     return failed == 0 ? 0 : 1;
 }
