@@ -2,7 +2,9 @@
 
 command ─► transport delay ─► first-order lag (time constant τ) ─► rate limit ─► angle limit ─► δ
 
-Defaults (road-wheel angle): 30 ms delay, τ = 0.1 s, 0.4 rad/s, 0.6 rad. When the command is
+By default the EPS is the one the vehicle file declares (`from_vehicle`: actuator_delay,
+actuator_lag, max_steer_rate, max_steer); the dataclass defaults are the sedan's (road-wheel
+angle): 30 ms delay, τ = 0.1 s, 0.4 rad/s, 0.6 rad. When the command is
 not ACTIVE the actuator keeps following its last active target: a released EPS would hand the
 wheel back to the driver, whom this emulator does not model, and holding keeps the test honest
 (a controller that leaves ACTIVE must not have left a wild angle behind).
@@ -13,6 +15,8 @@ import math
 from collections import deque
 from dataclasses import dataclass
 
+from ..vehicle import VehicleFile
+
 
 @dataclass(frozen=True)
 class ActuatorParams:
@@ -20,6 +24,12 @@ class ActuatorParams:
     lag_s: float = 0.100
     max_rate_rad_s: float = 0.4
     max_angle_rad: float = 0.6
+
+    @classmethod
+    def from_vehicle(cls, vf: VehicleFile) -> "ActuatorParams":
+        """The EPS a vehicle file declares."""
+        return cls(delay_s=vf.actuator_delay, lag_s=vf.actuator_lag,
+                   max_rate_rad_s=vf.max_steer_rate, max_angle_rad=vf.max_steer)
 
 
 class ActuatorModel:

@@ -5,8 +5,10 @@ import argparse
 import csv
 import math
 import sys
+from dataclasses import replace
 from pathlib import Path
 
+from .. import vehicle
 from ..paths import read_csv
 from .actuator import ActuatorParams
 from .bicycle import BicycleParams, BicycleState
@@ -47,9 +49,10 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--can", default="vcan0")
     p.add_argument("--vehicle", type=Path, default=repo_root() / "tables" / "sedan.toml",
                    help="vehicle file of the emulated car (tables/sedan.toml)")
-    p.add_argument("--delay-ms", type=float, default=30.0)
-    p.add_argument("--lag-ms", type=float, default=100.0)
-    p.add_argument("--rate", type=float, default=0.4, help="actuator rate limit, rad/s")
+    p.add_argument("--delay-ms", type=float,
+                   help="EPS transport delay (default: the vehicle file's actuator_delay)")
+    p.add_argument("--lag-ms", type=float, help="EPS time constant (default: actuator_lag)")
+    p.add_argument("--rate", type=float, help="EPS rate limit, rad/s (default: max_steer_rate)")
     p.add_argument("--noise", action="store_true", help="typical sensor noise")
     p.add_argument("--out", type=Path, help="CSV of every cycle")
     a = p.parse_args(argv)
@@ -58,8 +61,12 @@ def main(argv: list[str] | None = None) -> int:
         x, y, h = float(path.x[0]), float(path.y[0]), float(path.theta[0])
     else:
         x, y, h = a.start
-    cfg = PlantConfig(vehicle=BicycleParams.from_vehicle_file(a.vehicle),
-                      actuator=ActuatorParams(a.delay_ms / 1000.0, a.lag_ms / 1000.0, a.rate),
+    act = ActuatorParams.from_vehicle(vehicle.load(a.vehicle))
+    act = replace(act, **{k: v for k, v in (
+        ("delay_s", None if a.delay_ms is None else a.delay_ms / 1000.0),
+        ("lag_s", None if a.lag_ms is None else a.lag_ms / 1000.0),
+        ("max_rate_rad_s", a.rate)) if v is not None})
+    cfg = PlantConfig(vehicle=BicycleParams.from_vehicle_file(a.vehicle), actuator=act,
                       noise=SensorNoise.typical() if a.noise else SensorNoise())
     plant = Plant(cfg, BicycleState(x_m=x, y_m=y, phi_rad=h), lambda t: a.speed)
     try:

@@ -26,6 +26,11 @@ from .sensors import Measurement
 Injector = Callable[[int, float], Injection]
 """Cycle number and time → the faults to inject in that cycle."""
 
+Watch = Callable[[Plant, Measurement], "str | None"]
+"""Called with the vehicle and what it is about to report, before every sample: a sentence
+(why the run cannot go on: the car diverged, a signal left its DBC range) stops the run there,
+None lets it go on."""
+
 
 @dataclass(frozen=True)
 class Answer:
@@ -59,6 +64,7 @@ class Recording:
     # every STEERING_CMD in arrival order: (cycle, STEER_ANGLE, ACTIVE); in real time a tick
     # may see two of them, and the "no wild frame" check must compare frames, not rows
     commands: list[tuple[int, float, bool]] = field(default_factory=list)
+    stopped: str | None = None  # the watch's reason, with the time, when it stopped the run
 
     def add(self, t: float, plant: Plant, ans: Answer | None, inj: Injection,
             last: Answer, late_s: float = 0.0) -> None:
@@ -112,16 +118,27 @@ class CanController:
         return _answer(cmd, got.get("LATCTL_STATUS")) if cmd is not None else None
 
 
+def _stop(rec: Recording, watch: Watch | None, plant: Plant, meas: Measurement, t: float) -> bool:
+    why = watch(plant, meas) if watch else None
+    if why is not None:
+        rec.stopped = f"{why} at t = {t:.2f} s"
+    return why is not None
+
+
 def run_lockstep(plant: Plant, ctl: Controller, duration_s: float, dt_s: float = 0.01,
                  injector: Injector | None = None,
-                 progress: Callable[[int, int], None] | None = None) -> Recording:
+                 progress: Callable[[int, int], None] | None = None,
+                 watch: Watch | None = None) -> Recording:
     rec = Recording()
     last = Answer(0.0, False)
     n = int(round(duration_s / dt_s))
     for k in range(n):
         t = k * dt_s
+        meas = plant.measure()
+        if _stop(rec, watch, plant, meas, t):
+            break
         inj = injector(k, t) if injector else NO_INJECTION
-        ans = ctl.exchange(plant.measure(), inj, t)
+        ans = ctl.exchange(meas, inj, t)
         if ans is not None:
             rec.commands.append((k, ans.steer_rad, ans.active))
             if ans.active:
@@ -135,7 +152,7 @@ def run_lockstep(plant: Plant, ctl: Controller, duration_s: float, dt_s: float =
 
 
 def run_realtime(plant: Plant, bus: VehicleBus, duration_s: float, dt_s: float = 0.01,
-                 injector: Injector | None = None) -> Recording:
+                 injector: Injector | None = None, watch: Watch | None = None) -> Recording:
     """Samples every dt_s on the wall clock; the vehicle's time is the wall clock since start.
     The row of a cycle holds the last STEERING_CMD/LATCTL_STATUS received before the next
     tick. A tick that comes late is not made up for: its sample goes out late, as on a
@@ -153,7 +170,10 @@ def run_realtime(plant: Plant, bus: VehicleBus, duration_s: float, dt_s: float =
         late_s = time.monotonic() - t0 - tick
         if late_s > 0.5 * dt_s:
             rec.late_ticks += 1
-        bus.send_sample(plant.measure(), inj)
+        meas = plant.measure()
+        if _stop(rec, watch, plant, meas, tick):
+            break
+        bus.send_sample(meas, inj)
         cmd: Reply | None = None
         status: Reply | None = None
         while True:

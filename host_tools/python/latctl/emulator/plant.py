@@ -3,7 +3,7 @@ period at a time with a fixed internal step (default 500 Hz, RK4)."""
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from .actuator import ActuatorModel, ActuatorParams
 from .bicycle import BicycleModel, BicycleParams, BicycleState
@@ -11,6 +11,21 @@ from .sensors import Measurement, SensorNoise, Sensors
 
 SpeedProfile = Callable[[float], float]
 """v_x (m/s) as a function of the scenario time (s)."""
+
+
+@dataclass(frozen=True)
+class Mismatch:
+    """How the emulated car differs from the vehicle file the controller was made for: its mass
+    and yaw inertia multiplied, and its EPS transport delay longer by extra_delay_s."""
+
+    m: float = 1.0
+    iz: float = 1.0
+    extra_delay_s: float = 0.0
+
+    def apply(self, vehicle: BicycleParams, actuator: ActuatorParams
+              ) -> tuple[BicycleParams, ActuatorParams]:
+        return (vehicle.scaled(m=self.m, iz=self.iz),
+                replace(actuator, delay_s=actuator.delay_s + self.extra_delay_s))
 
 
 @dataclass

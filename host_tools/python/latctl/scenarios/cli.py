@@ -7,7 +7,8 @@ import sys
 import tempfile
 from pathlib import Path
 
-from ..emulator.actuator import ActuatorParams
+from ..emulator.c_cycle import SimError
+from ..emulator.plant import Mismatch
 from . import registry, report, runner
 
 EPILOG = """\
@@ -18,8 +19,13 @@ examples:
   build/bin/vcan-run -- latctl-scenario run circle-r50 --realtime
   build/bin/vcan-run -- latctl-scenario run --all --out build/hil
         every scenario (lock-step, the real-time-only ones in real time)
-  latctl-scenario run highway-dlc-120 --offline --q 1,0,1,0 --r 20 --preview 0.05
-        no bus, no daemon: the float64 reference controller in-process (for tuning)
+  latctl-scenario run highway-dlc-100 --offline --vehicle car.toml --table car.bin --delay-ms 50
+        no bus, no daemon: latctld's own C cycle in-process (build/lib/liblatctl_sim.so), the
+        same frames as on vcan; the emulated EPS with 50 ms instead of the file's actuator_delay
+  latctl-scenario run highway-dlc-100 --offline --plant-m 1.2 --plant-iz 1.2 --plant-extra-delay-ms 30
+        the car heavier and its EPS slower than the vehicle file says (model mismatch)
+  latctl-scenario run highway-dlc-120 --reference --q 1,0,1,0 --r 20
+        the float64 reference controller in-process instead (tuning without a table)
   build/bin/vcan-run -- latctl-scenario run --all circle-r50:realtime --no-plot --out build/hil
         (NAME:realtime: that one in real time, written as NAME-realtime.*)
   latctl-scenario plot build/hil && latctl-scenario report build/hil
@@ -59,7 +65,9 @@ def _parser() -> argparse.ArgumentParser:
     mode.add_argument("--realtime", action="store_true",
                       help="latctld --trigger timer, samples on a 100 Hz wall clock")
     mode.add_argument("--offline", action="store_true",
-                      help="no CAN: the in-process reference controller (driving scenarios only)")
+                      help="no CAN: latctld's C cycle in-process, lock-step (driving scenarios)")
+    mode.add_argument("--reference", action="store_true",
+                      help="no CAN: the float64 reference controller in-process (tuning)")
     r.add_argument("--out", type=Path, help="directory for NAME.json/.csv/.png (default: a temp dir)")
     r.add_argument("--no-plot", action="store_true", help="no PNG (make them with `plot`)")
     r.add_argument("--vehicle", type=Path, help="vehicle file of the controller (tables/sedan.toml)")
@@ -72,13 +80,20 @@ def _parser() -> argparse.ArgumentParser:
                    help="real-time runs: latctld --rate and the sample rate (100; the TCG VM "
                         "keeps up with about 20)")
     r.add_argument("--noise", action="store_true", help="typical sensor noise on every signal")
-    r.add_argument("--delay-ms", type=float, default=30.0, help="actuator transport delay (30)")
-    r.add_argument("--lag-ms", type=float, default=100.0, help="actuator time constant (100)")
-    r.add_argument("--rate", type=float, default=0.4, help="actuator rate limit, rad/s (0.4)")
-    r.add_argument("--q", type=_floats, help="offline: Q diagonal, 4 numbers")
-    r.add_argument("--r", type=float, help="offline: R")
-    r.add_argument("--preview", type=float, help="offline: preview_time, s")
-    r.add_argument("--max-steer-rate", type=float, help="offline: controller rate limit, rad/s")
+    r.add_argument("--delay-ms", type=float,
+                   help="emulated EPS transport delay (default: the plant vehicle file's "
+                        "actuator_delay)")
+    r.add_argument("--lag-ms", type=float, help="EPS time constant (default: actuator_lag)")
+    r.add_argument("--rate", type=float, help="EPS rate limit, rad/s (default: max_steer_rate)")
+    r.add_argument("--max-angle", type=float, help="EPS angle limit, rad (default: max_steer)")
+    r.add_argument("--plant-m", type=float, default=1.0, help="the car's mass × this (1)")
+    r.add_argument("--plant-iz", type=float, default=1.0, help="its yaw inertia × this (1)")
+    r.add_argument("--plant-extra-delay-ms", type=float, default=0.0,
+                   help="its EPS delay this much longer than the file says (0)")
+    r.add_argument("--q", type=_floats, help="reference: Q diagonal, 4 numbers")
+    r.add_argument("--r", type=float, help="reference: R")
+    r.add_argument("--preview", type=float, help="reference: preview_time, s")
+    r.add_argument("--max-steer-rate", type=float, help="reference: controller rate limit, rad/s")
     return p
 
 
@@ -103,17 +118,22 @@ def _run(a: argparse.Namespace) -> int:
         print(f"latctl-scenario: unknown scenario(s) {', '.join(unknown)}; see `list`",
               file=sys.stderr)
         return 2
+    overrides = {"delay_s": None if a.delay_ms is None else a.delay_ms / 1000.0,
+                 "lag_s": None if a.lag_ms is None else a.lag_ms / 1000.0,
+                 "max_rate_rad_s": a.rate, "max_angle_rad": a.max_angle}
     opts = runner.RunOptions(can=a.can, noise=a.noise, realtime_hz=a.realtime_hz,
-                             actuator=ActuatorParams(a.delay_ms / 1000.0, a.lag_ms / 1000.0,
-                                                     a.rate))
+                             actuator_overrides={k: v for k, v in overrides.items()
+                                                 if v is not None},
+                             mismatch=Mismatch(a.plant_m, a.plant_iz,
+                                               a.plant_extra_delay_ms / 1000.0))
     for attr in ("vehicle", "plant_vehicle", "table", "latctld"):
         if getattr(a, attr) is not None:
             setattr(opts, attr, getattr(a, attr).resolve())
     tuning = {"q": a.q, "r": a.r, "preview_time": a.preview, "max_steer_rate": a.max_steer_rate}
     opts.tuning = {k: v for k, v in tuning.items() if v is not None}
-    if opts.tuning and not a.offline:
-        print("latctl-scenario: --q/--r/--preview/--max-steer-rate need --offline (latctld "
-              "reads its weights from its table)", file=sys.stderr)
+    if opts.tuning and not a.reference:
+        print("latctl-scenario: --q/--r/--preview/--max-steer-rate need --reference (latctld "
+              "and its C cycle read their gains from the table)", file=sys.stderr)
         return 2
     if opts.tuning.get("q") is not None and len(opts.tuning["q"]) != 4:
         print("latctl-scenario: --q needs 4 numbers", file=sys.stderr)
@@ -122,12 +142,16 @@ def _run(a: argparse.Namespace) -> int:
     results = []
     for n in names:
         sc = scs[n.removesuffix(REALTIME_SUFFIX)]
-        if a.offline:
+        if a.offline or a.reference:
             if not sc.offline_ok:
                 print(f"{n}: skipped offline (it tests latctld's fault handling)")
                 continue
-            opts.mode = "offline"
-            res = runner.run_offline(sc, opts)
+            opts.mode = "offline" if a.offline else "reference"
+            try:
+                res = runner.run_offline(sc, opts)
+            except SimError as e:
+                print(f"latctl-scenario: {n}: {e}", file=sys.stderr)
+                return 2
         else:
             rt = a.realtime or sc.realtime_only or n.endswith(REALTIME_SUFFIX)
             opts.mode = "realtime" if rt else "lockstep"

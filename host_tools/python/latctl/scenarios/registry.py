@@ -7,7 +7,7 @@ import pkgutil
 from .base import Scenario
 
 _NOT_SCENARIOS = {"base", "registry", "cli", "runner", "metrics", "plot", "report",
-                  "faultcheck", "trajfaults"}
+                  "faultcheck", "trajfaults", "diverge", "vehicles", "sweep", "sweep_draws"}
 
 
 def all_scenarios() -> dict[str, Scenario]:

@@ -1,5 +1,7 @@
-"""Run a scenario: offline (in-process reference controller) or against the real latctld over
-CAN (lock-step or real time), then figures, pass/fail, JSON, CSV and PNG."""
+"""Run a scenario: offline (latctld's own C cycle in-process, liblatctl_sim.so, or the float64
+reference controller) or against the real latctld over CAN (lock-step or real time), then
+figures, pass/fail, JSON, CSV and PNG. Every run is watched for divergence (diverge.py): a car
+more than 5 m off its path, or a signal outside its DBC range, stops the run as a failure."""
 from __future__ import annotations
 
 import csv
@@ -21,12 +23,15 @@ from .. import traj_shm, vehicle
 from ..emulator.actuator import ActuatorParams
 from ..emulator.bicycle import BicycleParams, BicycleState
 from ..emulator.canio import NO_INJECTION, Injection, Reply, VehicleBus, repo_root
-from ..emulator.drive import COLUMNS, CanController, run_lockstep, run_realtime
-from ..emulator.plant import Plant, PlantConfig
+from ..emulator.drive import COLUMNS, CanController, Recording, run_lockstep, run_realtime
+from ..emulator.plant import Mismatch, Plant, PlantConfig
 from ..emulator.sensors import SensorNoise
 from ..paths import Path2D
-from . import faultcheck, metrics, trajfaults
+from . import faultcheck, metrics, trajfaults, vehicles
 from .base import RunContext, Scenario
+from .diverge import DivergenceWatch
+
+MODES = ("lockstep", "realtime", "offline", "reference")
 
 
 @dataclass
@@ -36,11 +41,16 @@ class RunOptions:
     table: Path = field(default_factory=lambda: repo_root() / "build" / "tables" / "sedan.bin")
     latctld: Path = field(default_factory=lambda: repo_root() / "build" / "bin" / "latctld")
     can: str = "vcan0"
-    mode: str = "lockstep"                # "lockstep", "realtime" or "offline"
+    # lockstep/realtime: latctld over CAN; offline: its C cycle in-process (liblatctl_sim.so);
+    # reference: the float64 Python reference controller in-process (for tuning)
+    mode: str = "lockstep"
     realtime_hz: float = 100.0            # real time: latctld --rate and the sample rate
-    actuator: ActuatorParams = field(default_factory=ActuatorParams)
+    # the emulated EPS is the plant vehicle file's; these ActuatorParams fields override it
+    actuator_overrides: dict[str, float] = field(default_factory=dict)
+    mismatch: Mismatch = field(default_factory=Mismatch)  # the car vs. its vehicle file
     noise: bool = False
-    tuning: dict[str, object] = field(default_factory=dict)  # offline: VehicleFile overrides
+    tuning: dict[str, object] = field(default_factory=dict)  # reference: VehicleFile overrides
+    warmup_samples: int = 1               # offline: samples before the run (as run_can's warm-up)
 
 
 @dataclass
@@ -70,29 +80,74 @@ def prepare(sc: Scenario) -> tuple[Path2D, BicycleState]:
     return path, BicycleState(x_m=x0, y_m=y0, phi_rad=th + sc.start_heading_rad)
 
 
-def make_plant(sc: Scenario, opts: RunOptions, initial: BicycleState) -> Plant:
-    params = BicycleParams.from_vehicle_file(opts.plant_vehicle or opts.vehicle)
+def plant_config(opts: RunOptions) -> PlantConfig:
+    """The emulated car: the plant vehicle file's chassis and EPS, the overrides, the mismatch."""
+    pv = opts.plant_vehicle or opts.vehicle
+    act = replace(ActuatorParams.from_vehicle(vehicle.load(pv)), **opts.actuator_overrides)
+    params, act = opts.mismatch.apply(BicycleParams.from_vehicle_file(pv), act)
     noise = SensorNoise.typical() if opts.noise else SensorNoise()
-    return Plant(PlantConfig(vehicle=params, actuator=opts.actuator, noise=noise), initial,
-                 sc.speed)
+    return PlantConfig(vehicle=params, actuator=act, noise=noise)
+
+
+def make_plant(sc: Scenario, opts: RunOptions, initial: BicycleState) -> Plant:
+    return Plant(plant_config(opts), initial, sc.speed)
 
 
 def finish(sc: Scenario, mode: str, path: Path2D, rec: dict[str, np.ndarray],
            delta_ff: np.ndarray | None, extra_failures: list[str] | None = None,
-           notes: dict[str, object] | None = None) -> RunResult:
+           notes: dict[str, object] | None = None, stopped: str | None = None) -> RunResult:
+    """Figures and pass/fail; `stopped` (the divergence watch's reason) is a failure of its
+    own and notes["diverged"]."""
     fig, e_d, e_phi = metrics.figures(sc, path, rec)
-    fails = metrics.check(sc.criteria, fig) + list(extra_failures or [])
-    return RunResult(sc, mode, path, rec, fig, fails, e_d, e_phi, delta_ff, dict(notes or {}))
+    fails = ([stopped] if stopped else []) + metrics.check(sc.criteria, fig) \
+        + list(extra_failures or [])
+    notes = dict(notes or {}, diverged=stopped)
+    return RunResult(sc, mode, path, rec, fig, fails, e_d, e_phi, delta_ff, notes)
 
 
 def run_offline(sc: Scenario, opts: RunOptions) -> RunResult:
-    from ..emulator.offline import ReferenceController  # scipy: slow to import in the VM
-
+    """No bus, no daemon: opts.mode "offline" drives latctld's own C cycle in-process (the
+    same frames as over vcan, lock-step), "reference" the float64 reference controller."""
     path, init = prepare(sc)
-    vf = replace(vehicle.load(opts.vehicle), **opts.tuning)  # type: ignore[arg-type]
-    ctl = ReferenceController(vf, path.as_array())
-    rec = run_lockstep(make_plant(sc, opts, init), ctl, sc.duration_s).array()
-    return finish(sc, "offline", path, rec, np.array(ctl.delta_ff))
+    plant = make_plant(sc, opts, init)
+    if opts.mode == "reference":
+        from ..emulator.offline import ReferenceController  # scipy: slow to import in the VM
+
+        vf = replace(vehicle.load(opts.vehicle), **opts.tuning)  # type: ignore[arg-type]
+        ctl = ReferenceController(vf, path.as_array())
+        rec = run_lockstep(plant, ctl, sc.duration_s,
+                           watch=DivergenceWatch(path, ctl.codec))
+        return finish(sc, opts.mode, path, rec.array(), np.array(ctl.delta_ff),
+                      stopped=rec.stopped)
+    from ..emulator.c_cycle import SimBus
+
+    sim = SimBus(opts.vehicle, opts.table, path.as_array())
+    with VehicleBus(bus=sim) as bus:
+        for _ in range(opts.warmup_samples):  # latctld has seen these before the run starts
+            bus.send_sample(plant.measure())
+            while bus.receive(0.0) is not None:
+                pass
+        rec = run_lockstep(plant, CanController(bus), sc.duration_s,
+                           watch=DivergenceWatch(path, bus.codec))
+    data = rec.array()
+    ff = sim.delta_ff[opts.warmup_samples:opts.warmup_samples + len(data["t"])]
+    return finish(sc, opts.mode, path, data, ff, stopped=rec.stopped,
+                  notes={"warmup_answers": opts.warmup_samples})
+
+
+def table_for_rate(opts: RunOptions, hz: float, work_dir: Path) -> tuple[Path, Path]:
+    """(vehicle file, table) for a run at `hz`: the given ones when their ts is 1/hz, else a
+    copy of the vehicle file with ts = 1/hz and a table made from it (latctl-table gen)."""
+    ts = 1.0 / hz
+    if abs(vehicle.load(opts.vehicle).ts - ts) <= 1e-6 * ts:
+        return opts.vehicle, opts.table
+    vf = vehicles.write_variant(opts.vehicle, work_dir / f"{opts.vehicle.stem}-{hz:g}hz.toml",
+                                {"ts": ts})
+    table = vf.with_suffix(".bin")
+    ok, msg = vehicles.make_table(vf, table)
+    if not ok:
+        raise DaemonError(f"no table for {hz:g} Hz: {msg}")
+    return vf, table
 
 
 CSV_EXTRA = ("e_d_true", "e_phi_true", "delta_ff")
@@ -111,6 +166,7 @@ def write_outputs(res: RunResult, out_dir: Path, plot: bool = True) -> dict[str,
     name = res.scenario.name
     doc = {"scenario": name, "description": res.scenario.description, "mode": res.mode,
            "passed": res.passed, "failures": res.failures,
+           "diverged": res.notes.get("diverged"),
            "figures": res.figures.as_dict(), "notes": res.notes,
            "criteria": dict(vars(res.scenario.criteria))}
     files["json"].write_text(json.dumps(doc, indent=2) + "\n")
@@ -200,13 +256,16 @@ def run_can(sc: Scenario, opts: RunOptions, work_dir: Path,
     # disk over 9p, and a flush there can stall the daemon's loop for tens of milliseconds
     scratch = Path(tempfile.mkdtemp(prefix="latctl-hil-", dir=SCRATCH if SCRATCH.is_dir() else None))
     trace = scratch / f"{stem}.trace.csv"
-    table = corrupt_table_copy(opts.table, work_dir) if sc.daemon_table == "corrupt" \
-        else opts.table
-    writer = traj_shm.TrajShmWriter(traj_name, capacity=len(path) + 16)
-    writer.publish(path.as_array())
     hz = sc.realtime_hz or opts.realtime_hz
     dt_s = 1.0 / hz if realtime else 0.01
-    cmd = [str(opts.latctld), "--can", opts.can, "--vehicle", str(opts.vehicle),
+    # a real-time run at another rate than the vehicle file's ts needs a table made for it
+    vehicle_file, table = table_for_rate(opts, hz, scratch) if realtime \
+        else (opts.vehicle, opts.table)
+    if sc.daemon_table == "corrupt":
+        table = corrupt_table_copy(table, work_dir)
+    writer = traj_shm.TrajShmWriter(traj_name, capacity=len(path) + 16)
+    writer.publish(path.as_array())
+    cmd = [str(opts.latctld), "--can", opts.can, "--vehicle", str(vehicle_file),
            "--table", str(table), "--traj", traj_name,
            "--trigger", "timer" if realtime else "frame", "--trace", str(trace)]
     if realtime:
@@ -255,11 +314,14 @@ def run_can(sc: Scenario, opts: RunOptions, work_dir: Path,
                 return user_inj(k, t) if user_inj else NO_INJECTION
 
             t_run = time.monotonic()
+            watch = DivergenceWatch(path, bus.codec)
+            rec: Recording
             if realtime:
-                rec = run_realtime(plant, bus, sc.duration_s, dt_s, injector=injector)
+                rec = run_realtime(plant, bus, sc.duration_s, dt_s, injector=injector,
+                                   watch=watch)
             else:
                 rec = run_lockstep(plant, CanController(bus), sc.duration_s,
-                                   injector=injector, progress=progress)
+                                   injector=injector, progress=progress, watch=watch)
             notes["wall_s"] = round(time.monotonic() - t_run, 2)
             if realtime:
                 notes["late_ticks"] = rec.late_ticks
@@ -297,7 +359,7 @@ def run_can(sc: Scenario, opts: RunOptions, work_dir: Path,
     extra += faultcheck.check(sc, data, rec.commands, vehicle.load(opts.vehicle).max_steer_rate,
                               notes, dt_s)
     notes["cycle_s"] = dt_s
-    return finish(sc, opts.mode, path, data, delta_ff, extra, notes)
+    return finish(sc, opts.mode, path, data, delta_ff, extra, notes, stopped=rec.stopped)
 
 
 def _refused(sc: Scenario, mode: str, path: Path2D, rc: int, log_path: Path, table: Path,
