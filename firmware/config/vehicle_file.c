@@ -10,18 +10,29 @@
 #include <string.h>
 
 #define MAX_FILE_BYTES (64u * 1024u)
-#define MAX_CHOICES 2
-#define ARRAY_LEN LAT_N_STATES
+#define MAX_CHOICES 3
+#define MAX_VALUES (LAT_TABLE_MAX_WEIGHTS * LAT_N_STATES)
 /* Longest number token accepted; strtod needs a terminated copy of it. */
 #define MAX_NUMBER_CHARS 40u
 
 typedef enum {
-    KEY_A, KEY_B, KEY_CF, KEY_CR, KEY_M, KEY_IZ, KEY_Q, KEY_R, KEY_METHOD, KEY_TS,
-    KEY_V_MIN, KEY_V_MAX, KEY_GRID, KEY_GRID_STEP, KEY_MAX_STEER, KEY_MAX_STEER_RATE,
-    KEY_PREVIEW_TIME, KEY_THETA_REF, KEY_ENGAGE_SPEED, KEY_COUNT
+    KEY_A, KEY_B, KEY_CF, KEY_CR, KEY_M, KEY_IZ, KEY_WEIGHT_SPEEDS, KEY_Q, KEY_R, KEY_METHOD,
+    KEY_TS, KEY_ACTUATOR_DELAY, KEY_ACTUATOR_LAG, KEY_V_MIN, KEY_V_MAX, KEY_GRID, KEY_GRID_STEP,
+    KEY_MAX_STEER, KEY_MAX_STEER_RATE, KEY_PREVIEW_TIME, KEY_THETA_REF, KEY_ENGAGE_SPEED,
+    KEY_MAX_FEEDBACK_LAT_ERROR, KEY_MIN_DELAY_MARGIN, KEY_MIN_STIFFNESS_FACTOR_RANGE,
+    KEY_ENGAGE_BLEND_TIME, KEY_ENGAGE_MAX_LAT_ERROR, KEY_ENGAGE_MAX_HEADING_ERROR,
+    KEY_DRIVER_TORQUE_THRESHOLD, KEY_DRIVER_OVERRIDE_TIME, KEY_DRIVER_RELEASE_TIME,
+    KEY_ACTUATOR_MISMATCH_TOLERANCE, KEY_ACTUATOR_MISMATCH_TIME, KEY_MAX_LAT_ACCEL,
+    KEY_MAX_LAT_JERK, KEY_COUNT
 } key_id_t;
 
-typedef enum { KIND_NUMBER, KIND_ARRAY, KIND_CHOICE } key_kind_t;
+typedef enum {
+    KIND_NUMBER,      /* n */
+    KIND_LIST,        /* [n, …] with min_len … max_len numbers */
+    KIND_NUMBER_LIST, /* n, or [n, …] with 1 … max_len numbers */
+    KIND_ROWS,        /* [n × row_len], or [[n × row_len], …] with 1 … max_len rows */
+    KIND_CHOICE,
+} key_kind_t;
 
 /* A numeric range; an open end excludes its bound. Unbounded ends use ±FLT_MAX (closed), which
  * also keeps every value representable as a finite float32. */
@@ -33,41 +44,75 @@ typedef struct {
 typedef struct {
     const char *name;
     key_kind_t kind;
-    range_t range;                     /* KIND_NUMBER, KIND_ARRAY (each element) */
-    const char *choices[MAX_CHOICES];  /* KIND_CHOICE: index = the enum value */
+    range_t range;                     /* every number of the key */
+    const char *choices[MAX_CHOICES];  /* KIND_CHOICE: index = the enum value; NULL ends */
+    unsigned min_len, max_len;         /* KIND_LIST (numbers), KIND_NUMBER_LIST, KIND_ROWS (rows) */
+    bool optional;                     /* then `dflt` holds its value(s) */
+    float dflt[2];
 } key_spec_t;
 
 #define UNBOUNDED ((double)FLT_MAX)
+#define RANGE(lo, hi, lo_open, hi_open) {lo, hi, lo_open, hi_open}
 #define POSITIVE {0.0, UNBOUNDED, true, false}
 #define NEGATIVE {-UNBOUNDED, 0.0, false, true}
 #define NON_NEGATIVE {0.0, UNBOUNDED, false, false}
+#define SECONDS_10 {0.0, 10.0, false, false}
+#define NUMBER(nm, rng) {nm, KIND_NUMBER, rng, {0}, 0, 0, false, {0}}
+#define OPTIONAL(nm, rng, d) {nm, KIND_NUMBER, rng, {0}, 0, 0, true, {d, 0.0f}}
+#define CHOICE(nm, ...) {nm, KIND_CHOICE, {0}, {__VA_ARGS__}, 0, 0, false, {0}}
 
 static const key_spec_t KEYS[KEY_COUNT] = {
-    [KEY_A] = {"a", KIND_NUMBER, POSITIVE, {0}},
-    [KEY_B] = {"b", KIND_NUMBER, POSITIVE, {0}},
-    [KEY_CF] = {"cf", KIND_NUMBER, NEGATIVE, {0}},
-    [KEY_CR] = {"cr", KIND_NUMBER, NEGATIVE, {0}},
-    [KEY_M] = {"m", KIND_NUMBER, POSITIVE, {0}},
-    [KEY_IZ] = {"iz", KIND_NUMBER, POSITIVE, {0}},
-    [KEY_Q] = {"q", KIND_ARRAY, NON_NEGATIVE, {0}},
-    [KEY_R] = {"r", KIND_NUMBER, POSITIVE, {0}},
-    [KEY_METHOD] = {"method", KIND_CHOICE, {0}, {"care", "dare"}},
-    [KEY_TS] = {"ts", KIND_NUMBER, {0.0, 1.0, true, false}, {0}},
-    [KEY_V_MIN] = {"v_min", KIND_NUMBER, {0.0, 100.0, true, true}, {0}},
-    [KEY_V_MAX] = {"v_max", KIND_NUMBER, {0.0, 100.0, true, false}, {0}},
-    [KEY_GRID] = {"grid", KIND_CHOICE, {0}, {"auto", "uniform"}},
-    [KEY_GRID_STEP] = {"grid_step", KIND_NUMBER, POSITIVE, {0}},
-    [KEY_MAX_STEER] = {"max_steer", KIND_NUMBER, {0.0, 1.5707963267948966, true, true}, {0}},
-    [KEY_MAX_STEER_RATE] = {"max_steer_rate", KIND_NUMBER, POSITIVE, {0}},
-    [KEY_PREVIEW_TIME] = {"preview_time", KIND_NUMBER, {0.0, 5.0, false, false}, {0}},
-    [KEY_THETA_REF] = {"theta_ref", KIND_CHOICE, {0}, {"seed", "apollo"}},
-    [KEY_ENGAGE_SPEED] = {"engage_speed", KIND_NUMBER, POSITIVE, {0}},
+    [KEY_A] = NUMBER("a", POSITIVE),
+    [KEY_B] = NUMBER("b", POSITIVE),
+    [KEY_CF] = NUMBER("cf", NEGATIVE),
+    [KEY_CR] = NUMBER("cr", NEGATIVE),
+    [KEY_M] = NUMBER("m", POSITIVE),
+    [KEY_IZ] = NUMBER("iz", POSITIVE),
+    [KEY_WEIGHT_SPEEDS] = {"weight_speeds", KIND_LIST, {0.0, 100.0, false, false}, {0}, 1,
+                           LAT_TABLE_MAX_WEIGHTS, true, {0}},
+    [KEY_Q] = {"q", KIND_ROWS, NON_NEGATIVE, {0}, 1, LAT_TABLE_MAX_WEIGHTS, false, {0}},
+    [KEY_R] = {"r", KIND_NUMBER_LIST, POSITIVE, {0}, 1, LAT_TABLE_MAX_WEIGHTS, false, {0}},
+    [KEY_METHOD] = CHOICE("method", "care", "dare", "dare-actuator"),
+    [KEY_TS] = NUMBER("ts", RANGE(0.0, 1.0, true, false)),
+    [KEY_ACTUATOR_DELAY] = NUMBER("actuator_delay", RANGE(0.0, 0.16, false, false)),
+    [KEY_ACTUATOR_LAG] = NUMBER("actuator_lag", RANGE((double)0.005f, 2.0, false, false)),
+    [KEY_V_MIN] = NUMBER("v_min", RANGE(0.0, 100.0, true, true)),
+    [KEY_V_MAX] = NUMBER("v_max", RANGE(0.0, 100.0, true, false)),
+    [KEY_GRID] = CHOICE("grid", "auto", "uniform"),
+    [KEY_GRID_STEP] = NUMBER("grid_step", POSITIVE),
+    [KEY_MAX_STEER] = NUMBER("max_steer", RANGE(0.0, 1.5707963267948966, true, true)),
+    [KEY_MAX_STEER_RATE] = NUMBER("max_steer_rate", POSITIVE),
+    [KEY_PREVIEW_TIME] = NUMBER("preview_time", RANGE(0.0, 5.0, false, false)),
+    [KEY_THETA_REF] = CHOICE("theta_ref", "seed", "apollo"),
+    [KEY_ENGAGE_SPEED] = NUMBER("engage_speed", POSITIVE),
+    [KEY_MAX_FEEDBACK_LAT_ERROR] = OPTIONAL("max_feedback_lat_error", POSITIVE, 0.3f),
+    [KEY_MIN_DELAY_MARGIN] = OPTIONAL("min_delay_margin", RANGE(0.0, 1.0, false, false),
+                                      0.05f),
+    [KEY_MIN_STIFFNESS_FACTOR_RANGE] = {"min_stiffness_factor_range", KIND_LIST,
+                                        {0.0, 10.0, true, false}, {0}, 2, 2, true,
+                                        {0.7f, 1.4f}},
+    [KEY_ENGAGE_BLEND_TIME] = OPTIONAL("engage_blend_time", SECONDS_10, 1.0f),
+    [KEY_ENGAGE_MAX_LAT_ERROR] = OPTIONAL("engage_max_lat_error", POSITIVE, 1.0f),
+    [KEY_ENGAGE_MAX_HEADING_ERROR] = OPTIONAL("engage_max_heading_error",
+                                              RANGE(0.0, 3.14159265358979, true, false),
+                                              0.2f),
+    [KEY_DRIVER_TORQUE_THRESHOLD] = OPTIONAL("driver_torque_threshold", POSITIVE, 1.5f),
+    [KEY_DRIVER_OVERRIDE_TIME] = OPTIONAL("driver_override_time", SECONDS_10, 0.1f),
+    [KEY_DRIVER_RELEASE_TIME] = OPTIONAL("driver_release_time", SECONDS_10, 1.0f),
+    [KEY_ACTUATOR_MISMATCH_TOLERANCE] = OPTIONAL("actuator_mismatch_tolerance", POSITIVE, 0.05f),
+    [KEY_ACTUATOR_MISMATCH_TIME] = OPTIONAL("actuator_mismatch_time",
+                                            RANGE(0.0, 10.0, true, false), 0.3f),
+    [KEY_MAX_LAT_ACCEL] = OPTIONAL("max_lat_accel", POSITIVE, 3.5886f),
+    [KEY_MAX_LAT_JERK] = OPTIONAL("max_lat_jerk", POSITIVE, 5.0f),
 };
 
 /* What the lines said, before the cross-key checks. */
 typedef struct {
     unsigned line[KEY_COUNT]; /* 1-based line of the key, 0 = absent */
-    float value[KEY_COUNT][ARRAY_LEN];
+    float value[KEY_COUNT][MAX_VALUES];
+    unsigned count[KEY_COUNT];  /* numbers given */
+    unsigned rows[KEY_COUNT];   /* KIND_ROWS: rows given; KIND_NUMBER_LIST: 0 for a bare number */
+    bool nested[KEY_COUNT];     /* KIND_ROWS written as [[…], …]; KIND_NUMBER_LIST as [ … ] */
     unsigned choice[KEY_COUNT];
 } parsed_t;
 
@@ -202,15 +247,16 @@ static bool store_number(const key_spec_t *k, double v, float *dst, const char *
     return true;
 }
 
-static bool parse_array(cursor_t *c, const key_spec_t *k, float dst[ARRAY_LEN],
-                        const char *where, char *err, size_t err_len)
+/* '[' n (',' n)* ']' with at most `max` numbers into dst; *n = how many. */
+static bool parse_list(cursor_t *c, const key_spec_t *k, float *dst, unsigned max, unsigned *n,
+                       const char *where, char *err, size_t err_len)
 {
     if (c->p == c->end || *c->p != '[') {
-        report(err, err_len, "%s key '%s': expected [n, n, n, n]", where, k->name);
+        report(err, err_len, "%s key '%s': expected [n, ...]", where, k->name);
         return false;
     }
     c->p++;
-    for (unsigned i = 0; i < ARRAY_LEN; i++) {
+    for (unsigned i = 0;; i++) {
         skip_blanks(c);
         double v;
         if (!scan_number(c, &v)) {
@@ -218,24 +264,102 @@ static bool parse_array(cursor_t *c, const key_spec_t *k, float dst[ARRAY_LEN],
                    i + 1u);
             return false;
         }
+        if (i >= max) {
+            report(err, err_len, "%s key '%s': more than %u numbers in [ ]", where, k->name, max);
+            return false;
+        }
         if (!store_number(k, v, &dst[i], where, err, err_len)) {
             return false;
         }
         skip_blanks(c);
-        const char want = i + 1u < ARRAY_LEN ? ',' : ']';
-        if (c->p == c->end || *c->p != want) {
-            report(err, err_len, "%s key '%s': expected exactly %u numbers in [ ]", where,
-                   k->name, (unsigned)ARRAY_LEN);
+        if (c->p < c->end && *c->p == ']') {
+            c->p++;
+            *n = i + 1u;
+            return true;
+        }
+        if (c->p == c->end || *c->p != ',') {
+            report(err, err_len, "%s key '%s': expected ',' or ']' after element %u", where,
+                   k->name, i + 1u);
             return false;
         }
         c->p++;
     }
+}
+
+static bool parse_exact_list(cursor_t *c, const key_spec_t *k, float *dst, unsigned len,
+                             const char *where, char *err, size_t err_len)
+{
+    unsigned n = 0;
+    if (!parse_list(c, k, dst, len, &n, where, err, err_len)) {
+        return false;
+    }
+    if (n != len) {
+        report(err, err_len, "%s key '%s': expected exactly %u numbers in [ ] (got %u)", where,
+               k->name, len, n);
+        return false;
+    }
     return true;
+}
+
+/* [n × 4] (one row) or [[n × 4], …] (1 … max_len rows). */
+static bool parse_rows(cursor_t *c, const key_spec_t *k, parsed_t *ps, key_id_t id,
+                       const char *where, char *err, size_t err_len)
+{
+    cursor_t peek = *c;
+    if (peek.p < peek.end && *peek.p == '[') {
+        peek.p++;
+        skip_blanks(&peek);
+    }
+    if (peek.p == peek.end || *peek.p != '[') {
+        ps->rows[id] = 1;
+        ps->count[id] = LAT_N_STATES;
+        return parse_exact_list(c, k, ps->value[id], LAT_N_STATES, where, err, err_len);
+    }
+    ps->nested[id] = true;
+    *c = peek;
+    for (unsigned row = 0;; row++) {
+        if (row >= k->max_len) {
+            report(err, err_len, "%s key '%s': more than %u rows", where, k->name, k->max_len);
+            return false;
+        }
+        if (!parse_exact_list(c, k, &ps->value[id][LAT_N_STATES * row], LAT_N_STATES, where, err,
+                              err_len)) {
+            return false;
+        }
+        skip_blanks(c);
+        if (c->p < c->end && *c->p == ']') {
+            c->p++;
+            ps->rows[id] = row + 1u;
+            ps->count[id] = LAT_N_STATES * (row + 1u);
+            return true;
+        }
+        if (c->p == c->end || *c->p != ',') {
+            report(err, err_len, "%s key '%s': expected ',' or ']' after row %u", where, k->name,
+                   row + 1u);
+            return false;
+        }
+        c->p++;
+        skip_blanks(c);
+    }
+}
+
+static void describe_choices(const key_spec_t *k, char *buf, size_t len)
+{
+    size_t used = 0;
+    buf[0] = '\0';
+    for (unsigned i = 0; i < MAX_CHOICES && k->choices[i] != NULL && used < len; i++) {
+        const bool last = i + 1u == MAX_CHOICES || k->choices[i + 1u] == NULL;
+        const int w = snprintf(buf + used, len - used, "%s\"%s\"",
+                               i == 0u ? "" : (last ? " or " : ", "), k->choices[i]);
+        used += w > 0 ? (size_t)w : 0u;
+    }
 }
 
 static bool parse_choice(cursor_t *c, const key_spec_t *k, unsigned *dst, const char *where,
                          char *err, size_t err_len)
 {
+    char allowed[80];
+    describe_choices(k, allowed, sizeof allowed);
     const bool opened = c->p < c->end && *c->p == '"';
     const char *s = opened ? c->p + 1 : c->p;
     const char *q = s;
@@ -243,20 +367,19 @@ static bool parse_choice(cursor_t *c, const key_spec_t *k, unsigned *dst, const 
         q++;
     }
     if (!opened || q == c->end || *q != '"') {
-        report(err, err_len, "%s key '%s': expected \"%s\" or \"%s\"", where, k->name,
-               k->choices[0], k->choices[1]);
+        report(err, err_len, "%s key '%s': expected %s", where, k->name, allowed);
         return false;
     }
     const size_t len = (size_t)(q - s);
     c->p = q + 1;
-    for (unsigned i = 0; i < MAX_CHOICES; i++) {
+    for (unsigned i = 0; i < MAX_CHOICES && k->choices[i] != NULL; i++) {
         if (strlen(k->choices[i]) == len && memcmp(k->choices[i], s, len) == 0) {
             *dst = i;
             return true;
         }
     }
-    report(err, err_len, "%s key '%s': expected \"%s\" or \"%s\" (got \"%.*s\")", where, k->name,
-           k->choices[0], k->choices[1], (int)(len > 32u ? 32u : len), s);
+    report(err, err_len, "%s key '%s': expected %s (got \"%.*s\")", where, k->name, allowed,
+           (int)(len > 32u ? 32u : len), s);
     return false;
 }
 
@@ -317,11 +440,37 @@ static bool parse_line(cursor_t c, unsigned line_no, const char *name, parsed_t 
             report(err, err_len, "%s key '%s': expected a number", where, k->name);
         } else {
             ok = store_number(k, v, &ps->value[id][0], where, err, err_len);
+            ps->count[id] = 1;
         }
         break;
     }
-    case KIND_ARRAY:
-        ok = parse_array(&c, k, ps->value[id], where, err, err_len);
+    case KIND_NUMBER_LIST:
+        if (c.p < c.end && *c.p == '[') {
+            ps->nested[id] = true;
+            ok = parse_list(&c, k, ps->value[id], k->max_len, &ps->count[id], where, err,
+                            err_len);
+        } else {
+            double v;
+            if (!scan_number(&c, &v)) {
+                report(err, err_len, "%s key '%s': expected a number or [n, ...]", where,
+                       k->name);
+            } else {
+                ok = store_number(k, v, &ps->value[id][0], where, err, err_len);
+                ps->count[id] = 1;
+            }
+        }
+        break;
+    case KIND_LIST:
+        ok = parse_list(&c, k, ps->value[id], k->max_len, &ps->count[id], where, err, err_len);
+        if (ok && ps->count[id] < k->min_len) {
+            report(err, err_len, "%s key '%s': expected %s%u numbers in [ ] (got %u)", where,
+                   k->name, k->min_len == k->max_len ? "exactly " : "at least ", k->min_len,
+                   ps->count[id]);
+            ok = false;
+        }
+        break;
+    case KIND_ROWS:
+        ok = parse_rows(&c, k, ps, id, where, err, err_len);
         break;
     case KIND_CHOICE:
         ok = parse_choice(&c, k, &ps->choice[id], where, err, err_len);
@@ -338,12 +487,57 @@ static bool parse_line(cursor_t c, unsigned line_no, const char *name, parsed_t 
     return true;
 }
 
+/* With n weight speeds, q has 1 or n rows and r 1 or n numbers; without, one flat row and a
+ * bare number. */
+static bool check_weights(const parsed_t *ps, const char *name, char *err, size_t err_len)
+{
+    const unsigned n = ps->count[KEY_WEIGHT_SPEEDS];
+    const unsigned ws_line = ps->line[KEY_WEIGHT_SPEEDS];
+    for (unsigned i = 1; i < n; i++) {
+        if (!(ps->value[KEY_WEIGHT_SPEEDS][i] > ps->value[KEY_WEIGHT_SPEEDS][i - 1u])) {
+            report(err, err_len, "%s:%u: key 'weight_speeds': must be strictly increasing "
+                   "(element %u is %.9g after %.9g)", name, ws_line, i + 1u,
+                   (double)ps->value[KEY_WEIGHT_SPEEDS][i],
+                   (double)ps->value[KEY_WEIGHT_SPEEDS][i - 1u]);
+            return false;
+        }
+    }
+    if (ws_line == 0u) {
+        if (ps->nested[KEY_Q] || ps->nested[KEY_R]) {
+            const key_id_t id = ps->nested[KEY_Q] ? KEY_Q : KEY_R;
+            report(err, err_len, "%s:%u: key '%s': one value per speed needs weight_speeds",
+                   name, ps->line[id], KEYS[id].name);
+            return false;
+        }
+        return true;
+    }
+    if (ps->rows[KEY_Q] != 1u && ps->rows[KEY_Q] != n) {
+        report(err, err_len, "%s:%u: key 'q': expected 1 or %u rows, one per weight speed "
+               "(got %u)", name, ps->line[KEY_Q], n, ps->rows[KEY_Q]);
+        return false;
+    }
+    if (ps->count[KEY_R] != 1u && ps->count[KEY_R] != n) {
+        report(err, err_len, "%s:%u: key 'r': expected 1 or %u numbers, one per weight speed "
+               "(got %u)", name, ps->line[KEY_R], n, ps->count[KEY_R]);
+        return false;
+    }
+    return true;
+}
+
+/* ⌈D/ts⌉ history states (a D within 1e-6 periods of a whole number counts as that number). */
+static double delay_periods(const parsed_t *ps)
+{
+    const double periods = (double)ps->value[KEY_ACTUATOR_DELAY][0] / (double)ps->value[KEY_TS][0];
+    const double whole = round(periods);
+    return fabs(periods - whole) <= 1e-6 ? whole : ceil(periods);
+}
+
 /* Checks that involve two keys, and the presence rules. */
 static bool check_keys(const parsed_t *ps, const char *name, char *err, size_t err_len)
 {
     const bool uniform = ps->line[KEY_GRID] != 0u && ps->choice[KEY_GRID] == VEHICLE_GRID_UNIFORM;
     for (unsigned i = 0; i < KEY_COUNT; i++) {
-        if (i == KEY_GRID_STEP && !uniform) {
+        if ((i == KEY_GRID_STEP && !uniform) || KEYS[i].optional) {
             continue;
         }
         if (ps->line[i] == 0u) {
@@ -381,7 +575,30 @@ static bool check_keys(const parsed_t *ps, const char *name, char *err, size_t e
             return false;
         }
     }
-    return true;
+    if (delay_periods(ps) > (double)LAT_MAX_DELAY_STATES) {
+        report(err, err_len, "%s:%u: key 'actuator_delay': %.9g s is %.0f periods of ts = %.9g s, "
+               "more than the %d the controller keeps", name, ps->line[KEY_ACTUATOR_DELAY],
+               (double)ps->value[KEY_ACTUATOR_DELAY][0], delay_periods(ps),
+               (double)ps->value[KEY_TS][0], LAT_MAX_DELAY_STATES);
+        return false;
+    }
+    if (ps->line[KEY_MIN_STIFFNESS_FACTOR_RANGE] != 0u &&
+        !(ps->value[KEY_MIN_STIFFNESS_FACTOR_RANGE][0] <= 1.0f &&
+          ps->value[KEY_MIN_STIFFNESS_FACTOR_RANGE][1] >= 1.0f)) {
+        report(err, err_len, "%s:%u: key 'min_stiffness_factor_range': must be [lo, hi] with "
+               "lo <= 1 <= hi (got [%.9g, %.9g])", name,
+               ps->line[KEY_MIN_STIFFNESS_FACTOR_RANGE],
+               (double)ps->value[KEY_MIN_STIFFNESS_FACTOR_RANGE][0],
+               (double)ps->value[KEY_MIN_STIFFNESS_FACTOR_RANGE][1]);
+        return false;
+    }
+    return check_weights(ps, name, err, err_len);
+}
+
+/* The value of a key, or its default when absent (element i). */
+static float value_or_default(const parsed_t *ps, key_id_t id, unsigned i)
+{
+    return ps->line[id] != 0u ? ps->value[id][i] : KEYS[id].dflt[i];
 }
 
 static void fill(const parsed_t *ps, vehicle_file_t *out)
@@ -397,16 +614,42 @@ static void fill(const parsed_t *ps, vehicle_file_t *out)
         .max_steer_rate_rad_s = ps->value[KEY_MAX_STEER_RATE][0],
         .preview_time_s = ps->value[KEY_PREVIEW_TIME][0],
         .engage_speed_m_s = ps->value[KEY_ENGAGE_SPEED][0],
+        .max_feedback_lat_error_m = value_or_default(ps, KEY_MAX_FEEDBACK_LAT_ERROR, 0),
         .theta_ref = ps->choice[KEY_THETA_REF] == 0u ? LAT_THETA_REF_SEED : LAT_THETA_REF_APOLLO,
     };
-    memcpy(out->q, ps->value[KEY_Q], sizeof out->q);
-    out->r = ps->value[KEY_R][0];
-    out->method = ps->choice[KEY_METHOD] == 0u ? LAT_METHOD_CARE : LAT_METHOD_DARE;
+    const lat_method_t methods[] = { LAT_METHOD_CARE, LAT_METHOD_DARE, LAT_METHOD_DARE_ACTUATOR };
+    out->method = methods[ps->choice[KEY_METHOD]];
     out->ts_s = ps->value[KEY_TS][0];
+    out->actuator_delay_s = ps->value[KEY_ACTUATOR_DELAY][0];
+    out->actuator_lag_s = ps->value[KEY_ACTUATOR_LAG][0];
+    const bool scheduled = ps->line[KEY_WEIGHT_SPEEDS] != 0u;
+    out->n_weights = scheduled ? ps->count[KEY_WEIGHT_SPEEDS] : 1u;
+    for (unsigned w = 0; w < out->n_weights; w++) {
+        out->weight_speeds_m_s[w] = scheduled ? ps->value[KEY_WEIGHT_SPEEDS][w] : 0.0f;
+        const unsigned qrow = ps->rows[KEY_Q] == 1u ? 0u : w;
+        memcpy(out->q[w], &ps->value[KEY_Q][LAT_N_STATES * qrow], sizeof out->q[w]);
+        out->r[w] = ps->value[KEY_R][ps->count[KEY_R] == 1u ? 0u : w];
+    }
     out->v_min_m_s = ps->value[KEY_V_MIN][0];
     out->v_max_m_s = ps->value[KEY_V_MAX][0];
     out->grid = ps->choice[KEY_GRID] == 0u ? VEHICLE_GRID_AUTO : VEHICLE_GRID_UNIFORM;
     out->grid_step_m_s = out->grid == VEHICLE_GRID_UNIFORM ? ps->value[KEY_GRID_STEP][0] : 0.0f;
+    out->min_delay_margin_s = value_or_default(ps, KEY_MIN_DELAY_MARGIN, 0);
+    out->min_stiffness_factor_low = value_or_default(ps, KEY_MIN_STIFFNESS_FACTOR_RANGE, 0);
+    out->min_stiffness_factor_high = value_or_default(ps, KEY_MIN_STIFFNESS_FACTOR_RANGE, 1);
+    out->integration = (vehicle_integration_t){
+        .engage_blend_time_s = value_or_default(ps, KEY_ENGAGE_BLEND_TIME, 0),
+        .engage_max_lat_error_m = value_or_default(ps, KEY_ENGAGE_MAX_LAT_ERROR, 0),
+        .engage_max_heading_error_rad = value_or_default(ps, KEY_ENGAGE_MAX_HEADING_ERROR, 0),
+        .driver_torque_threshold_nm = value_or_default(ps, KEY_DRIVER_TORQUE_THRESHOLD, 0),
+        .driver_override_time_s = value_or_default(ps, KEY_DRIVER_OVERRIDE_TIME, 0),
+        .driver_release_time_s = value_or_default(ps, KEY_DRIVER_RELEASE_TIME, 0),
+        .actuator_mismatch_tolerance_rad =
+            value_or_default(ps, KEY_ACTUATOR_MISMATCH_TOLERANCE, 0),
+        .actuator_mismatch_time_s = value_or_default(ps, KEY_ACTUATOR_MISMATCH_TIME, 0),
+        .max_lat_accel_m_s2 = value_or_default(ps, KEY_MAX_LAT_ACCEL, 0),
+        .max_lat_jerk_m_s3 = value_or_default(ps, KEY_MAX_LAT_JERK, 0),
+    };
 }
 
 bool vehicle_file_parse(const char *text, size_t len, const char *name, vehicle_file_t *out,
@@ -479,30 +722,55 @@ bool vehicle_file_matches_table(const vehicle_file_t *vf, const lat_table_t *t, 
                                 size_t why_len)
 {
     const lat_table_params_t *p = &t->params;
-    const struct {
-        const char *name;
+    if (p->method != vf->method) {
+        report(why, why_len, "method: table %s, vehicle file %s", lat_table_method_name(p->method),
+               lat_table_method_name(vf->method));
+        return false;
+    }
+    if (p->n_weights != vf->n_weights) {
+        report(why, why_len, "weight rows: table %u, vehicle file %u", (unsigned)p->n_weights,
+               (unsigned)vf->n_weights);
+        return false;
+    }
+    enum { N_FIXED = 10, MAX_FIELDS = N_FIXED + LAT_TABLE_MAX_WEIGHTS * (2 + LAT_N_STATES) };
+    struct {
+        char name[24];
         float table, file;
-    } fields[] = {
+    } fields[MAX_FIELDS] = {
         {"a", p->a_m, vf->vehicle.a_m},          {"b", p->b_m, vf->vehicle.b_m},
         {"cf", p->cf_n_rad, vf->vehicle.cf_n_rad}, {"cr", p->cr_n_rad, vf->vehicle.cr_n_rad},
         {"m", p->m_kg, vf->vehicle.m_kg},        {"iz", p->iz_kg_m2, vf->vehicle.iz_kg_m2},
-        {"q[1]", p->q[0], vf->q[0]},             {"q[2]", p->q[1], vf->q[1]},
-        {"q[3]", p->q[2], vf->q[2]},             {"q[4]", p->q[3], vf->q[3]},
-        {"r", p->r, vf->r},                      {"ts", p->ts_s, vf->ts_s},
-        {"v_min", t->v_min_m_s, vf->v_min_m_s},  {"v_max", t->v_max_m_s, vf->v_max_m_s},
+        {"ts", p->ts_s, vf->ts_s},
+        {"actuator_delay", p->actuator_delay_s, vf->actuator_delay_s},
+        {"actuator_lag", p->actuator_lag_s, vf->actuator_lag_s},
+        {"v_min", t->v_min_m_s, vf->v_min_m_s},
     };
-    if (p->method != vf->method) {
-        report(why, why_len, "method: table %s, vehicle file %s",
-               p->method == LAT_METHOD_CARE ? "care" : "dare",
-               vf->method == LAT_METHOD_CARE ? "care" : "dare");
-        return false;
+    size_t n = N_FIXED;
+    for (uint32_t w = 0; w < vf->n_weights; w++) {
+        (void)snprintf(fields[n].name, sizeof fields[n].name, "weight_speeds[%u]", (unsigned)w + 1u);
+        fields[n].table = p->weight_speeds_m_s[w];
+        fields[n++].file = vf->weight_speeds_m_s[w];
+        for (unsigned i = 0; i < LAT_N_STATES; i++) {
+            (void)snprintf(fields[n].name, sizeof fields[n].name, "q[%u][%u]", (unsigned)w + 1u,
+                           i + 1u);
+            fields[n].table = p->q[w][i];
+            fields[n++].file = vf->q[w][i];
+        }
+        (void)snprintf(fields[n].name, sizeof fields[n].name, "r[%u]", (unsigned)w + 1u);
+        fields[n].table = p->r[w];
+        fields[n++].file = vf->r[w];
     }
-    for (size_t i = 0; i < sizeof fields / sizeof fields[0]; i++) {
+    for (size_t i = 0; i < n; i++) {
         if (!same_float(fields[i].table, fields[i].file)) {
             report(why, why_len, "%s: table %.9g, vehicle file %.9g", fields[i].name,
                    (double)fields[i].table, (double)fields[i].file);
             return false;
         }
+    }
+    if (!same_float(t->v_max_m_s, vf->v_max_m_s)) {
+        report(why, why_len, "v_max: table %.9g, vehicle file %.9g", (double)t->v_max_m_s,
+               (double)vf->v_max_m_s);
+        return false;
     }
     report(why, why_len, "%s", "");
     return true;

@@ -5,6 +5,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -33,6 +34,8 @@ static const char *const BASE[] = {
     "preview_time = 0.0",  /* 17 */
     "theta_ref = \"apollo\"", /* 18 */
     "engage_speed = 0.3",  /* 19 */
+    "actuator_delay = 0.03", /* 20 */
+    "actuator_lag = 0.1",  /* 21 */
 };
 #define N_BASE (sizeof BASE / sizeof BASE[0])
 
@@ -70,7 +73,7 @@ static void expect_error(const char *t, const char *needle)
     }
     assert_null(strchr(err, '\n'));
     /* a failed parse leaves nothing half-filled */
-    assert_true(f32_is(vf.vehicle.m_kg, 0.0f) && f32_is(vf.r, 0.0f));
+    assert_true(f32_is(vf.vehicle.m_kg, 0.0f) && f32_is(vf.r[0], 0.0f));
 }
 
 static void test_valid_file_parses_every_key(void **state)
@@ -84,8 +87,12 @@ static void test_valid_file_parses_every_key(void **state)
     assert_true(f32_is(vf.vehicle.b_m, 1.895f));
     assert_true(f32_is(vf.vehicle.cf_n_rad, -110000.0f));
     assert_true(f32_is(vf.vehicle.cr_n_rad, -110000.0f));
-    assert_true(f32_is(vf.q[0], 1.0f) && f32_is(vf.q[1], 2.5f) && f32_is(vf.q[2], 0.0f) && f32_is(vf.q[3], 4.0f));
-    assert_true(f32_is(vf.r, 10.0f));
+    assert_int_equal(vf.n_weights, 1);
+    assert_true(f32_is(vf.weight_speeds_m_s[0], 0.0f));
+    assert_true(f32_is(vf.q[0][0], 1.0f) && f32_is(vf.q[0][1], 2.5f) && f32_is(vf.q[0][2], 0.0f) &&
+                f32_is(vf.q[0][3], 4.0f));
+    assert_true(f32_is(vf.r[0], 10.0f) && f32_is(vf.r[1], 0.0f));
+    assert_true(f32_is(vf.actuator_delay_s, 0.03f) && f32_is(vf.actuator_lag_s, 0.1f));
     assert_int_equal(vf.method, LAT_METHOD_DARE);
     assert_true(f32_is(vf.ts_s, 0.01f));
     assert_true(f32_is(vf.v_min_m_s, 0.01f) && f32_is(vf.v_max_m_s, 50.0f));
@@ -96,6 +103,137 @@ static void test_valid_file_parses_every_key(void **state)
     assert_true(f32_is(vf.vehicle.preview_time_s, 0.0f));
     assert_int_equal(vf.vehicle.theta_ref, LAT_THETA_REF_APOLLO);
     assert_true(f32_is(vf.vehicle.engage_speed_m_s, 0.3f));
+    /* the optional keys take their documented defaults */
+    assert_true(f32_is(vf.vehicle.max_feedback_lat_error_m, 0.3f));
+    assert_true(f32_is(vf.min_delay_margin_s, 0.05f));
+    assert_true(f32_is(vf.min_stiffness_factor_low, 0.7f) &&
+                f32_is(vf.min_stiffness_factor_high, 1.4f));
+    const vehicle_integration_t *g = &vf.integration;
+    assert_true(f32_is(g->engage_blend_time_s, 1.0f) && f32_is(g->engage_max_lat_error_m, 1.0f));
+    assert_true(f32_is(g->engage_max_heading_error_rad, 0.2f));
+    assert_true(f32_is(g->driver_torque_threshold_nm, 1.5f));
+    assert_true(f32_is(g->driver_override_time_s, 0.1f) && f32_is(g->driver_release_time_s, 1.0f));
+    assert_true(f32_is(g->actuator_mismatch_tolerance_rad, 0.05f));
+    assert_true(f32_is(g->actuator_mismatch_time_s, 0.3f));
+    assert_true(f32_is(g->max_lat_accel_m_s2, 3.5886f) && f32_is(g->max_lat_jerk_m_s3, 5.0f));
+}
+
+/* Every optional key, given, lands in its field (distinct values so a swap shows). */
+static void test_optional_keys_given(void **state)
+{
+    (void)state;
+    assert_true(parse(edited(0, NULL,
+                             "max_feedback_lat_error = 0.25\n"
+                             "min_delay_margin = 0.07\n"
+                             "min_stiffness_factor_range = [0.5, 2]\n"
+                             "engage_blend_time = 1.5\n"
+                             "engage_max_lat_error = 0.8\n"
+                             "engage_max_heading_error = 0.15\n"
+                             "driver_torque_threshold = 2.5\n"
+                             "driver_override_time = 0.2\n"
+                             "driver_release_time = 1.25\n"
+                             "actuator_mismatch_tolerance = 0.04\n"
+                             "actuator_mismatch_time = 0.35\n"
+                             "max_lat_accel = 3.25\n"
+                             "max_lat_jerk = 4.5\n")));
+    assert_true(f32_is(vf.vehicle.max_feedback_lat_error_m, 0.25f));
+    assert_true(f32_is(vf.min_delay_margin_s, 0.07f));
+    assert_true(f32_is(vf.min_stiffness_factor_low, 0.5f) &&
+                f32_is(vf.min_stiffness_factor_high, 2.0f));
+    const vehicle_integration_t *g = &vf.integration;
+    assert_true(f32_is(g->engage_blend_time_s, 1.5f) && f32_is(g->engage_max_lat_error_m, 0.8f));
+    assert_true(f32_is(g->engage_max_heading_error_rad, 0.15f));
+    assert_true(f32_is(g->driver_torque_threshold_nm, 2.5f));
+    assert_true(f32_is(g->driver_override_time_s, 0.2f) && f32_is(g->driver_release_time_s, 1.25f));
+    assert_true(f32_is(g->actuator_mismatch_tolerance_rad, 0.04f));
+    assert_true(f32_is(g->actuator_mismatch_time_s, 0.35f));
+    assert_true(f32_is(g->max_lat_accel_m_s2, 3.25f) && f32_is(g->max_lat_jerk_m_s3, 4.5f));
+}
+
+static void test_optional_key_ranges(void **state)
+{
+    (void)state;
+    expect_error(edited(0, NULL, "max_feedback_lat_error = 0\n"),
+                 "v.toml:22: key 'max_feedback_lat_error': must be > 0");
+    expect_error(edited(0, NULL, "min_delay_margin = -0.01\n"), "v.toml:22: key 'min_delay_margin'");
+    expect_error(edited(0, NULL, "min_stiffness_factor_range = [1.2, 1.4]\n"),
+                 "v.toml:22: key 'min_stiffness_factor_range': must be [lo, hi] with lo <= 1 <= hi");
+    expect_error(edited(0, NULL, "min_stiffness_factor_range = [0.7]\n"),
+                 "v.toml:22: key 'min_stiffness_factor_range': expected exactly 2 numbers");
+    expect_error(edited(0, NULL, "min_stiffness_factor_range = [0, 1.4]\n"),
+                 "key 'min_stiffness_factor_range': must be in (0, 10]");
+    expect_error(edited(0, NULL, "engage_blend_time = 11\n"), "key 'engage_blend_time': must be in [0, 10]");
+    expect_error(edited(0, NULL, "engage_max_lat_error = 0\n"), "key 'engage_max_lat_error'");
+    expect_error(edited(0, NULL, "engage_max_heading_error = 4\n"), "key 'engage_max_heading_error'");
+    expect_error(edited(0, NULL, "driver_torque_threshold = -1\n"), "key 'driver_torque_threshold'");
+    expect_error(edited(0, NULL, "driver_override_time = -1\n"), "key 'driver_override_time'");
+    expect_error(edited(0, NULL, "driver_release_time = 20\n"), "key 'driver_release_time'");
+    expect_error(edited(0, NULL, "actuator_mismatch_tolerance = 0\n"), "key 'actuator_mismatch_tolerance'");
+    expect_error(edited(0, NULL, "actuator_mismatch_time = 0\n"), "key 'actuator_mismatch_time'");
+    expect_error(edited(0, NULL, "max_lat_accel = 0\n"), "key 'max_lat_accel'");
+    expect_error(edited(0, NULL, "max_lat_jerk = -5\n"), "key 'max_lat_jerk'");
+}
+
+static void test_actuator_keys(void **state)
+{
+    (void)state;
+    expect_error(edited(20, "actuator_delay = -0.01", NULL),
+                 "v.toml:20: key 'actuator_delay': must be in [0, 0.16]");
+    expect_error(edited(20, "actuator_delay = 0.17", NULL), "v.toml:20: key 'actuator_delay'");
+    expect_error(edited(21, "actuator_lag = 0", NULL),
+                 "v.toml:21: key 'actuator_lag': must be in [0.00499999989, 2]");
+    expect_error(edited(21, "actuator_lag = 2.5", NULL), "v.toml:21: key 'actuator_lag'");
+    assert_true(parse(edited(20, "actuator_delay = 0", NULL)));
+    assert_true(parse(edited(20, "actuator_delay = 0.16", NULL)));
+    assert_true(parse(edited(21, "actuator_lag = 0.005", NULL)));
+    /* 0.16 s at 5 ms is 32 periods: more history than the core keeps; at 10 ms, 16 fit */
+    assert_true(parse(edited(11, "ts = 0.005", NULL)));
+    char *d = strstr(text, "actuator_delay = 0.03");
+    assert_non_null(d);
+    memcpy(d, "actuator_delay = 0.16", 21);
+    expect_error(text, "v.toml:20: key 'actuator_delay': 0.159999996 s is 32 periods of ts = "
+                       "0.00499999989 s, more than the 16 the controller keeps");
+    assert_true(parse(edited(10, "method = \"dare-actuator\"", NULL)));
+    assert_int_equal(vf.method, LAT_METHOD_DARE_ACTUATOR);
+}
+
+static void test_weight_schedule(void **state)
+{
+    (void)state;
+    /* one q row for all speeds, one r per speed */
+    assert_true(parse(edited(9, "r = [0.1, 0.1, 0.2]", "weight_speeds = [0, 20, 50]\n")));
+    assert_int_equal(vf.n_weights, 3);
+    assert_true(f32_is(vf.weight_speeds_m_s[1], 20.0f) && f32_is(vf.weight_speeds_m_s[2], 50.0f));
+    for (unsigned w = 0; w < 3; w++) {
+        assert_true(f32_is(vf.q[w][1], 2.5f) && f32_is(vf.q[w][3], 4.0f));
+    }
+    assert_true(f32_is(vf.r[0], 0.1f) && f32_is(vf.r[2], 0.2f) && f32_is(vf.r[3], 0.0f));
+    /* a q row per speed, one r for all */
+    assert_true(parse(edited(8, "q = [[1, 0, 1, 0], [0.5, 0, 2, 0]]", "weight_speeds = [5, 30]\n")));
+    assert_int_equal(vf.n_weights, 2);
+    assert_true(f32_is(vf.q[0][0], 1.0f) && f32_is(vf.q[1][0], 0.5f) && f32_is(vf.q[1][2], 2.0f));
+    assert_true(f32_is(vf.r[0], 10.0f) && f32_is(vf.r[1], 10.0f));
+    assert_true(parse(edited(8, "q = [ [1, 0, 1, 0] ]", "weight_speeds = [5, 30]\n")));
+    assert_true(f32_is(vf.q[1][2], 1.0f));
+    /* the errors */
+    expect_error(edited(8, "q = [[1, 0, 1, 0], [0.5, 0, 2, 0]]", NULL),
+                 "v.toml:8: key 'q': one value per speed needs weight_speeds");
+    expect_error(edited(9, "r = [1, 2]", NULL), "v.toml:9: key 'r': one value per speed needs weight_speeds");
+    expect_error(edited(8, "q = [[1, 0, 1, 0], [0.5, 0, 2, 0]]", "weight_speeds = [5, 30, 40]\n"),
+                 "v.toml:8: key 'q': expected 1 or 3 rows, one per weight speed (got 2)");
+    expect_error(edited(9, "r = [1, 2]", "weight_speeds = [5, 30, 40]\n"),
+                 "v.toml:9: key 'r': expected 1 or 3 numbers, one per weight speed (got 2)");
+    expect_error(edited(0, NULL, "weight_speeds = [5, 5]\n"),
+                 "v.toml:22: key 'weight_speeds': must be strictly increasing (element 2 is 5 after 5)");
+    expect_error(edited(0, NULL, "weight_speeds = [0, 1, 2, 3, 4, 5, 6, 7, 8]\n"),
+                 "v.toml:22: key 'weight_speeds': more than 8 numbers");
+    expect_error(edited(0, NULL, "weight_speeds = [-1]\n"), "key 'weight_speeds': must be in [0, 100]");
+    expect_error(edited(0, NULL, "weight_speeds = []\n"), "key 'weight_speeds': element 1: expected a number");
+    expect_error(edited(8, "q = [[1, 0, 1, 0], [1, 0, 1]]", "weight_speeds = [5, 30]\n"),
+                 "v.toml:8: key 'q': expected exactly 4 numbers in [ ] (got 3)");
+    expect_error(edited(8, "q = [[1, 0, 1, 0] [1, 0, 1, 0]]", "weight_speeds = [5, 30]\n"),
+                 "v.toml:8: key 'q': expected ',' or ']' after row 1");
+    expect_error(edited(9, "r = [1, 0]", "weight_speeds = [5, 30]\n"), "v.toml:9: key 'r': must be > 0");
 }
 
 static void test_other_choices(void **state)
@@ -145,10 +283,10 @@ static void test_every_missing_key_is_named(void **state)
 static void test_unknown_and_duplicate_keys(void **state)
 {
     (void)state;
-    expect_error(edited(0, NULL, "Iz = 3\n"), "v.toml:20: unknown key 'Iz'");
-    expect_error(edited(0, NULL, "wheelbase = 2.9\n"), "v.toml:20: unknown key 'wheelbase'");
-    expect_error(edited(0, NULL, "m = 1500\n"), "v.toml:20: key 'm': duplicate (first set on line 2)");
-    expect_error(edited(0, NULL, "[vehicle]\n"), "v.toml:20: expected 'key = value'");
+    expect_error(edited(0, NULL, "Iz = 3\n"), "v.toml:22: unknown key 'Iz'");
+    expect_error(edited(0, NULL, "wheelbase = 2.9\n"), "v.toml:22: unknown key 'wheelbase'");
+    expect_error(edited(0, NULL, "m = 1500\n"), "v.toml:22: key 'm': duplicate (first set on line 2)");
+    expect_error(edited(0, NULL, "[vehicle]\n"), "v.toml:22: expected 'key = value'");
 }
 
 static void test_ranges_name_key_and_line(void **state)
@@ -197,14 +335,15 @@ static void test_bad_syntax(void **state)
     }
     expect_error(edited(9, "r 10", NULL), "v.toml:9: key 'r': expected '='");
     expect_error(edited(9, "r = 10 20", NULL), "v.toml:9: key 'r': unexpected text after the value");
-    expect_error(edited(10, "method = care", NULL), "v.toml:10: key 'method': expected \"care\" or \"dare\"");
+    expect_error(edited(10, "method = care", NULL),
+                 "v.toml:10: key 'method': expected \"care\", \"dare\" or \"dare-actuator\"");
     expect_error(edited(10, "method = \"care", NULL), "v.toml:10: key 'method'");
     expect_error(edited(10, "method = \"lqr\"", NULL), "(got \"lqr\")");
     expect_error(edited(10, "method = \"ca\\re\"", NULL), "v.toml:10: key 'method'");
     expect_error(edited(10, "method = 1", NULL), "v.toml:10: key 'method'");
     expect_error(edited(8, "q = [1, 1, 1]", NULL), "v.toml:8: key 'q': expected exactly 4 numbers");
-    expect_error(edited(8, "q = [1, 1, 1, 1, 1]", NULL), "v.toml:8: key 'q': expected exactly 4");
-    expect_error(edited(8, "q = 1", NULL), "v.toml:8: key 'q': expected [n, n, n, n]");
+    expect_error(edited(8, "q = [1, 1, 1, 1, 1]", NULL), "v.toml:8: key 'q': more than 4 numbers");
+    expect_error(edited(8, "q = 1", NULL), "v.toml:8: key 'q': expected [n, ...]");
     expect_error(edited(8, "q = [1, x, 1, 1]", NULL), "v.toml:8: key 'q': element 2");
     expect_error(edited(8, "q = [1, 1, 1, 1", NULL), "v.toml:8: key 'q'");
     assert_true(parse(edited(8, "q = [ 1 ,2,3 , 4 ]  # spaced", NULL)));
@@ -219,12 +358,12 @@ static void test_grid_settings(void **state)
     expect_error(edited(14, "grid = \"uniform\"", NULL),
                  "v.toml: missing key 'grid_step' (required with grid = \"uniform\")");
     expect_error(edited(0, NULL, "grid_step = 0.01\n"),
-                 "v.toml:20: key 'grid_step': only allowed with grid = \"uniform\"");
+                 "v.toml:22: key 'grid_step': only allowed with grid = \"uniform\"");
     assert_true(parse(edited(14, "grid = \"uniform\"", "grid_step = 0.01\n")));
     assert_int_equal(vf.grid, VEHICLE_GRID_UNIFORM);
     assert_true(f32_is(vf.grid_step_m_s, 0.01f));
     expect_error(edited(14, "grid = \"uniform\"", "grid_step = 0.03\n"),
-                 "v.toml:20: key 'grid_step': must divide");
+                 "v.toml:22: key 'grid_step': must divide");
     expect_error(edited(14, "grid = \"uniform\"", "grid_step = 100\n"), "key 'grid_step'");
     expect_error(edited(14, "grid = \"uniform\"", "grid_step = 0\n"), "key 'grid_step': must be > 0");
 }
@@ -260,8 +399,12 @@ static lat_table_t table_for(const vehicle_file_t *v)
     t.params = (lat_table_params_t){
         .a_m = v->vehicle.a_m, .b_m = v->vehicle.b_m, .cf_n_rad = v->vehicle.cf_n_rad,
         .cr_n_rad = v->vehicle.cr_n_rad, .m_kg = v->vehicle.m_kg, .iz_kg_m2 = v->vehicle.iz_kg_m2,
-        .q = {v->q[0], v->q[1], v->q[2], v->q[3]}, .r = v->r, .ts_s = v->ts_s, .method = v->method,
+        .ts_s = v->ts_s, .method = v->method, .actuator_delay_s = v->actuator_delay_s,
+        .actuator_lag_s = v->actuator_lag_s, .n_weights = v->n_weights,
     };
+    memcpy(t.params.weight_speeds_m_s, v->weight_speeds_m_s, sizeof t.params.weight_speeds_m_s);
+    memcpy(t.params.q, v->q, sizeof t.params.q);
+    memcpy(t.params.r, v->r, sizeof t.params.r);
     t.v_min_m_s = v->v_min_m_s;
     t.v_max_m_s = v->v_max_m_s;
     return t;
@@ -281,9 +424,9 @@ static void test_matches_table(void **state)
     assert_string_equal(why, "cf: table -100000, vehicle file -110000");
 
     t = table_for(&vf);
-    t.params.q[2] = 0.5f;
+    t.params.q[0][2] = 0.5f;
     assert_false(vehicle_file_matches_table(&vf, &t, why, sizeof why));
-    assert_string_equal(why, "q[3]: table 0.5, vehicle file 0");
+    assert_string_equal(why, "q[1][3]: table 0.5, vehicle file 0");
 
     t = table_for(&vf);
     t.params.method = LAT_METHOD_CARE;
@@ -295,9 +438,41 @@ static void test_matches_table(void **state)
     assert_false(vehicle_file_matches_table(&vf, &t, why, sizeof why));
     assert_non_null(strstr(why, "v_max"));
 
-    /* the limits and preview are the controller's, not the table's: they may differ */
+    t = table_for(&vf);
+    t.params.actuator_delay_s = 0.04f;
+    assert_false(vehicle_file_matches_table(&vf, &t, why, sizeof why));
+    assert_string_equal(why, "actuator_delay: table 0.0399999991, vehicle file 0.0299999993");
+
+    t = table_for(&vf);
+    t.params.actuator_lag_s = 0.2f;
+    assert_false(vehicle_file_matches_table(&vf, &t, why, sizeof why));
+    assert_non_null(strstr(why, "actuator_lag: table 0.2"));
+
+    /* the weight schedule: row count, speeds, q rows and r, bit for bit */
+    assert_true(parse(edited(9, "r = [0.1, 0.1, 0.2]", "weight_speeds = [0, 20, 50]\n")));
+    t = table_for(&vf);
+    assert_true(vehicle_file_matches_table(&vf, &t, why, sizeof why));
+    t.params.n_weights = 2;
+    assert_false(vehicle_file_matches_table(&vf, &t, why, sizeof why));
+    assert_string_equal(why, "weight rows: table 2, vehicle file 3");
+    t = table_for(&vf);
+    t.params.weight_speeds_m_s[1] = 25.0f;
+    assert_false(vehicle_file_matches_table(&vf, &t, why, sizeof why));
+    assert_string_equal(why, "weight_speeds[2]: table 25, vehicle file 20");
+    t = table_for(&vf);
+    t.params.r[2] = nextafterf(0.2f, 1.0f);
+    assert_false(vehicle_file_matches_table(&vf, &t, why, sizeof why));
+    assert_non_null(strstr(why, "r[3]: table"));
+    t = table_for(&vf);
+    t.params.q[2][3] = 1.0f;
+    assert_false(vehicle_file_matches_table(&vf, &t, why, sizeof why));
+    assert_string_equal(why, "q[3][4]: table 1, vehicle file 4");
+
+    /* the limits, preview and app figures are the controller's, not the table's */
     t = table_for(&vf);
     vf.vehicle.max_steer_rad = 0.5f;
+    vf.vehicle.max_feedback_lat_error_m = 0.1f;
+    vf.integration.max_lat_accel_m_s2 = 2.0f;
     assert_true(vehicle_file_matches_table(&vf, &t, why, sizeof why));
 }
 
@@ -305,6 +480,10 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_valid_file_parses_every_key),
+        cmocka_unit_test(test_optional_keys_given),
+        cmocka_unit_test(test_optional_key_ranges),
+        cmocka_unit_test(test_actuator_keys),
+        cmocka_unit_test(test_weight_schedule),
         cmocka_unit_test(test_other_choices),
         cmocka_unit_test(test_comments_blank_lines_crlf_tabs),
         cmocka_unit_test(test_every_missing_key_is_named),
