@@ -38,7 +38,7 @@ static bool load_builtin(table_source_t *out, char *err, size_t err_len)
     out->bytes = latctl_builtin_table;
     /* a header claiming more than the section holds is refused by lat_table_open as a size error */
     const uint32_t capacity = (uint32_t)LATCTL_BUILTIN_TABLE_CAPACITY;
-    out->len = total <= capacity ? total : capacity;
+    out->len = total <= capacity ? (size_t)total : (size_t)capacity;
     return open_table(out, TABLE_SOURCE_BUILTIN, err, err_len);
 }
 
