@@ -199,6 +199,16 @@ def run_tidy(files: list[str], incs: list[str], defines: list[str], root: Path,
     return out
 
 
+def nolint_comments(files: list[str], root: Path) -> list[Finding]:
+    """A NOLINT in the code is itself a finding: its reason belongs in the suppression list."""
+    out = []
+    for src in files:
+        for n, text in enumerate(Path(src).read_text(errors="replace").splitlines(), 1):
+            if "NOLINT" in text:
+                out.append(Finding(rel(src, root), n, "NOLINT", "a NOLINT comment in the source"))
+    return out
+
+
 def source_line(root: Path, f: Finding) -> str:
     try:
         return (root / f.path).read_text(errors="replace").splitlines()[f.line - 1].strip()
@@ -235,6 +245,7 @@ def main() -> int:
         found = run_misra(args.files, args.incs, args.defines, root)
     else:
         found = run_tidy(args.files, args.incs, args.defines, root, args.header_filter, args.jobs)
+        found += nolint_comments(args.files, root)
     findings = sorted(set(found), key=lambda f: (f.path, f.line, f.rule))
 
     funcs = FunctionIndex(root)
