@@ -77,9 +77,28 @@ def test_nearest_full_search_lowest_index_on_tie():
 
 
 def test_predict():
-    x, y, phi = ref.predict(1.0, 2.0, math.pi / 2, 10.0, 1.0, 0.5, 0.1)
-    assert (x, y, phi) == pytest.approx((1.0 - 0.1, 2.0 + 1.0, math.pi / 2 + 0.05))
+    # no yaw rate: a straight step along the body axes
+    x, y, phi = ref.predict(1.0, 2.0, math.pi / 2, 10.0, 1.0, 0.0, 0.1)
+    assert (x, y, phi) == pytest.approx((1.0 - 0.1, 2.0 + 1.0, math.pi / 2))
     assert ref.predict(1.0, 2.0, 0.3, 10.0, 1.0, 0.5, 0.0) == (1.0, 2.0, 0.3)
+    # with yaw rate: the arc, against scipy's integration of the rotating body velocity
+    from scipy.integrate import quad
+    rng = np.random.default_rng(5)
+    for _ in range(200):
+        phi0, vx, vy = rng.uniform(-3, 3), rng.uniform(0, 40), rng.uniform(-2, 2)
+        w, t = rng.uniform(-1.5, 1.5) * rng.choice([1.0, 1e-7]), rng.uniform(0.01, 1.0)
+        dx = quad(lambda s: vx * math.cos(phi0 + w * s) - vy * math.sin(phi0 + w * s), 0, t)[0]
+        dy = quad(lambda s: vx * math.sin(phi0 + w * s) + vy * math.cos(phi0 + w * s), 0, t)[0]
+        x, y, phi = ref.predict(3.0, -4.0, phi0, vx, vy, w, t)
+        assert (x, y, phi) == pytest.approx((3.0 + dx, -4.0 + dy, phi0 + w * t), abs=1e-10)
+    # a car on a circle (any slip) is predicted onto the same circle
+    R, vx, vy = 50.0, 15.0, 0.4
+    w = math.hypot(vx, vy) / R
+    gamma = 0.2 + math.atan2(vy, vx)
+    cx, cy = -R * math.sin(gamma), R * math.cos(gamma)
+    for t in (0.05, 0.1, 0.5, 2.0):
+        x, y, _ = ref.predict(0.0, 0.0, 0.2, vx, vy, w, t)
+        assert math.hypot(x - cx, y - cy) == pytest.approx(R, abs=1e-12)
 
 
 def test_limit():
