@@ -48,6 +48,16 @@ class BicycleParams:
                        m_kg=self.m_kg * m, iz_kg_m2=self.iz_kg_m2 * iz)
 
 
+def steady_turn(p: BicycleParams, vx_m_s: float, kappa_1_m: float) -> tuple[float, float, float]:
+    """(v_y, φ̇, δ) of the linear-tyre model cornering steadily on curvature κ at v_x (v̇_y =
+    φ̈ = 0): the axle forces carry m·v_x·φ̇ in the ratio b : a, each slip angle is F/C."""
+    r = vx_m_s * kappa_1_m
+    ff = p.m_kg * vx_m_s * r * p.b_m / p.wheelbase_m
+    fr = p.m_kg * vx_m_s * r * p.a_m / p.wheelbase_m
+    vy = vx_m_s * fr / p.cr_n_rad + p.b_m * r
+    return vy, r, (vy + p.a_m * r) / vx_m_s - ff / p.cf_n_rad
+
+
 @dataclass
 class BicycleState:
     """One vehicle state; x, y in the map frame."""

@@ -38,7 +38,10 @@ class PlantConfig:
 
 
 class Plant:
-    def __init__(self, cfg: PlantConfig, initial: BicycleState, speed: SpeedProfile) -> None:
+    """`delta0_rad`: the road-wheel angle (and the EPS's held target) at the start."""
+
+    def __init__(self, cfg: PlantConfig, initial: BicycleState, speed: SpeedProfile,
+                 delta0_rad: float = 0.0) -> None:
         if cfg.step_hz < 500.0:
             raise ValueError("the vehicle model needs at least 500 Hz")
         self.cfg = cfg
@@ -46,7 +49,7 @@ class Plant:
         self.speed = speed
         initial.vx_m_s = speed(0.0)
         self.bike = BicycleModel(cfg.vehicle, initial)
-        self.act = ActuatorModel(cfg.actuator)
+        self.act = ActuatorModel(cfg.actuator, delta0_rad)
         self.sensors = Sensors(cfg.noise, cfg.seed)
 
     @property

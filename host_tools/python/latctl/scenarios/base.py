@@ -79,6 +79,8 @@ class Scenario:
     criteria: Criteria
     start_offset_m: float = 0.0          # start left of the path's first point, m
     start_heading_rad: float = 0.0       # start heading relative to the path's
+    start_cornering: bool = False        # start in the steady turn of the path's first κ (a
+                                         # driver steering it; the EPS holds that angle)
     faults: tuple[FaultWindow, ...] = ()
     event: Event | None = None
     expect_no_engage_bits: int = 0       # e.g. TABLE_INVALID: never ACTIVE, this bit shown

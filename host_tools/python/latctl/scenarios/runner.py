@@ -21,7 +21,7 @@ import numpy as np
 
 from .. import traj_shm, vehicle
 from ..emulator.actuator import ActuatorParams
-from ..emulator.bicycle import BicycleParams, BicycleState
+from ..emulator.bicycle import BicycleParams, BicycleState, steady_turn
 from ..emulator.canio import NO_INJECTION, Injection, Reply, VehicleBus, repo_root
 from ..emulator.drive import COLUMNS, CanController, Recording, run_lockstep, run_realtime
 from ..emulator.plant import Mismatch, Plant, PlantConfig
@@ -90,7 +90,15 @@ def plant_config(opts: RunOptions) -> PlantConfig:
 
 
 def make_plant(sc: Scenario, opts: RunOptions, initial: BicycleState) -> Plant:
-    return Plant(plant_config(opts), initial, sc.speed)
+    cfg = plant_config(opts)
+    delta0 = 0.0
+    if sc.start_cornering:
+        kappa0 = float(sc.path().kappa[0])
+        v0 = sc.speed(0.0)
+        initial.vy_m_s, initial.yaw_rate_rad_s, delta0 = steady_turn(cfg.vehicle, v0, kappa0)
+        initial.phi_rad -= math.atan2(initial.vy_m_s, v0)  # the velocity, not the body, is
+                                                           # tangent to the path
+    return Plant(cfg, initial, sc.speed, delta0)
 
 
 def finish(sc: Scenario, mode: str, path: Path2D, rec: dict[str, np.ndarray],
