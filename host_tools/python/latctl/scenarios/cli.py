@@ -3,13 +3,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import tempfile
 from pathlib import Path
 
 from ..emulator.c_cycle import SimError
 from ..emulator.plant import Mismatch
-from . import registry, report, runner
+from . import registry, report, runner, sweep
 
 EPILOG = """\
 examples:
@@ -56,6 +57,27 @@ def _parser() -> argparse.ArgumentParser:
     pl.add_argument("dirs", nargs="+", type=Path)
     rp = sub.add_parser("report", help="the figures table of every NAME.json in the directories")
     rp.add_argument("dirs", nargs="+", type=Path)
+    sw = sub.add_parser("sweep", help="robustness sweep: random vehicles and EPSs through "
+                        "latctld's C cycle", epilog=SWEEP_EPILOG,
+                        formatter_class=argparse.RawDescriptionHelpFormatter)
+    sw.add_argument("--draws", type=int, default=16, help="number of random draws (16)")
+    sw.add_argument("--seed", type=int, default=1, help="random seed (1)")
+    sw.add_argument("--first", type=int, default=0,
+                    help="index of the first draw (draw i is the same whatever --draws is)")
+    sw.add_argument("--workers", type=int, default=os.cpu_count() or 1,
+                    help="processes (default: one per CPU)")
+    sw.add_argument("--dask", metavar="ADDRESS",
+                    help="run on the dask.distributed scheduler at ADDRESS instead")
+    sw.add_argument("--scenarios", type=lambda t: tuple(t.split(",")),
+                    default=sweep.SCENARIOS, help="comma-separated (default: "
+                    + ",".join(sweep.SCENARIOS) + ")")
+    sw.add_argument("--cases", type=lambda t: tuple(t.split(",")), default=tuple(sweep.CASES),
+                    help="nominal,mismatch (default both)")
+    sw.add_argument("--vehicle", type=Path, default=sweep.BASE_VEHICLE,
+                    help="base vehicle file: weights and defaults (tables/sedan.toml)")
+    sw.add_argument("--out", type=Path, default=Path("build/sweep"),
+                    help="directory for sweep.json, sweep.png and the draws' files")
+    sw.add_argument("--no-plot", action="store_true", help="no sweep.png")
     r = sub.add_parser("run", help="run scenarios", epilog=EPILOG,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     r.add_argument("names", nargs="*",
@@ -95,6 +117,41 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--preview", type=float, help="reference: preview_time, s")
     r.add_argument("--max-steer-rate", type=float, help="reference: controller rate limit, rad/s")
     return p
+
+
+SWEEP_EPILOG = """\
+examples:
+  latctl-scenario sweep --draws 500 --workers 2 --out build/sweep
+        500 random cars (draw i depends on --seed and i only), every scenario nominal and with
+        the model mismatch (m, iz +20 %, EPS delay +30 ms); build/sweep/sweep.{json,png}
+  latctl-scenario sweep --draws 2000 --dask tcp://scheduler:8786
+        on a dask.distributed cluster (each worker needs this checkout, built, at the same path)
+exit status: 0 no failed draw, 1 a table refused or a run diverged, 2 usage error
+"""
+
+
+def _sweep(a: argparse.Namespace) -> int:
+    unknown = [n for n in a.scenarios if n not in registry.all_scenarios()]
+    bad_cases = [c for c in a.cases if c not in sweep.CASES]
+    if unknown or bad_cases or a.draws < 1:
+        print(f"latctl-scenario sweep: unknown scenario(s)/case(s) {unknown + bad_cases} or "
+              f"--draws < 1", file=sys.stderr)
+        return 2
+    from tqdm import tqdm
+
+    out = a.out.resolve()
+    cfg = sweep.SweepConfig(scenarios=a.scenarios, cases=a.cases,
+                            base_vehicle=a.vehicle.resolve(), work_dir=out)
+    todo = sweep.draws(a.first + a.draws, a.seed)[a.first:]
+    results = sweep.execute(todo, cfg, workers=a.workers, dask_address=a.dask,
+                            progress=lambda it: tqdm(it, total=len(todo), unit="draw",
+                                                     desc="sweep"))
+    doc, path = sweep.report(results, cfg, a.seed, out)
+    print(sweep.summary_text(doc))
+    print(path)
+    if not a.no_plot:
+        print(sweep.plot(doc, out / "sweep.png"))
+    return 1 if doc["summary"]["failed_draws"] else 0
 
 
 def _list() -> int:
@@ -202,7 +259,8 @@ def _report(a: argparse.Namespace) -> int:
 
 def main(argv: list[str] | None = None) -> int:
     a = _parser().parse_args(argv)
-    return {"list": lambda _: _list(), "run": _run, "plot": _plot, "report": _report}[a.cmd](a)
+    return {"list": lambda _: _list(), "run": _run, "plot": _plot, "report": _report,
+            "sweep": _sweep}[a.cmd](a)
 
 
 if __name__ == "__main__":
