@@ -53,7 +53,7 @@ typedef struct {
 
 static lat_traj_point_t points[N_PTS];
 static latq_traj_point_t qpoints[N_PTS];
-static latq_gain_row_t qrows[1024];
+static int32_t qgains[1024 * LAT_MAX_GAINS];
 
 static void make_drive(bench_t *b, float speed)
 {
@@ -210,7 +210,7 @@ static int setup(bench_t *b, const char *veh_path, const char *table_path, vehic
     }
     b->traj = (lat_traj_t){ points, N_PTS, 0, 0, 1 };
     if (!latq_vehicle_init(b->veh, &b->qveh) ||
-        !latq_table_init(b->table, qrows, 1024, &b->qtable) ||
+        !latq_table_init(b->table, qgains, 1024 * LAT_MAX_GAINS, &b->qtable) ||
         latq_traj_init(&b->traj, qpoints, N_PTS, &b->qtraj, NULL) != LATQ_TRAJ_OK) {
         fprintf(stderr, "bench-dare: fixed-point conversion failed\n");
         return 2;

@@ -3,18 +3,33 @@
 
 #include <string.h>
 
+#include "latq_actuator.h"
 #include "latq_errors.h"
 #include "latq_feedforward.h"
 #include "latq_fixed.h"
 #include "latq_nearest.h"
 #include "latq_output.h"
 #include "latq_predict.h"
+#include "latq_target.h"
 
 #define HOLD_FLAGS (LAT_FLAG_BELOW_ENGAGE | LAT_FLAG_REVERSE | LAT_FLAG_BAD_INPUT)
 
 void latq_cycle_reset(latq_ctx_t *ctx)
 {
     memset(ctx, 0, sizeof *ctx);
+    ctx->blend_q30 = 1 << LATQ_UNIT_FRAC;
+}
+
+void latq_cycle_hold(latq_ctx_t *ctx, int32_t angle_q24)
+{
+    uint32_t sat = 0; /* an angle beyond ±8 rad is none the wheel can hold: clamped */
+    const int32_t angle_q28 = latq_sat32((int64_t)angle_q24 * 16, &sat);
+    ctx->last_delta_q24 = angle_q24;
+    for (uint32_t i = 0; i < LAT_MAX_DELAY_STATES; i++) {
+        ctx->cmd_hist_q28[i] = angle_q28;
+    }
+    ctx->act_delta_q28 = angle_q28;
+    ctx->act_pred_q28 = angle_q28;
 }
 
 /* map mm − origin mm → local metres Q16, ·2^16/1000 rounded half away from 0, in 32-bit
@@ -65,6 +80,61 @@ static void fill_errors(latq_result_t *out, const latq_errors_t *e)
     out->k_r_q28 = e->k_r_q28;
 }
 
+static bool table_usable(const latq_table_t *t, const latq_vehicle_t *veh)
+{
+    return t->n_rows != 0u &&
+           (t->method != LAT_METHOD_DARE_ACTUATOR || veh->max_fb_lat_error_q16 > 0);
+}
+
+static int32_t clamp_unit_q30(int32_t v)
+{
+    const int32_t one = 1 << LATQ_UNIT_FRAC;
+    return v > one ? one : v < 0 ? 0 : v;
+}
+
+/* The dare-actuator law (as the float core's augmented_command): fills delta_ff (δ_ss),
+ * preview_index, delta_unlimited; returns Δu in Q28. */
+static int32_t augmented_command(const latq_ctx_t *ctx, const latq_vehicle_t *veh,
+                                 const latq_table_t *table, const latq_traj_t *traj,
+                                 const latq_errors_t *err, int32_t vx_q20, int32_t delta_hat_q28,
+                                 latq_result_t *out, uint32_t *sat)
+{
+    const latq_target_t target = latq_target_compute(veh, traj, out->match_index, vx_q20,
+                                                     table->latency_q24, sat);
+    out->delta_ff_q24 = latq_narrow(target.delta_ss_q28, LATQ_ANGLE_FRAC - LATQ_DELTA_FRAC, sat);
+    out->preview_index = target.preview_index;
+    const latq_output_augmented_t x = {
+        .e = err,
+        .e_phi_ss_q29 = target.e_phi_ss_q29,
+        .e_d_max_q16 = veh->max_fb_lat_error_q16,
+        .blend_q30 = clamp_unit_q30(ctx->blend_q30),
+        .delta_hat_q28 = delta_hat_q28,
+        .delta_ss_q28 = target.delta_ss_q28,
+        .hist_q28 = ctx->cmd_hist_q28,
+        .n_delay = table->n_delay,
+    };
+    const int32_t du = latq_output_increment_q28(out->k_q24, &x, sat);
+    out->delta_unlimited_q24 = latq_narrow((int64_t)ctx->cmd_hist_q28[0] + du,
+                                           LATQ_ANGLE_FRAC - LATQ_DELTA_FRAC, sat);
+    return du;
+}
+
+/* History and estimate after the output u (Q28) is known; CARE/DARE: δ̂ follows u. */
+static void actuator_update(latq_ctx_t *ctx, const latq_table_t *table, int32_t delta_hat_q28,
+                            int32_t u_q28, uint32_t *sat)
+{
+    if (table->method == LAT_METHOD_DARE_ACTUATOR) {
+        const latq_actuator_model_t model = { table->act_phi_q30, table->act_g0_q30,
+                                              table->act_g1_q30, table->act_m };
+        ctx->act_pred_q28 = latq_actuator_next_q28(&model, delta_hat_q28, u_q28,
+                                                   ctx->cmd_hist_q28, sat);
+    } else {
+        ctx->act_pred_q28 = u_q28;
+    }
+    ctx->act_delta_q28 = delta_hat_q28;
+    latq_actuator_push(ctx->cmd_hist_q28, u_q28);
+}
+
 uint32_t latq_cycle_run(latq_ctx_t *ctx, const latq_vehicle_t *veh, const latq_table_t *table,
                         const latq_traj_t *traj, const lat_state_t *state, float dt_s,
                         latq_result_t *out)
@@ -79,13 +149,16 @@ uint32_t latq_cycle_run(latq_ctx_t *ctx, const latq_vehicle_t *veh, const latq_t
     }
     out->delta_q24 = ctx->last_delta_q24;
     out->match_index = ctx->match_index;
+    out->act_pred_q28 = ctx->act_pred_q28;
+    out->act_delta_q28 = ctx->act_pred_q28;
     q_state_t s;
-    if (veh == NULL || table == NULL || state == NULL || traj == NULL || table->n_rows == 0u ||
-        veh->max_steer_q24 <= 0 || traj->points == NULL || traj->count < 2u ||
-        !state_to_q(state, traj, &s)) {
+    if (veh == NULL || table == NULL || state == NULL || traj == NULL ||
+        !table_usable(table, veh) || veh->max_steer_q24 <= 0 || traj->points == NULL ||
+        traj->count < 2u || !state_to_q(state, traj, &s)) {
         out->flags = LAT_FLAG_BAD_INPUT;
         return out->flags;
     }
+    const bool augmented = table->method == LAT_METHOD_DARE_ACTUATOR;
     uint32_t sat = 0;
     const latq_pose_t pred = latq_predict_pose(s.pose, s.vx_q20, s.vy_q20, s.yaw_rate_q24,
                                                veh->preview_time_q24, &sat);
@@ -99,6 +172,7 @@ uint32_t latq_cycle_run(latq_ctx_t *ctx, const latq_vehicle_t *veh, const latq_t
     ctx->traj_id = traj->id;
     ctx->have_match = true;
     out->match_index = near.index;
+    out->preview_index = near.index;
     if (near.full_search) {
         flags |= LAT_FLAG_FULL_SEARCH;
     }
@@ -113,8 +187,19 @@ uint32_t latq_cycle_run(latq_ctx_t *ctx, const latq_vehicle_t *veh, const latq_t
     fill_errors(out, &err);
 
     latq_table_gain_at(table, s.vx_q20, out->k_q24);
-    out->delta_ff_q24 = latq_feedforward_q24(veh, s.vx_q20, err.k_r_q28, out->k_q24, &sat);
-    out->delta_unlimited_q24 = latq_output_command_q24(out->k_q24, &err, out->delta_ff_q24, &sat);
+    out->n_gains = table->n_gains;
+    const int32_t delta_hat = ctx->measured_valid ? ctx->measured_delta_q28 : ctx->act_pred_q28;
+    out->act_delta_q28 = delta_hat;
+
+    int32_t du_q28 = 0;
+    if (augmented) {
+        du_q28 = augmented_command(ctx, veh, table, traj, &err, s.vx_q20, delta_hat, out, &sat);
+    } else {
+        out->delta_ff_q24 = latq_feedforward(veh, s.vx_q20, err.k_r_q28, out->k_q24[LAT_E_PHI],
+                                             LATQ_DELTA_FRAC, &sat);
+        out->delta_unlimited_q24 =
+            latq_output_command_q24(out->k_q24, &err, out->delta_ff_q24, &sat);
+    }
 
     int32_t dt_q24;
     if (!latq_from_f32_i32(dt_s, LATQ_TIME_FRAC, &dt_q24) || dt_q24 <= 0) {
@@ -125,12 +210,26 @@ uint32_t latq_cycle_run(latq_ctx_t *ctx, const latq_vehicle_t *veh, const latq_t
     } else if (s.vx_q20 < veh->engage_speed_q20) {
         flags |= LAT_FLAG_BELOW_ENGAGE;
     }
+    /* the output u in Q28 for the history: the law's own, or δ (Q24) widened */
+    int32_t u_q28 = latq_sat32((int64_t)ctx->last_delta_q24 * 16, &sat);
     if ((flags & HOLD_FLAGS) == 0u) {
-        out->delta_q24 = latq_output_limit_q24(out->delta_unlimited_q24, ctx->last_delta_q24,
-                                               veh->max_steer_q24, veh->max_steer_rate_q24,
-                                               dt_q24, &flags, &sat);
-        ctx->last_delta_q24 = out->delta_q24;
+        if (augmented) {
+            u_q28 = latq_output_limit_increment_q28(du_q28, ctx->cmd_hist_q28[0],
+                                                    veh->max_steer_q24, veh->max_steer_rate_q24,
+                                                    dt_q24, &flags, &sat);
+            out->delta_q24 = latq_narrow(u_q28, LATQ_ANGLE_FRAC - LATQ_DELTA_FRAC, &sat);
+        } else {
+            out->delta_q24 = latq_output_limit_q24(out->delta_unlimited_q24,
+                                                   ctx->last_delta_q24, veh->max_steer_q24,
+                                                   veh->max_steer_rate_q24, dt_q24, &flags,
+                                                   &sat);
+            u_q28 = latq_sat32((int64_t)out->delta_q24 * 16, &sat);
+        }
+    } else if (augmented) {
+        u_q28 = ctx->cmd_hist_q28[0]; /* held: the command stays what it was, to Q28 */
     }
+    ctx->last_delta_q24 = out->delta_q24;
+    actuator_update(ctx, table, delta_hat, u_q28, &sat);
     out->flags = flags;
     out->saturations = sat;
     return flags;

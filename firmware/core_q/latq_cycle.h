@@ -12,8 +12,12 @@
 #include "latq_table.h"
 #include "latq_types.h"
 
-/** Clear what persists between cycles (no match, last δ = 0). */
+/** Clear what persists between cycles (no match, last δ, history and estimate 0, blend 1). */
 void latq_cycle_reset(latq_ctx_t *ctx);
+
+/** lat_cycle_hold in Q: the held angle (Q24 rad) becomes the last output, every command of the
+ *  history and the estimate (Q28, clamped to ±8 rad). O(LAT_MAX_DELAY_STATES). */
+void latq_cycle_hold(latq_ctx_t *ctx, int32_t angle_q24);
 
 /**
  * Run one cycle; returns the flags (also in out->flags). As lat_cycle_run, with these
@@ -26,7 +30,12 @@ void latq_cycle_reset(latq_ctx_t *ctx);
  *   zeroed) is refused like the float core's invalid vehicle or unopened table;
  * - dt_s outside (0, 128) s sets LAT_FLAG_BAD_INPUT and holds (the float core: not finite > 0);
  * - the trajectory was validated when converted, so a NaN point cannot reach the cycle;
- * - out->saturations counts the operations that saturated (latq_types.h; 0 on realistic input).
+ * - out->saturations counts the operations that saturated (latq_types.h; 0 on realistic input);
+ * - the dare-actuator law runs on Q28 angles (history, δ̂, δ_ss, Δu; latq_types.h) and its
+ *   increment starts from cmd_hist_q28[0], the last command at that precision (delta_q24 is it
+ *   rounded); a held output keeps that command; blend and measured angle are the caller's Q
+ *   values (no NaN exists there); a dare-actuator table with a vehicle whose feedback clamp is
+ *   0 is refused like an unusable table; κ_ff's walk uses the points' Q16 path length s.
  * Cost: O(LAT_NEAREST_HALF_WINDOW) in steady state, O(count) after a new trajectory id or an
  * untrusted window; three latq_sincos, two int64 divisions (local frame), one for ṡ, one for
  * the table fraction.

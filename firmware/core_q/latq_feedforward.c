@@ -3,10 +3,10 @@
 
 #include "latq_fixed.h"
 
-int32_t latq_feedforward_q24(const latq_vehicle_t *veh, int32_t vx_q20, int32_t k_r_q28,
-                             const int32_t k_q24[LAT_N_STATES], uint32_t *sat)
+int32_t latq_feedforward(const latq_vehicle_t *veh, int32_t vx_q20, int32_t k_r_q28,
+                         int32_t k3_q24, unsigned out_frac, uint32_t *sat)
 {
-    const int32_t k3 = k_q24[LAT_E_PHI];
+    const int32_t k3 = k3_q24;
     const int32_t one_q24 = 1 << LATQ_GAIN_FRAC;
     /* us_b + us_a·(k3 − 1): Q34·Q24 back by 24 */
     const int32_t g_q34 = latq_add(veh->us_b_cf_q34,
@@ -18,6 +18,5 @@ int32_t latq_feedforward_q24(const latq_vehicle_t *veh, int32_t vx_q20, int32_t 
     const int32_t b_k3_q24 = latq_mul(veh->b_q24, k3, LATQ_GAIN_FRAC, sat);
     const int32_t bracket_q24 =
         latq_sub(latq_sub(veh->wheelbase_q24, b_k3_q24, sat), understeer_q24, sat);
-    return latq_mul(k_r_q28, bracket_q24, LATQ_KAPPA_FRAC + LATQ_LENGTH_FRAC - LATQ_DELTA_FRAC,
-                    sat);
+    return latq_mul(k_r_q28, bracket_q24, LATQ_KAPPA_FRAC + LATQ_LENGTH_FRAC - out_frac, sat);
 }

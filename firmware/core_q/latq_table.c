@@ -13,24 +13,32 @@ static bool convert_segment(const lat_table_segment_t *s, latq_table_segment_t *
            latq_from_f32_i32(s->dv_m_s, LATQ_SPEED_FRAC, &q->dv_q20) && q->dv_q20 > 0;
 }
 
-bool latq_table_init(const lat_table_t *t, latq_gain_row_t *rows, uint32_t cap_rows,
+bool latq_table_init(const lat_table_t *t, int32_t *gains_q24, uint32_t cap_gains,
                      latq_table_t *out)
 {
     memset(out, 0, sizeof *out);
-    if (t == NULL || t->n_rows == 0u || t->n_rows > cap_rows) {
+    if (t == NULL || t->n_rows == 0u || t->n_gains > LAT_MAX_GAINS ||
+        (uint64_t)t->n_rows * t->n_gains > cap_gains) {
         return false;
     }
-    latq_table_t q = { .rows = rows, .n_rows = t->n_rows, .n_segments = t->n_segments };
+    latq_table_t q = { .gains_q24 = gains_q24, .n_rows = t->n_rows, .n_gains = t->n_gains,
+                       .n_delay = t->n_delay, .method = t->params.method, .act_m = t->act_m,
+                       .n_segments = t->n_segments };
     bool fits = latq_from_f32_i32(t->v_min_m_s, LATQ_SPEED_FRAC, &q.v_min_q20) &&
                 latq_from_f32_i32(t->v_max_m_s, LATQ_SPEED_FRAC, &q.v_max_q20);
+    if (fits && t->params.method == LAT_METHOD_DARE_ACTUATOR) {
+        fits = t->n_delay <= LAT_MAX_DELAY_STATES && t->act_m <= LAT_MAX_DELAY_STATES &&
+               latq_from_f32_i32(t->act_phi, LATQ_UNIT_FRAC, &q.act_phi_q30) &&
+               latq_from_f32_i32(t->act_g0, LATQ_UNIT_FRAC, &q.act_g0_q30) &&
+               latq_from_f32_i32(t->act_g1, LATQ_UNIT_FRAC, &q.act_g1_q30) &&
+               latq_from_f32_i32(t->params.actuator_delay_s + t->params.actuator_lag_s,
+                                 LATQ_TIME_FRAC, &q.latency_q24);
+    }
     for (uint32_t i = 0; fits && i < t->n_segments; i++) {
         fits = convert_segment(&t->segments[i], &q.segments[i]);
     }
-    for (uint32_t r = 0; fits && r < t->n_rows; r++) {
-        for (uint32_t i = 0; fits && i < LAT_N_STATES; i++) {
-            fits = latq_from_f32_i32(t->rows[r * LAT_N_STATES + i], LATQ_GAIN_FRAC,
-                                     &rows[r].k_q24[i]);
-        }
+    for (uint32_t i = 0; fits && i < t->n_rows * t->n_gains; i++) {
+        fits = latq_from_f32_i32(t->rows[i], LATQ_GAIN_FRAC, &gains_q24[i]);
     }
     if (!fits) {
         return false;
@@ -39,7 +47,7 @@ bool latq_table_init(const lat_table_t *t, latq_gain_row_t *rows, uint32_t cap_r
     return true;
 }
 
-void latq_table_gain_at(const latq_table_t *t, int32_t vx_q20, int32_t k_q24[LAT_N_STATES])
+void latq_table_gain_at(const latq_table_t *t, int32_t vx_q20, int32_t k_q24[LAT_MAX_GAINS])
 {
     const int32_t v = vx_q20 < t->v_min_q20 ? t->v_min_q20
                       : vx_q20 > t->v_max_q20 ? t->v_max_q20 : vx_q20;
@@ -60,11 +68,11 @@ void latq_table_gain_at(const latq_table_t *t, int32_t vx_q20, int32_t k_q24[LAT
     } else {
         frac_q30 = (int64_t)((((uint64_t)(above - cell * dv)) << 30) / dv);
     }
-    const latq_gain_row_t *lo = &t->rows[s->first_row + cell];
-    const latq_gain_row_t *hi = lo + 1;
-    for (uint32_t i = 0; i < LAT_N_STATES; i++) {
-        const int64_t span = (int64_t)hi->k_q24[i] - lo->k_q24[i];
+    const int32_t *lo = &t->gains_q24[(s->first_row + cell) * t->n_gains];
+    const int32_t *hi = lo + t->n_gains;
+    for (uint32_t i = 0; i < t->n_gains; i++) {
+        const int64_t span = (int64_t)hi[i] - lo[i];
         /* |span| < 2^32, frac ≤ 2^30: the product fits; the result lies between lo and hi */
-        k_q24[i] = (int32_t)(lo->k_q24[i] + latq_round_shift(span * frac_q30, 30));
+        k_q24[i] = (int32_t)(lo[i] + latq_round_shift(span * frac_q30, 30));
     }
 }

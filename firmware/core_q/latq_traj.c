@@ -19,6 +19,33 @@ static bool convert_point(const lat_traj_point_t *p, latq_traj_point_t *q)
            q->y_q16 > -LATQ_POS_LIMIT && q->y_q16 < LATQ_POS_LIMIT;
 }
 
+/* round(√n) for any uint64 n, bit by bit (start-up only: no division, no float) */
+static uint64_t isqrt_round(uint64_t n)
+{
+    uint64_t root = 0, rem = n, bit = (uint64_t)1 << 62;
+    while (bit > rem) {
+        bit >>= 2;
+    }
+    while (bit != 0u) {
+        if (rem >= root + bit) {
+            rem -= root + bit;
+            root = (root >> 1) + bit;
+        } else {
+            root >>= 1;
+        }
+        bit >>= 2;
+    }
+    /* now root = ⌊√n⌋ and rem = n − root²; round up when n > root² + root ((root + ½)²) */
+    return rem > root ? root + 1u : root;
+}
+
+/* the chord from a to b in Q16 m: both coordinates are inside ±2^30, so d² < 2^63 */
+static uint64_t chord_q16(const latq_traj_point_t *a, const latq_traj_point_t *b)
+{
+    const int64_t dx = (int64_t)b->x_q16 - a->x_q16, dy = (int64_t)b->y_q16 - a->y_q16;
+    return isqrt_round((uint64_t)(dx * dx) + (uint64_t)(dy * dy));
+}
+
 latq_traj_status_t latq_traj_init(const lat_traj_t *in, latq_traj_point_t *buf, uint32_t cap,
                                   latq_traj_t *out, uint32_t *bad_index)
 {
@@ -32,8 +59,14 @@ latq_traj_status_t latq_traj_init(const lat_traj_t *in, latq_traj_point_t *buf, 
     if (in->count > cap) {
         return LATQ_TRAJ_ERR_CAPACITY;
     }
+    uint64_t s_q16 = 0;
     for (uint32_t i = 0; i < in->count; i++) {
-        if (!convert_point(&in->points[i], &buf[i])) {
+        const bool ok = convert_point(&in->points[i], &buf[i]);
+        if (ok && i > 0u) {
+            s_q16 += chord_q16(&buf[i - 1u], &buf[i]);
+        }
+        buf[i].s_q16 = (uint32_t)s_q16;
+        if (!ok || s_q16 > UINT32_MAX) {
             if (bad_index != NULL) {
                 *bad_index = i;
             }

@@ -31,6 +31,14 @@
  *   vx² in the feedforward            m²/s²    16    ±32 768 (|vx| < 181 m/s)
  *   headings φ, θ, θ_r, e_φ           BAM      —     uint32, 2^32 = one turn (lsb 1.46e-9 rad);
  *                                                    wrapping is the integer overflow itself
+ *   the dare-actuator law's angles:   rad      28    ±8 rad            3.7e-9 rad
+ *     command history, δ̂, δ_ss, u,
+ *     Δu, measured angle, rate step
+ *     (finer than δ's Q24: u sums Δu every cycle, so its rounding must stay below float32's)
+ *   blend α, actuator φ, g0, g1        —       30    [0, 1]            9.3e-10
+ *   path length s of a point,          m       16    uint32, < 65 536 m
+ *     preview distance vx·(D + τ)
+ *   actuator latency D + τ            s        24    < 128 s
  *
  * Overflow: every operation whose result can leave its format saturates to the format's end
  * and counts one saturation (latq_result_t.saturations); on realistic inputs (|e_d| < 100 m,
@@ -59,6 +67,7 @@
 #define LATQ_LENGTH_FRAC 24
 #define LATQ_US_FRAC 34
 #define LATQ_VX2_FRAC 16
+#define LATQ_ANGLE_FRAC 28
 
 /** |local-frame position| < 2^30 in Q16 (16 384 m): any two differ by less than 2^31. */
 #define LATQ_POS_LIMIT ((int32_t)1 << 30)
@@ -76,6 +85,8 @@ typedef struct {
     int32_t b_q24;                /**< CoG to rear axle, m */
     int32_t us_b_cf_q34;          /**< (m/(a+b))·(b/cf), s²/m */
     int32_t us_a_cr_q34;          /**< (m/(a+b))·(a/cr), s²/m */
+    int32_t max_fb_lat_error_q16; /**< |e_d| fed back by the dare-actuator law, m (0: none
+                                       given, a dare-actuator table is then refused) */
     lat_theta_ref_t theta_ref;
 } latq_vehicle_t;
 
@@ -85,6 +96,7 @@ typedef struct {
     int32_t y_q16;      /**< north of the origin, m */
     latq_bam_t theta;   /**< path heading */
     int32_t kappa_q28;  /**< curvature, 1/m */
+    uint32_t s_q16;     /**< path length from point 0 along the chords, m */
 } latq_traj_point_t;
 
 /** A read-only view of a converted trajectory (same origin and id as the float one). */
@@ -96,25 +108,36 @@ typedef struct {
     uint32_t id;
 } latq_traj_t;
 
-/** What persists between cycles. Zero-initialise (or latq_cycle_reset) before first use. */
+/** What persists between cycles (lat_ctx_t's fields in Q). latq_cycle_reset before first use
+ *  (blend = 1); the caller sets blend and the measured angle per cycle. */
 typedef struct {
     uint32_t match_index;
     uint32_t traj_id;
     bool have_match;
-    int32_t last_delta_q24; /**< last output δ (after limits), rad */
+    int32_t last_delta_q24;     /**< last output δ (after limits), rad */
+    int32_t blend_q30;          /**< caller: α, clamped to [0, 2^30] */
+    bool measured_valid;        /**< caller: measured_delta_q28 is fresh */
+    int32_t measured_delta_q28; /**< caller: measured road-wheel angle, rad */
+    int32_t act_delta_q28;      /**< δ̂ used by the last cycle, rad */
+    int32_t act_pred_q28;       /**< the model's δ for the next cycle, rad */
+    int32_t cmd_hist_q28[LAT_MAX_DELAY_STATES]; /**< u[k−1], u[k−2], … as sent, rad */
 } latq_ctx_t;
 
 /** Everything one cycle produced, in Q formats. */
 typedef struct {
     int32_t delta_q24;           /**< output δ after limits, rad */
-    int32_t delta_unlimited_q24; /**< −K·e + δ_f before limits, rad */
-    int32_t delta_ff_q24;        /**< feedforward δ_f, rad */
+    int32_t delta_unlimited_q24; /**< −K·e + δ_f (dare-actuator: c_0 + Δu) before limits, rad */
+    int32_t delta_ff_q24;        /**< feedforward δ_f (dare-actuator: δ_ss), rad */
     int32_t e_d_q16;             /**< lateral error, m */
     int32_t e_d_dot_q20;         /**< its rate, m/s */
     int32_t e_phi_q29;           /**< heading error, rad, in [−π, π) */
     int32_t e_phi_dot_q24;       /**< its rate, rad/s */
     int32_t k_r_q28;             /**< reference curvature, 1/m */
-    int32_t k_q24[LAT_N_STATES]; /**< the K used (interpolated at vx) */
+    int32_t k_q24[LAT_MAX_GAINS]; /**< the K used (interpolated at vx), n_gains entries */
+    uint32_t n_gains;
+    uint32_t preview_index;      /**< the point δ_ff's curvature came from */
+    int32_t act_pred_q28;        /**< δ of this cycle as the model predicted it last cycle */
+    int32_t act_delta_q28;       /**< δ̂ used this cycle */
     int32_t pred_x_q16, pred_y_q16; /**< predicted pose, local frame, m */
     latq_bam_t pred_phi;
     uint32_t match_index;

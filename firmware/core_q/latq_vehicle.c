@@ -1,10 +1,23 @@
 /* latq_vehicle.c — lat_vehicle_t → latq_vehicle_t (see latq_vehicle.h). */
 #include "latq_vehicle.h"
 
+#include <math.h>
 #include <string.h>
 
 #include "lat_vehicle.h"
 #include "latq_fixed.h"
+
+/* the feedback clamp is only needed by a dare-actuator table: a missing one (not finite > 0)
+ * is stored as 0, which latq_cycle_run refuses with such a table; a value beyond Q16 does not
+ * fit */
+static bool fb_lat_error_q16(float e_max_m, int32_t *out)
+{
+    *out = 0;
+    if (!isfinite(e_max_m) || !(e_max_m > 0.0f)) {
+        return true;
+    }
+    return latq_from_f32_i32(e_max_m, LATQ_POS_FRAC, out) && *out > 0;
+}
 
 bool latq_vehicle_init(const lat_vehicle_t *veh, latq_vehicle_t *out)
 {
@@ -25,7 +38,9 @@ bool latq_vehicle_init(const lat_vehicle_t *veh, latq_vehicle_t *out)
         latq_from_f32_i32(mass_per_length * (veh->b_m / veh->cf_n_rad), LATQ_US_FRAC,
                           &q.us_b_cf_q34) &&
         latq_from_f32_i32(mass_per_length * (veh->a_m / veh->cr_n_rad), LATQ_US_FRAC,
-                          &q.us_a_cr_q34);
+                          &q.us_a_cr_q34) &&
+        q.max_steer_q24 < ((int32_t)1 << (31 - LATQ_ANGLE_FRAC + LATQ_DELTA_FRAC)) &&
+        fb_lat_error_q16(veh->max_feedback_lat_error_m, &q.max_fb_lat_error_q16);
     if (!fits) {
         return false;
     }

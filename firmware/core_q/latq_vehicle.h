@@ -13,6 +13,8 @@
  * known theta_ref) or a value does not fit its Q format (latq_types.h: e.g. max steer ≥ 8 rad,
  * a + b ≥ 128 m, |(m/(a+b))·(b/cf)| ≥ 0.125 s²/m). The understeer coefficients are computed in
  * float32 here (the only float arithmetic besides the table and trajectory conversions).
+ * max_steer must be below 8 rad (the dare-actuator law's Q28 angles); max_feedback_lat_error
+ * becomes Q16 m when it is finite > 0 and 0 (refused by a dare-actuator table) otherwise.
  * Cost O(1).
  */
 bool latq_vehicle_init(const lat_vehicle_t *veh, latq_vehicle_t *out);

@@ -29,7 +29,7 @@ static const float E_TOL[LAT_N_STATES] = { 5e-5f, 1e-4f, 1e-5f, 1e-5f };
 #define UNCOMPARED_BITS \
     ((uint32_t)(LAT_FLAG_ANGLE_LIMIT | LAT_FLAG_RATE_LIMIT | LAT_FLAG_FULL_SEARCH))
 #define MAX_POINTS 320u
-#define MAX_ROWS 128u
+#define MAX_GAINS 2048u /* ≥ n_rows·n_gains of an 8 KiB table */
 
 /* what each core produced for one vector, as floats */
 typedef struct {
@@ -74,12 +74,12 @@ static float q_to_f(int32_t v, unsigned frac) { return ldexpf((float)v, -(int)fr
 
 static bool run_fixed(const lat_table_t *table)
 {
-    static latq_gain_row_t rows[MAX_ROWS];
+    static int32_t gains[MAX_GAINS];
     static latq_traj_point_t pts[MAX_POINTS];
     latq_vehicle_t veh;
     latq_table_t qt;
     latq_traj_t traj;
-    if (!latq_vehicle_init(&arm_vehicle, &veh) || !latq_table_init(table, rows, MAX_ROWS, &qt) ||
+    if (!latq_vehicle_init(&arm_vehicle, &veh) || !latq_table_init(table, gains, MAX_GAINS, &qt) ||
         latq_traj_init(&arm_traj, pts, MAX_POINTS, &traj, NULL) != LATQ_TRAJ_OK) {
         report_text("fixed core: conversion at start-up failed\n");
         return false;

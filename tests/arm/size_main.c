@@ -28,14 +28,14 @@ int main(void)
         return 1;
     }
 #if defined(LATQ_SIZE_FIXED)
-    latq_gain_row_t *rows = (latq_gain_row_t *)size_inputs[5];
+    int32_t *gains = (int32_t *)size_inputs[5];
     latq_traj_point_t *pts = (latq_traj_point_t *)size_inputs[5];
     latq_vehicle_t qv;
     latq_table_t qt;
     latq_traj_t qtraj;
     latq_ctx_t ctx;
     latq_result_t r;
-    if (!latq_vehicle_init(veh, &qv) || !latq_table_init(&table, rows, 1024, &qt) ||
+    if (!latq_vehicle_init(veh, &qv) || !latq_table_init(&table, gains, 1024, &qt) ||
         latq_traj_init(traj, pts, 4096, &qtraj, NULL) != LATQ_TRAJ_OK) {
         return 1;
     }

@@ -14,7 +14,7 @@ static double const_gain(double v, unsigned i) { (void)v; return K[i]; }
 typedef struct {
     uint32_t words[256];
     lat_table_t ft;
-    latq_gain_row_t rows[8];
+    int32_t gains[8 * LAT_N_STATES];
     latq_table_t table;
     lat_traj_point_t fpts[N_PTS];
     latq_traj_point_t qpts[N_PTS];
@@ -30,7 +30,7 @@ static int setup(void **state)
     const test_segment_t seg[] = { { 0.01, 10.0, 6 } };
     const size_t len = test_table_build(f.words, sizeof f.words, seg, 1, const_gain);
     if (lat_table_open(&f.ft, f.words, len) != LAT_TABLE_OK ||
-        !latq_table_init(&f.ft, f.rows, 8, &f.table)) {
+        !latq_table_init(&f.ft, f.gains, 8 * LAT_N_STATES, &f.table)) {
         return -1;
     }
     const test_path_t line = { TEST_PATH_STRAIGHT, 0 };

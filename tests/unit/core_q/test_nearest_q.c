@@ -41,7 +41,7 @@ static void windowed_equals_brute_force_along_a_drive(void **state)
         const latq_nearest_t r = latq_nearest_find(&t, &ctx, x, y);
         assert_int_equal(r.index, brute_force(qpts, N, x, y));
         full += r.full_search;
-        ctx = (latq_ctx_t){ r.index, t.id, true, 0 };
+        ctx = (latq_ctx_t){ .match_index = r.index, .traj_id = t.id, .have_match = true };
     }
     assert_true(full < 2000); /* mostly windowed */
 }

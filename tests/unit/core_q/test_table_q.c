@@ -13,7 +13,7 @@ static const test_segment_t SEGS[] = { { 0.01, 0.2, 30 }, { 5.81, 0.5, 20 }, { 1
 typedef struct {
     uint32_t words[1024];
     lat_table_t f;
-    latq_gain_row_t rows[128];
+    int32_t gains[128 * LAT_N_STATES];
     latq_table_t q;
 } tables_t;
 
@@ -21,7 +21,7 @@ static void open_both(tables_t *t)
 {
     const size_t len = test_table_build(t->words, sizeof t->words, SEGS, 3, gain_fn);
     assert_int_equal(lat_table_open(&t->f, t->words, len), LAT_TABLE_OK);
-    assert_true(latq_table_init(&t->f, t->rows, 128, &t->q));
+    assert_true(latq_table_init(&t->f, t->gains, 128 * LAT_N_STATES, &t->q));
 }
 
 /* oracle: clamp, last segment starting at or below v, cell and fraction in double, over the
@@ -40,8 +40,8 @@ static double oracle(const latq_table_t *q, double v, unsigned i)
     const double u = fmax((v - q_to_double(seg->v0_q20, 20)) / q_to_double(seg->dv_q20, 20), 0.0);
     const uint32_t cell = u >= seg->n_points - 2 ? seg->n_points - 2 : (uint32_t)u;
     const double frac = fmin(u - cell, 1.0);
-    const double lo = q->rows[seg->first_row + cell].k_q24[i];
-    const double hi = q->rows[seg->first_row + cell + 1].k_q24[i];
+    const double lo = q->gains_q24[(seg->first_row + cell) * q->n_gains + i];
+    const double hi = q->gains_q24[(seg->first_row + cell + 1) * q->n_gains + i];
     return (lo + frac * (hi - lo)) / 16777216.0;
 }
 
@@ -55,8 +55,8 @@ static void lookup_matches_the_format_within_one_lsb(void **state)
         const double v = n < 1000 ? -1.0 + 0.06 * n : test_rng_uniform(&rng, -2.0, 55.0);
         int32_t vq;
         assert_true(latq_from_f32_i32((float)v, LATQ_SPEED_FRAC, &vq));
-        int32_t k[4];
-        float kf[4];
+        int32_t k[LAT_MAX_GAINS];
+        float kf[LAT_MAX_GAINS];
         latq_table_gain_at(&t.q, vq, k);
         lat_table_gain_at(&t.f, (float)q_to_double(vq, 20), kf);
         for (unsigned i = 0; i < 4; i++) {
@@ -73,14 +73,14 @@ static void boundary_speeds_use_the_upper_segment(void **state)
     (void)state;
     static tables_t t;
     open_both(&t);
-    int32_t k[4];
+    int32_t k[LAT_MAX_GAINS];
     latq_table_gain_at(&t.q, t.q.segments[1].v0_q20, k);
     for (unsigned i = 0; i < 4; i++) {
-        assert_int_equal(k[i], t.rows[t.q.segments[1].first_row].k_q24[i]);
+        assert_int_equal(k[i], t.gains[t.q.segments[1].first_row * LAT_N_STATES + i]);
     }
     latq_table_gain_at(&t.q, INT32_MAX, k); /* clamped to v_max: the last row */
     for (unsigned i = 0; i < 4; i++) {
-        assert_int_equal(k[i], t.rows[t.q.n_rows - 1].k_q24[i]);
+        assert_int_equal(k[i], t.gains[(t.q.n_rows - 1) * LAT_N_STATES + i]);
     }
 }
 
@@ -92,15 +92,15 @@ static void init_refuses_what_does_not_fit(void **state)
     static tables_t t;
     open_both(&t);
     latq_table_t q;
-    assert_false(latq_table_init(&t.f, t.rows, 10, &q)); /* capacity */
+    assert_false(latq_table_init(&t.f, t.gains, 10 * LAT_N_STATES, &q)); /* capacity */
     assert_int_equal(q.n_rows, 0);
     static uint32_t words[512];
     const size_t len = test_table_build(words, sizeof words, SEGS, 1, big_gain);
     lat_table_t f;
     assert_int_equal(lat_table_open(&f, words, len), LAT_TABLE_OK);
-    assert_false(latq_table_init(&f, t.rows, 128, &q)); /* |k| ≥ 128 */
+    assert_false(latq_table_init(&f, t.gains, 128 * LAT_N_STATES, &q)); /* |k| ≥ 128 */
     const lat_table_t closed = { 0 };
-    assert_false(latq_table_init(&closed, t.rows, 128, &q));
+    assert_false(latq_table_init(&closed, t.gains, 128 * LAT_N_STATES, &q));
 }
 
 int run_table_q_tests(void)
