@@ -184,12 +184,16 @@ bool table_source_load(const char *spec, table_source_t *out, char *err, size_t 
         if (ok && !is_table_file) {
             ok = load_slots(out, spec, err, err_len);
             if (!ok && S_ISREG(st.st_mode)) {
-                /* a table file with a damaged start would otherwise read as a bad slot image */
+                /* a table file with a damaged start would otherwise read as a bad slot image;
+                 * the slot reason without its "SPEC: " prefix, so a long path fits once */
                 char as_image[256];
                 (void)snprintf(as_image, sizeof as_image, "%s", err);
+                const size_t n = strlen(spec);
+                const bool prefixed = strncmp(as_image, spec, n) == 0 && as_image[n] == ':' &&
+                                      as_image[n + 1u] == ' ';
                 (void)snprintf(err, err_len,
                                "%s: not a gain table (no \"%s\" magic) nor a slot image (%s)", spec,
-                               LAT_TABLE_MAGIC, as_image);
+                               LAT_TABLE_MAGIC, prefixed ? &as_image[n + 2u] : as_image);
             }
         }
     }
