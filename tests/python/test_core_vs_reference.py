@@ -414,3 +414,264 @@ def test_sequential_drive_windowed_search_and_limits(tmp_path, name, capsys):
               f"; full searches {full}, rate-limited {limited}, held {held}")
     assert full <= 0.02 * len(rows)  # the window answered almost every cycle
     assert limited > 0  # the start offset needs the limit
+
+
+# ---------------------------------------------------------------- the dare-actuator cycle
+#
+# Tables made by the test itself (augmented_tables: scipy's DARE of the spec's augmented model,
+# written in format v2), the C through build/bin/latq-compare (its float-core columns; it takes
+# the caller's per-cycle blend, measured angle and hold as extra CSV columns), the reference
+# (latctl.reference.cycle) driven in lock-step on its own context: history and estimate must
+# evolve alike. Per row the bound is the float32 error of that cycle's own arithmetic (C·u of
+# every magnitude that enters, as above) plus what the carried state already differs by (the
+# history and the estimate the two cores hold, measured on the previous rows) through the gains
+# that read it: a difference may be carried, never amplified beyond the law's own linear map.
+
+import copy  # noqa: E402
+
+import augmented_tables as at  # noqa: E402
+
+COMPARE = ROOT / "build" / "bin" / "latq-compare"
+AUG_COLUMNS = ("delta,delta_ff,e_d,e_d_dot,e_phi,e_phi_dot,k_r,k1,k2,k3,k4,index,flags,"
+               "delta_unlimited,preview_index,act_pred,act_delta,n_gains").split(",") + \
+    [f"k{i}" for i in range(5, 22)]
+SEDAN_V2 = ROOT / "tables" / "sedan.toml"
+
+
+def run_compare(vehicle_toml: Path, table: Path, traj_csv: Path, rows: list[tuple],
+                independent: bool = False) -> dict:
+    """rows: (state, blend, measured or nan, hold or nan); the float core's columns by name."""
+    lines = ["x,y,phi,vx,vy,yaw_rate,blend,measured,hold"]
+    for st, blend, measured, hold in rows:
+        lines.append(f"{st.x_mm / 1000:.3f},{st.y_mm / 1000:.3f},{st.phi:.9g},{st.vx:.9g},"
+                     f"{st.vy:.9g},{st.yaw_rate:.9g},{blend:.9g},{measured:.9g},{hold:.9g}")
+    cmd = [str(require(COMPARE)), "--vehicle", str(vehicle_toml), "--table", str(table),
+           "--traj", str(traj_csv)] + (["--independent"] if independent else [])
+    out = subprocess.run(cmd, input="\n".join(lines) + "\n", capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    header = out.stdout.splitlines()[0].split(",")
+    assert header[:len(AUG_COLUMNS)] == AUG_COLUMNS
+    data = np.loadtxt(io.StringIO(out.stdout), delimiter=",", skiprows=1, ndmin=2)
+    assert len(data) == len(rows)
+    return {name: data[:, i] for i, name in enumerate(header)}
+
+
+@dataclass
+class AugWorst:
+    abs_err: dict
+    ratio: dict
+    rows: int = 0
+    ties: int = 0
+    rate_limited: int = 0
+    clamped: int = 0  # |e_d| beyond the feedback clamp
+    measured: int = 0
+
+    @classmethod
+    def new(cls) -> "AugWorst":
+        names = ["delta", "delta_unlimited", "delta_ff", "act_pred", "k", "e"]
+        return cls({n: 0.0 for n in names}, {n: 0.0 for n in names})
+
+    def add(self, name: str, err: float, tol: float) -> None:
+        assert err <= tol, f"{name}: |C − reference| {err:.3e} > bound {tol:.3e}"
+        self.abs_err[name] = max(self.abs_err[name], err)
+        self.ratio[name] = max(self.ratio[name], err / tol if tol > 0 else 0.0)
+
+    def report(self, title: str) -> str:
+        parts = [f"{n} {self.abs_err[n]:.2e} ({self.ratio[n]:.2f} of bound)" for n in self.abs_err]
+        return (f"{title}: {self.rows} rows ({self.rate_limited} rate-limited, {self.clamped} "
+                f"e_d-clamped, {self.measured} measured), {self.ties} float32 ties; worst "
+                + ", ".join(parts))
+
+
+def _e_tolerance(r: ref.Result, st: ref.State, traj: ref.Trajectory) -> np.ndarray:
+    """The first-order float32 bound of the errors, as tolerances() above."""
+    px, py, pphi = r.pred
+    xr, yr, th, kap = traj.points[r.match_index]
+    kap = abs(kap)
+    V = abs(st.vx) + abs(st.vy)
+    x0 = (st.x_mm - traj.origin_x_mm) / 1000.0
+    y0 = (st.y_mm - traj.origin_y_mm) / 1000.0
+    mag = abs(x0) + abs(y0) + abs(px - x0) + abs(py - y0) + abs(xr) + abs(yr)
+    d = abs(px - xr) + abs(py - yr)
+    t_ed = C * U * (mag + d)
+    t_th = C * U * (abs(th) + kap * abs(r.e_s)) + kap * t_ed
+    t_ephi = C * U * (abs(pphi) + abs(th) + kap * abs(r.e_s)) + t_th
+    t_eddot = C * U * V + V * t_ephi
+    den = max(1.0 - traj.points[r.match_index, 3] * r.e[0], ref.MIN_DENOM)
+    sdot = V / den
+    t_sdot = sdot * (C * U + t_ephi) + sdot / den * (kap * t_ed + C * U)
+    t_ephidot = C * U * (abs(st.yaw_rate) + kap * sdot) + kap * t_sdot
+    return np.array([t_ed, t_eddot, t_ephi, t_ephidot])
+
+
+def compare_augmented(cols: dict, rows: list[tuple], vf, table: at.Table, traj: ref.Trajectory,
+                      independent: bool, worst: AugWorst) -> None:
+    """Every C row against the reference run on its own context (see the section comment)."""
+    ctx = ref.Context()
+    sent = [0.0] * ref.MAX_DELAY_STATES  # |C − reference| of the commands in the history
+    t_pred = 0.0  # bound of |C − reference| of the estimate predicted for this cycle
+    for n, (st, blend, measured, hold) in enumerate(rows):
+        if independent:
+            ctx, sent, t_pred = ref.Context(), [0.0] * ref.MAX_DELAY_STATES, 0.0
+        if not math.isnan(hold):
+            ref.hold(ctx, float(np.float32(hold)))
+            sent, t_pred = [0.0] * ref.MAX_DELAY_STATES, 0.0
+        ctx.blend = blend
+        ctx.measured = None if math.isnan(measured) else float(np.float32(measured))
+        c = {k: v[n] for k, v in cols.items()}
+        where = f"row {n}: {st}, blend {blend}, measured {measured}, hold {hold}\nC {c}"
+        before = copy.deepcopy(ctx)
+        r = ref.cycle(ctx, vf, table.gain_at, traj, st, DT)
+        if r.flags == ref.FLAG_BAD_INPUT:  # refused before anything ran: nothing changes
+            assert int(c["flags"]) == ref.FLAG_BAD_INPUT, where
+            continue
+        # the prediction made last cycle, and δ̂ (it, or the measured angle both were given)
+        worst.add("act_pred", abs(c["act_pred"] - r.act_pred), t_pred + C * U * abs(r.act_pred))
+        d_act = abs(c["act_delta"] - r.act_delta)
+        assert d_act <= t_pred + C * U * abs(r.act_delta), where
+        if int(c["index"]) != r.match_index or int(c["preview_index"]) != r.preview_index:
+            # the C's float32 search or walk sat on the other side of a boundary: allowed only
+            # within rounding; then the rest is compared at the C's points
+            d2 = ref.squared_distances(traj.points, *r.pred[:2])
+            assert abs(d2[int(c["index"])] - d2[r.match_index]) <= \
+                1e-5 * (1.0 + d2[r.match_index]), where
+            j, target = int(c["preview_index"]), st.vx * (vf.actuator_delay + vf.actuator_lag)
+            walk = np.concatenate([[0.0], np.cumsum(np.hypot(
+                np.diff(traj.points[int(c["index"]):, 0]), np.diff(traj.points[int(c["index"]):, 1])))])
+            k = j - int(c["index"])
+            assert j == len(traj.points) - 1 or abs(walk[k] - target) <= 1e-5 * (1 + target) \
+                or (k > 0 and abs(walk[k - 1] - target) <= 1e-5 * (1 + target)), where
+            ctx = copy.deepcopy(before)
+            r = ref.cycle(ctx, vf, table.gain_at, traj, st, DT, force_index=int(c["index"]),
+                          force_preview=j)
+            worst.ties += 1
+        mask = ~(ref.FLAG_FULL_SEARCH | ref.FLAG_ANGLE_LIMIT | ref.FLAG_RATE_LIMIT)
+        assert int(c["flags"]) & mask == r.flags & mask, where
+        assert int(c["n_gains"]) == len(r.k), where
+        ck = np.array([c[f"k{i}"] for i in range(1, len(r.k) + 1)])
+        t_k = C * U * (np.abs(r.k) + np.max(np.abs(np.diff(table.rows, axis=0)), axis=0) *
+                       (1 + 2 * abs(st.vx) / table.dv))
+        i = int(np.argmax(np.abs(ck - r.k) / t_k))
+        worst.add("k", abs(ck[i] - r.k[i]), t_k[i])
+        t_e = _e_tolerance(r, st, traj)
+        de = np.abs(np.array([c["e_d"], c["e_d_dot"], c["e_phi"], c["e_phi_dot"]]) - r.e)
+        de[2] = min(de[2], abs(de[2] - 2 * math.pi))
+        i = int(np.argmax(de / t_e))
+        worst.add("e", de[i], t_e[i])
+        # δ_ss = κ_ff·[L − (m·vx²/L)·(b/cf − a/cr)]: a handful of float32 roundings of terms
+        # that may nearly cancel, so bounded by their magnitudes
+        ch = vf.chassis
+        L = ch.a + ch.b
+        t_ff = C * U * 2 * abs(traj.points[r.preview_index, 3]) * (
+            L + ch.m * st.vx ** 2 / L * (ch.b / abs(ch.cf) + ch.a / abs(ch.cr)))
+        worst.add("delta_ff", abs(c["delta_ff"] - r.delta_ff), t_ff)
+        # Δu = −K·x̃: the rounding of each term, its inputs' bounds, and the carried state
+        alpha = min(max(blend, 0.0), 1.0)
+        emax = vf.max_feedback_lat_error
+        x_e = np.array([min(max(r.e[0], -emax), emax), r.e[1], r.e[2] - r.e_phi_ss,
+                        r.e[3]]) * alpha
+        nd = len(r.k) - 5
+        x_a = np.concatenate([[r.act_delta], before.hist[:nd]]) - r.delta_ff
+        t_xe = alpha * t_e + C * U * (np.abs(x_e) + [0, 0, abs(r.e_phi_ss), 0])
+        t_xa = np.concatenate([[d_act], sent[:nd]]) + t_ff + C * U * (np.abs(x_a) + abs(r.delta_ff))
+        x, t_x = np.concatenate([x_e, x_a]), np.concatenate([t_xe, t_xa])
+        t_du = float(np.abs(r.k) @ t_x + np.abs(x) @ t_k + C * U * np.abs(r.k * x).sum())
+        t_delta = t_du + sent[0] + C * U * (abs(before.last_delta) + vf.max_steer_rate * DT +
+                                             vf.max_steer)
+        worst.add("delta_unlimited", abs(c["delta_unlimited"] - r.delta_unlimited), t_delta)
+        if (int(c["flags"]) ^ r.flags) & (ref.FLAG_ANGLE_LIMIT | ref.FLAG_RATE_LIMIT):
+            # a limit acted in one and not the other: only where Δu or u sits on its edge
+            du = r.delta_unlimited - before.last_delta
+            edge = min(abs(abs(du) - vf.max_steer_rate * DT), abs(abs(r.delta) - vf.max_steer))
+            assert edge <= t_delta, f"{where}\na limit flag differs {edge:.3e} from its edge"
+        err = abs(c["delta"] - r.delta)
+        worst.add("delta", err, t_delta)
+        sent = [err] + sent[:-1]
+        # next cycle's estimate φ·δ̂ + g0·u[k−m] + g1·u[k−m−1] (φ + g0 + g1 = 1, float32
+        # coefficients): at most the largest difference it reads, plus its own roundings
+        values = [abs(r.act_delta), abs(r.delta)] + [abs(h) for h in before.hist]
+        t_pred = max([d_act] + sent) + C * U * 3 * max(values)
+        worst.rows += 1
+        worst.rate_limited += bool(r.flags & ref.FLAG_RATE_LIMIT)
+        worst.clamped += abs(r.e[0]) > emax and alpha > 0
+        worst.measured += before.measured is not None
+
+
+AUG_VEHICLES = {
+    # name: (vehicle with its EPS, controller keys)
+    "sedan-30ms": (at.Vehicle(1.015, 1.895, -110000.0, -110000.0, 1412.0, 1536.7, 0.03, 0.1),
+                   dict(preview_time=0.0, theta_ref="seed")),
+    "light-35ms-arc-preview": (at.Vehicle(1.156, 1.423, -129700.0, -105400.0, 1093.0, 1792.0,
+                                          0.035, 0.15), dict(preview_time=0.08, theta_ref="seed")),
+    "heavy-160ms-fast-eps": (at.Vehicle(1.6, 1.2, -180000.0, -70000.0, 2400.0, 4300.0, 0.16,
+                                        0.005), dict(preview_time=0.0, theta_ref="apollo")),
+    "no-delay-slow-eps": (at.Vehicle(1.3, 1.5, -65000.0, -150000.0, 1700.0, 2500.0, 0.0, 2.0),
+                          dict(preview_time=0.0, theta_ref="seed")),
+    "sub-period-delay": (at.Vehicle(1.2, 1.6, -90000.0, -95000.0, 1500.0, 2200.0, 0.004, 0.05),
+                         dict(preview_time=0.03, theta_ref="seed")),
+}
+AUG_LIMITS = dict(max_steer=0.6, max_steer_rate=0.4, engage_speed=0.3, max_feedback_lat_error=0.3)
+
+
+def augmented_setup(tmp_path: Path, name: str):
+    v, keys = AUG_VEHICLES[name]
+    ts = 0.01
+    table_path = tmp_path / f"{name}.bin"
+    table = at.write(table_path, v, ts, [1.0, 0.0, 1.0, 0.0], 0.1)
+    toml = at.vehicle_toml(SEDAN_V2, tmp_path / f"{name}.toml", v, ts, **keys, **AUG_LIMITS)
+    vf = at.controller_view(v, ts, **keys, **AUG_LIMITS)
+    return toml, table_path, table, vf
+
+
+def caller_inputs(states: list[ref.State], rng: np.random.Generator, seq: int) -> list[tuple]:
+    """What an app would set per cycle: the engage blend ramping in over the first second of
+    each `seq`-cycle stretch, a measured angle on some cycles, a hold (not steering) now and
+    then at the angle the wheel is at."""
+    out = []
+    for k, st in enumerate(states):
+        phase = k % seq
+        blend = min(phase / 100.0, 1.0) if rng.random() > 0.02 else rng.uniform(-0.5, 1.5)
+        measured = rng.normal(0.0, 0.05) if rng.random() < 0.15 else math.nan
+        hold = rng.normal(0.0, 0.1) if phase == 0 or rng.random() < 0.005 else math.nan
+        out.append((st, blend, measured, hold))
+    return out
+
+
+AUG_PATHS = {
+    "circle60": lambda: paths.circle(60.0, 0.5, turns=0.9),
+    "iso-dlc": lambda: paths.iso_double_lane_change(0.5),
+    "s-curve": lambda: paths.s_curve(30.0, ds=1.0),
+    "highway-dlc": lambda: paths.highway_double_lane_change(30.0, 2.5, ds=0.5),
+}
+
+
+@pytest.mark.parametrize("name", sorted(AUG_VEHICLES))
+def test_dare_actuator_core_matches_reference(tmp_path, name, capsys):
+    """Multi-cycle drives (history and estimate carried) and independent random states, over
+    four paths far from the map origin, five vehicle/EPS designs (delay 0 … 160 ms, lag 5 ms …
+    2 s, a sub-period delay, arc prediction on and off, both θ_r modes)."""
+    from latctl import fixed_vectors as fv
+
+    toml, table_path, table, vf = augmented_setup(tmp_path, name)
+    rng = np.random.default_rng(zlib_seed(name))
+    worst = AugWorst.new()
+    for pname, make in AUG_PATHS.items():
+        mp = fv.far_away(make())
+        traj_csv = tmp_path / f"{pname}.csv"
+        write_traj(traj_csv, mp)
+        traj = ref.Trajectory.from_map(mp)
+        drive_rows = caller_inputs([s for _ in range(2) for s in fv.drive_states(mp, rng, 300, DT)],
+                                   rng, 300)
+        jump_rows = caller_inputs(fv.random_states(mp, rng, 250), rng, 10**9)
+        for rows, independent in ((drive_rows, False), (jump_rows, True)):
+            cols = run_compare(toml, table_path, traj_csv, rows, independent)
+            compare_augmented(cols, rows, vf, table, traj, independent, worst)
+    with capsys.disabled():
+        print("\n" + worst.report(f"dare-actuator {name}"))
+    assert worst.rows >= 4 * (600 + 250) - 40
+    assert min(worst.rate_limited, worst.clamped, worst.measured) > 100
+
+
+def zlib_seed(text: str) -> int:
+    import zlib
+    return zlib.crc32(text.encode())
