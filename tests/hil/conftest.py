@@ -4,6 +4,10 @@ minute, so it is paid once.
 
 The results directory is build/hil/ (kept after the run: NAME.json, .csv, .trace.csv,
 .latctld.log, and NAME.png made on the host afterwards).
+
+A second boot (fixture vcan_draws) runs three of the robustness sweep's random cars through
+latctld on vcan, each with its own vehicle file and table and the sweep's model mismatch, in
+build/hil/draws/NNNN/: test_scenarios.py compares them with the in-process C cycle.
 """
 from __future__ import annotations
 
@@ -23,7 +27,7 @@ VM_TIMEOUT_S = 1500
 # plus one driving scenario in real time, so the timer trigger and a wall-clock vehicle are
 # covered too
 DRIVING = ["straight-offset", "circle-r50", "iso-dlc-60", "highway-dlc-100", "highway-dlc-120",
-           "s-curve", "speed-ramp", "creep"]
+           "s-curve", "speed-ramp", "creep", "circle-engage", "straight-offset-30"]
 REALTIME_DRIVING = ["s-curve"]
 REALTIME_HZ = 20  # what the Python emulator keeps in the TCG VM (a slipped run is repeated)
 FAULTS = ["fault-pose-stop", "fault-bad-checksum", "fault-frozen-counter", "fault-speed-range",
@@ -57,3 +61,43 @@ def load_result(out: Path, name: str) -> dict:
     path = out / f"{name}.json"
     assert path.exists(), f"{name}: no result (see {out / 'vm-run.log'})"
     return json.loads(path.read_text())
+
+
+# the first three draws of `make sweep` (seed 1), in the sweep's mismatch case
+VCAN_DRAW_SEED = 1
+VCAN_DRAWS = (0, 1, 2)
+VCAN_DRAW_SCENARIO = "highway-dlc-100"
+DRAWS_OUT = OUT / "draws"
+
+
+def draw_dir(index: int) -> Path:
+    return DRAWS_OUT / f"{index:04d}"
+
+
+@pytest.fixture(scope="session")
+def vcan_draws() -> Path:
+    """Vehicle file + table of each draw made on the host (latctl-table gen), then one VM boot
+    runs VCAN_DRAW_SCENARIO for each through latctld, lock-step, with the mismatch plant."""
+    from latctl.scenarios import sweep, vehicles
+
+    m = sweep.MISMATCH
+    runs = []
+    for d in sweep.draws(max(VCAN_DRAWS) + 1, VCAN_DRAW_SEED):
+        if d.index not in VCAN_DRAWS:
+            continue
+        out = draw_dir(d.index)
+        for old in out.glob("*.json"):
+            old.unlink()
+        vf = vehicles.write_variant(sweep.BASE_VEHICLE, out / "vehicle.toml", d.vehicle_values())
+        ok, msg = vehicles.make_table(vf, out / "table.bin")
+        assert ok, f"draw {d.index}: latctl-table gen refused: {msg}"
+        runs.append(f"{SCENARIO_CLI} run {VCAN_DRAW_SCENARIO} --vehicle {vf} "
+                    f"--table {out / 'table.bin'} --plant-m {m.m!r} --plant-iz {m.iz!r} "
+                    f"--plant-extra-delay-ms {m.extra_delay_s * 1000.0!r} --no-plot --out {out}")
+    # each run's own status is in its JSON (1 = a criterion failed); `true` keeps the boot's
+    proc = subprocess.run([str(VCAN_RUN), "--timeout", str(VM_TIMEOUT_S), "--", "bash", "-c",
+                           "; ".join(runs + ["true"])],
+                          cwd=REPO, capture_output=True, text=True, timeout=VM_TIMEOUT_S + 120)
+    (DRAWS_OUT / "vm-run.log").write_text(proc.stdout + proc.stderr)
+    assert proc.returncode == 0, f"VM run failed ({proc.returncode}):\n{proc.stderr[-3000:]}"
+    return DRAWS_OUT
