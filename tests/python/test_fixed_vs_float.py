@@ -49,7 +49,8 @@ DT = float(np.float32(0.01))
 DELTA_BOUND = 5e-5  # rad
 LIMIT_BITS = ref.FLAG_ANGLE_LIMIT | ref.FLAG_RATE_LIMIT
 COLUMNS = ("delta,delta_ff,e_d,e_d_dot,e_phi,e_phi_dot,k_r,k1,k2,k3,k4,index,flags,"
-           "delta_unlimited").split(",")
+           "delta_unlimited,preview_index,act_pred,act_delta,n_gains").split(",") + \
+    [f"k{i}" for i in range(5, 22)]
 
 
 def require(path: Path) -> Path:
@@ -221,3 +222,65 @@ def test_far_and_extreme_inputs_are_refused_not_saturated(tmp_path: Path) -> Non
         assert int(cols["q_flags"][n]) == ref.FLAG_BAD_INPUT
         assert cols["q_delta"][n] == cols["q_delta"][0]
         assert not int(cols["flags"][n]) & ref.FLAG_BAD_INPUT
+
+
+# ---------------------------------------------------------------- the dare-actuator cycle
+#
+# Both cores on the test's own dare-actuator tables (augmented_tables, as in
+# test_core_vs_reference) over multi-cycle drives with the caller's blend, measured angle and
+# holds: the fixed core's history and estimate (Q28) must stay with the float core's over the
+# whole sequence, δ within DELTA_BOUND of both the float core and the float64 reference, the
+# estimate within it too, same flags, no saturation.
+
+from test_core_vs_reference import (AUG_PATHS, AUG_VEHICLES, augmented_setup,  # noqa: E402
+                                    caller_inputs, run_compare as run_compare_extended,
+                                    zlib_seed)
+
+
+@pytest.mark.parametrize("name", sorted(AUG_VEHICLES))
+def test_fixed_matches_float_dare_actuator(tmp_path: Path, name: str) -> None:
+    import copy
+    import math
+
+    toml, table_path, table, vf = augmented_setup(tmp_path, name)
+    rng = np.random.default_rng(zlib_seed("fixed " + name))
+    worst = {"delta": 0.0, "delta_unlimited": 0.0, "delta_ff": 0.0, "act_pred": 0.0}
+    ties = n_rows = 0
+    for pname, make in AUG_PATHS.items():
+        pts = fv.far_away(make())
+        traj_csv = tmp_path / f"{pname}.csv"
+        write_traj(traj_csv, pts)
+        traj = ref.Trajectory.from_map(pts)
+        rows = caller_inputs([s for _ in range(2) for s in fv.drive_states(pts, rng, 300, DT)],
+                             rng, 300)
+        cols = run_compare_extended(toml, table_path, traj_csv, rows)
+        assert np.all(cols["saturations"] == 0), f"{name} {pname}: the fixed core saturated"
+        ctx = ref.Context()
+        for n, (st, blend, measured, hold) in enumerate(rows):
+            if not math.isnan(hold):
+                ref.hold(ctx, float(np.float32(hold)))
+            ctx.blend = blend
+            ctx.measured = None if math.isnan(measured) else float(np.float32(measured))
+            before = copy.deepcopy(ctx)
+            r = ref.cycle(ctx, vf, table.gain_at, traj, st, DT)
+            where = f"{name} {pname} row {n}: {st}"
+            if int(cols["index"][n]) != int(cols["q_index"][n]) or \
+                    int(cols["preview_index"][n]) != int(cols["q_preview_index"][n]):
+                ties += 1  # a near-tie split the cores: this row's δ is not comparable
+                ctx = before
+                ref.cycle(ctx, vf, table.gain_at, traj, st, DT,
+                          force_index=int(cols["q_index"][n]),
+                          force_preview=int(cols["q_preview_index"][n]))
+                continue
+            f_flags, q_flags = int(cols["flags"][n]), int(cols["q_flags"][n])
+            assert f_flags & ~LIMIT_BITS == q_flags & ~LIMIT_BITS, where
+            for col, r_val in (("delta", r.delta), ("delta_unlimited", r.delta_unlimited),
+                               ("delta_ff", r.delta_ff), ("act_pred", r.act_pred)):
+                d_q, d_f = cols["q_" + col][n], cols[col][n]
+                assert abs(d_q - d_f) <= DELTA_BOUND, f"{where}: {col} fixed {d_q} float {d_f}"
+                assert abs(d_q - r_val) <= DELTA_BOUND, f"{where}: {col} fixed {d_q} ref {r_val}"
+                worst[col] = max(worst[col], abs(d_q - d_f))
+            n_rows += 1
+    assert ties <= n_rows // 100, f"{name}: {ties} index ties in {n_rows} rows"
+    print(f"{name}: {n_rows} cycles, worst |fixed − float| " +
+          ", ".join(f"{k} {v:.2e}" for k, v in worst.items()))
