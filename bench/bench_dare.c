@@ -149,7 +149,7 @@ static void time_speed(bench_t *b, float v, int first)
     (void)dare_tustin_model(b->veh, v, b->ts, &m);
     const dare_gain_t cap = dare_solve(&m, b->q, b->r, CAP_TOL, CAP_ITER);
     const dare_gain_t conv = dare_solve(&m, b->q, b->r, CONV_TOL, CONV_MAX);
-    float kt[LAT_N_STATES];
+    float kt[LAT_MAX_GAINS];
     lat_table_gain_at(b->table, v, kt);
     const double ktab[LAT_N_STATES] = { kt[0], kt[1], kt[2], kt[3] };
     double steer_cap, steer_tab;
@@ -198,10 +198,11 @@ static int setup(bench_t *b, const char *veh_path, const char *table_path, vehic
     }
     b->veh = &vf->vehicle;
     b->table = &src->table;
+    /* the online solve is the 4-state DARE: it takes the table's first weight row */
     for (int i = 0; i < LAT_N_STATES; i++) {
-        b->q[i] = (double)src->table.params.q[i];
+        b->q[i] = (double)src->table.params.q[0][i];
     }
-    b->r = (double)src->table.params.r;
+    b->r = (double)src->table.params.r[0];
     b->ts = (double)src->table.params.ts_s;
     for (uint32_t i = 0; i < N_PTS; i++) {
         double y, th, kap;
