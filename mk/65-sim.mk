@@ -40,6 +40,6 @@ test-sweep: $(DEPS_STAMP)
 	    $(VENV)/bin/pytest -q tests/python/test_sweep.py
 
 BINS += $(SIM_LIB)
-HELP_LINES += $(SIM_LIB):latctld's-frame-trigger-cycle-in-process-(ctypes) \
+HELP_LINES += $(SIM_LIB):the-latctld-frame-trigger-cycle-in-process-(ctypes) \
               sweep:robustness-sweep,-SWEEP_DRAWS-random-vehicles+EPS,-report-in-build/sweep/ \
-              test-sweep:the-sweep's-tests-alone
+              test-sweep:the-sweep-tests-alone
