@@ -51,3 +51,104 @@ test-tidy: $(CAN_GEN_SRC) $(CAN_GEN_HDRS) $(LCM_GEN_C) .clang-tidy
 TESTS += test-misra test-tidy
 HELP_LINES += test-misra:MISRA-C:2012-(cppcheck)-against-tests/verify/misra-deviations.txt \
               test-tidy:clang-tidy-bugprone+cert-against-tests/verify/tidy-suppressions.txt
+
+# ---- coverage (gcov + gcovr) ------------------------------------------------------------------
+# A copy of the tree (tracked and new files, as they are now) is built with --coverage at -O0 and
+# every suite of COVERAGE_SUITES runs in it unchanged: the Python tests find their programs under
+# the copy's build/, and latctld inside the VM writes its .gcda files straight into the copy (the
+# VM mounts the host's root over 9p at the same paths, so no GCOV_PREFIX is needed). A suite that
+# fails is named and fails the target, after the report is written. Suites that start a VM take
+# /tmp/latctl-vm.lock (one VM at a time on this machine). PYTHONPATH points every suite at the
+# copy's own latctl package; the VM's kernel cache is the checkout's (VCAN_RUN_CACHE).
+COVERAGE_DIR := $(BUILD)/coverage
+COVERAGE_TREE := $(COVERAGE_DIR)/tree
+COVERAGE_GATE ?= 1
+COVERAGE_SUITES ?= test-unit-core test-unit-core-q test-unit-config test-unit-can test-unit-app \
+                   test-unit-daemon test-unit-flash test-python test-hil test-hil-flash test-replay
+COVERAGE_VM_SUITES := test-python test-hil test-hil-flash test-replay test-vcan test-robustness
+COVERAGE_VM_LOCK := flock /tmp/latctl-vm.lock
+COVERAGE_CFLAGS := $(filter-out -O2,$(CFLAGS)) -O0 --coverage
+COVERAGE_CXXFLAGS := $(CXXFLAGS) --coverage
+COVERAGE_MAKE = env PYTHONPATH=$(CURDIR)/$(COVERAGE_TREE)/host_tools/python \
+                VCAN_RUN_CACHE=$${VCAN_RUN_CACHE:-$(CURDIR)/.cache/vcan-vm} $(MAKE) --no-print-directory \
+                -C $(COVERAGE_TREE) CFLAGS='$(COVERAGE_CFLAGS)' CXXFLAGS='$(COVERAGE_CXXFLAGS)'
+GCOVR := gcovr
+GCOVR_FLAGS = --root $(CURDIR)/$(COVERAGE_TREE) --filter $(CURDIR)/$(COVERAGE_TREE)/$(VERIFY_FIRMWARE_ROOT)/ \
+              --exclude-unreachable-branches --exclude-throw-branches -j 2
+
+.PHONY: coverage-tree coverage-run coverage-gate test-coverage coverage-report
+coverage-tree:
+	@rm -rf $(COVERAGE_TREE) && mkdir -p $(COVERAGE_TREE)/$(BUILD)
+	@git ls-files -co --exclude-standard -z | tar --null --ignore-failed-read -T - -cf - 2>/dev/null \
+	    | tar -x -C $(COVERAGE_TREE)
+	@ln -s $(CURDIR)/$(VENV) $(COVERAGE_TREE)/$(VENV)
+	@touch $(COVERAGE_TREE)/$(DEPS_STAMP)
+
+coverage-run: $(DEPS_STAMP) coverage-tree
+	@set -o pipefail; failed=""; \
+	nice -n 10 $(COVERAGE_MAKE) -j2 all \
+	    > $(COVERAGE_DIR)/build.log 2>&1 || { tail -30 $(COVERAGE_DIR)/build.log; exit 1; }; \
+	for t in $(COVERAGE_SUITES); do \
+	    lock=""; case " $(COVERAGE_VM_SUITES) " in *" $$t "*) lock="$(COVERAGE_VM_LOCK)";; esac; \
+	    echo "-- coverage: $$t"; \
+	    $$lock nice -n 10 $(COVERAGE_MAKE) $$t \
+	        > $(COVERAGE_DIR)/$$t.log 2>&1 || { tail -20 $(COVERAGE_DIR)/$$t.log; failed="$$failed $$t"; }; \
+	done; \
+	echo "$$failed" > $(COVERAGE_DIR)/failed-suites; \
+	nice -n 10 $(GCOVR) $(GCOVR_FLAGS) --json $(COVERAGE_DIR)/coverage.json $(COVERAGE_TREE) \
+	    > $(COVERAGE_DIR)/gcovr.log 2>&1 || { tail -20 $(COVERAGE_DIR)/gcovr.log; exit 1; }
+
+# The gate logic and thresholds: host_tools/verify/coverage_gate.py. COVERAGE_GATE=0 reports only.
+coverage-gate:
+	python3 $(VERIFY_TOOLS)/coverage_gate.py $(COVERAGE_DIR)/coverage.json --root $(COVERAGE_TREE) \
+	    --safety $(VERIFY_SAFETY_DIRS) $(VERIFY_SAFETY_FILES) --firmware $(VERIFY_FIRMWARE_ROOT) \
+	    --report $(COVERAGE_DIR)/summary.txt $(if $(filter 0,$(COVERAGE_GATE)),--no-gate)
+
+coverage-report:
+	@test -f $(COVERAGE_DIR)/coverage.json || { echo "no coverage run yet: make test-coverage"; exit 1; }
+	@mkdir -p $(COVERAGE_DIR)/html
+	nice -n 10 $(GCOVR) $(GCOVR_FLAGS) --add-tracefile $(COVERAGE_DIR)/coverage.json \
+	    --html-details $(COVERAGE_DIR)/html/index.html --html-title 'latctl firmware coverage'
+	@echo "open $(COVERAGE_DIR)/html/index.html"
+
+test-coverage: coverage-run
+	@$(MAKE) --no-print-directory coverage-report > /dev/null
+	@rc=0; $(MAKE) --no-print-directory coverage-gate || rc=1; \
+	failed=$$(cat $(COVERAGE_DIR)/failed-suites); \
+	if [ -n "$$failed" ]; then echo "test-coverage: suites failed in the coverage build:$$failed"; rc=1; fi; \
+	echo "report: $(COVERAGE_DIR)/html/index.html, summary: $(COVERAGE_DIR)/summary.txt"; exit $$rc
+
+TESTS += test-coverage
+HELP_LINES += test-coverage:gcov-build-of-the-tree,-unit+Python+VM-suites,-per-folder-gates-(COVERAGE_GATE=0-reports-only) \
+              coverage-report:HTML-coverage-report-in-build/coverage/html
+
+# ---- mutation testing (host_tools/verify/mutate.py) ---------------------------------------------
+# Every safety-path C file is mutated; each mutant is rebuilt into build/mutation/ (a copy of the
+# file, never the tracked one) into the cmocka programs below that depend on it, which run until
+# one fails. MUTATION_TESTS: each entry is one program with its arguments (spaces as `+`).
+MUTATION_SRC = $(sort $(wildcard $(addsuffix /*.c,$(VERIFY_SAFETY_DIRS))) $(VERIFY_SAFETY_FILES))
+MUTATION_TESTS = $(CORE_TEST_BIN) $(COREQ_TEST_BIN) $(addprefix $(CAN_TEST_DIR)/,$(CAN_TEST_NAMES)) \
+                 $(APP_TEST_BINS) $(FLASH_TEST_DIR)/test_flash_slots \
+                 $(FLASH_TEST_DIR)/test_table_source+$(FLASH_BUILTIN_TABLE)+$(FLASH_VARIANT_TABLE)+$(FLASH_TEST_DIR) \
+                 $(MUTATION_EXTRA_TESTS)
+MUTATION_EXTRA_TESTS ?=
+MUTATION_SURVIVORS := $(VERIFY_DATA)/mutation-survivors.txt
+MUTATION_DIR := $(BUILD)/mutation
+MUTATION_SAMPLE ?= 40
+MUTATION_SEED ?= 14
+MUTATION_MIN_KILL ?= 95
+MUTATION_ARGS = --files $(MUTATION_SRC) $(foreach t,$(MUTATION_TESTS),--test '$(subst +, ,$(t))') \
+                --survivors $(MUTATION_SURVIVORS) --out $(MUTATION_DIR) --jobs 2 \
+                --min-kill $(MUTATION_MIN_KILL)
+
+.PHONY: mutation test-mutation
+mutation: $(FLASH_VARIANT_TABLE) $(DEPS_STAMP)
+	nice -n 10 python3 $(VERIFY_TOOLS)/mutate.py $(MUTATION_ARGS)
+
+test-mutation: $(FLASH_VARIANT_TABLE) $(DEPS_STAMP)
+	nice -n 10 python3 $(VERIFY_TOOLS)/mutate.py $(MUTATION_ARGS) --sample $(MUTATION_SAMPLE) \
+	    --seed $(MUTATION_SEED)
+
+TESTS += test-mutation
+HELP_LINES += mutation:every-mutant-of-the-safety-path-C-files-(build/mutation/report.txt) \
+              test-mutation:a-seeded-sample-of-MUTATION_SAMPLE-mutants,-fails-below-95-%-killed

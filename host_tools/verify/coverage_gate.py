@@ -1,0 +1,166 @@
+#!/usr/bin/env python3
+"""Coverage gate: per-folder line and branch coverage from a gcovr JSON report.
+
+    coverage_gate.py build/coverage/coverage.json --root build/coverage/tree \
+        --safety firmware/core firmware/flash/flash_slots.c ... --firmware firmware [--no-gate]
+
+The thresholds live here and nowhere else:
+  safety path (every --safety folder or file): 100 % of lines and >= 95 % of branches, per folder
+  everything else under --firmware:            >= 90 % of lines, per folder
+A line that cannot be reached carries `GCOVR_EXCL_LINE: <reason>` (or a START/STOP pair with a
+reason on the START): an exclusion marker without a reason fails the gate as well.
+
+Prints a table per folder, then the uncovered lines of every file that misses its gate (and,
+with --all-lines, of every file). Writes the same text to --report. Exit status 1 when a gate
+is missed (0 with --no-gate, which only reports), 2 on a usage error.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import re
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+SAFETY_LINES_PCT = 100.0
+SAFETY_BRANCHES_PCT = 95.0
+OTHER_LINES_PCT = 90.0
+
+_EXCL = re.compile(r"GCOVR_EXCL_(LINE|START|BR_LINE|BR_START)(.*)$")
+
+
+@dataclass
+class Tally:
+    lines: int = 0
+    lines_hit: int = 0
+    branches: int = 0
+    branches_hit: int = 0
+    missed: dict[str, list[int]] = field(default_factory=dict)
+    missed_branches: dict[str, list[int]] = field(default_factory=dict)
+
+    def line_pct(self) -> float:
+        return 100.0 * self.lines_hit / self.lines if self.lines else 100.0
+
+    def branch_pct(self) -> float:
+        return 100.0 * self.branches_hit / self.branches if self.branches else 100.0
+
+
+def ranges(nums: list[int]) -> str:
+    out, start, prev = [], None, None
+    for n in sorted(set(nums)):
+        if start is None:
+            start = prev = n
+        elif n == prev + 1:
+            prev = n
+        else:
+            out.append(f"{start}" if start == prev else f"{start}-{prev}")
+            start = prev = n
+    if start is not None:
+        out.append(f"{start}" if start == prev else f"{start}-{prev}")
+    return ",".join(out)
+
+
+def group_of(path: str, safety: list[str], firmware: str) -> tuple[str, bool] | None:
+    for s in safety:
+        if path == s or path.startswith(s.rstrip("/") + "/"):
+            return s, True
+    if path.startswith(firmware.rstrip("/") + "/"):
+        parts = path.split("/")
+        return "/".join(parts[:2]) if len(parts) > 2 else firmware, False
+    return None
+
+
+def exclusions_without_reason(root: Path, files: list[str]) -> list[str]:
+    bad = []
+    for f in files:
+        try:
+            text = (root / f).read_text(errors="replace").splitlines()
+        except OSError:
+            continue
+        for n, line in enumerate(text, 1):
+            m = _EXCL.search(line)
+            if m and not re.search(r"[:\-—]\s*\w", m.group(2)):
+                bad.append(f"{f}:{n}: GCOVR_EXCL_{m.group(1)} without a reason")
+    return bad
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("json", type=Path, help="gcovr --json output")
+    ap.add_argument("--root", type=Path, required=True, help="the tree the paths are relative to")
+    ap.add_argument("--safety", nargs="+", default=[], help="safety-path folders and files")
+    ap.add_argument("--firmware", default="firmware", help="the folder every other gate covers")
+    ap.add_argument("--no-gate", action="store_true", help="report only, never fail")
+    ap.add_argument("--all-lines", action="store_true", help="list uncovered lines of every file")
+    ap.add_argument("--report", type=Path)
+    args = ap.parse_args()
+
+    data = json.loads(args.json.read_text())
+    groups: dict[str, Tally] = {}
+    is_safety: dict[str, bool] = {}
+    files_seen = []
+    for f in data["files"]:
+        path = f["file"]
+        g = group_of(path, args.safety, args.firmware)
+        if g is None:
+            continue
+        name, safe = g
+        files_seen.append(path)
+        t = groups.setdefault(name, Tally())
+        is_safety[name] = safe
+        for ln in f["lines"]:
+            if ln.get("gcovr/noncode") or ln.get("gcovr/excluded"):
+                continue
+            t.lines += 1
+            if ln["count"] > 0:
+                t.lines_hit += 1
+            else:
+                t.missed.setdefault(path, []).append(ln["line_number"])
+            for br in ln.get("branches", []):
+                t.branches += 1
+                if br["count"] > 0:
+                    t.branches_hit += 1
+                else:
+                    t.missed_branches.setdefault(path, []).append(ln["line_number"])
+
+    out = []
+    failed = [] if groups else ["(no coverage data for any file under " + args.firmware + ")"]
+    out.append(f"{'folder':<32} {'lines':>16} {'branches':>16}  gate")
+    for name in sorted(groups, key=lambda n: (not is_safety[n], n)):
+        t = groups[name]
+        if is_safety[name]:
+            ok = t.line_pct() >= SAFETY_LINES_PCT and t.branch_pct() >= SAFETY_BRANCHES_PCT
+            gate = f"lines {SAFETY_LINES_PCT:.0f} %, branches {SAFETY_BRANCHES_PCT:.0f} % (safety path)"
+        else:
+            ok = t.line_pct() >= OTHER_LINES_PCT
+            gate = f"lines {OTHER_LINES_PCT:.0f} %"
+        if not ok:
+            failed.append(name)
+        out.append(f"{name:<32} {t.line_pct():6.1f} % {t.lines_hit:4d}/{t.lines:<4d} "
+                   f"{t.branch_pct():6.1f} % {t.branches_hit:4d}/{t.branches:<4d}  "
+                   f"{'ok  ' if ok else 'MISS'} {gate}")
+    for name in sorted(groups):
+        t = groups[name]
+        if name not in failed and not args.all_lines:
+            continue
+        for path in sorted(set(t.missed) | set(t.missed_branches)):
+            out.append(f"  {path}: lines not run {ranges(t.missed.get(path, [])) or '-'}; "
+                       f"lines with a branch not taken {ranges(t.missed_branches.get(path, [])) or '-'}")
+    bad_excl = exclusions_without_reason(args.root, files_seen)
+    out.extend(bad_excl)
+    verdict = ("coverage gate: " + ("MISSED in " + ", ".join(failed) if failed else "met")
+               + (f"; {len(bad_excl)} exclusions without a reason" if bad_excl else ""))
+    out.append(verdict + (" (report only: COVERAGE_GATE=0)" if args.no_gate else ""))
+    text = "\n".join(out) + "\n"
+    sys.stdout.write(text)
+    if args.report:
+        args.report.write_text(text)
+    if args.no_gate:
+        return 0
+    return 1 if failed or bad_excl else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
