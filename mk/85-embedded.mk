@@ -131,7 +131,7 @@ $(ARM_HOST_RUNNER): $(ARM_RUNNER_SRC) tests/arm/report_host.c $(COREQ_LIB) $(COR
 # Integer only: on the M0 (no FPU, so every float operation would be a libgcc call) the fixed
 # core's objects may need nothing but these; latq_vehicle.o alone (start-up conversion) may use
 # soft-float.
-M0_INT_ALLOWED := memcpy memset __aeabi_lmul __aeabi_ldivmod __aeabi_uldivmod __aeabi_uidiv \
+M0_INT_ALLOWED := memcpy memmove memset __aeabi_lmul __aeabi_ldivmod __aeabi_uldivmod __aeabi_uidiv \
                   __aeabi_uidivmod __aeabi_idiv __aeabi_idivmod __aeabi_llsl __aeabi_llsr \
                   __aeabi_lasr
 M0_INT_OBJ := $(filter-out %/latq_vehicle.o,$(M0_COREQ_OBJ))

@@ -26,13 +26,18 @@ bool latq_table_init(const lat_table_t *t, int32_t *gains_q24, uint32_t cap_gain
                        .n_segments = t->n_segments };
     bool fits = latq_from_f32_i32(t->v_min_m_s, LATQ_SPEED_FRAC, &q.v_min_q20) &&
                 latq_from_f32_i32(t->v_max_m_s, LATQ_SPEED_FRAC, &q.v_max_q20);
+    int32_t delay_q24 = 0, lag_q24 = 0;
+    uint32_t sat = 0;
     if (fits && t->params.method == LAT_METHOD_DARE_ACTUATOR) {
         fits = t->n_delay <= LAT_MAX_DELAY_STATES && t->act_m <= LAT_MAX_DELAY_STATES &&
                latq_from_f32_i32(t->act_phi, LATQ_UNIT_FRAC, &q.act_phi_q30) &&
                latq_from_f32_i32(t->act_g0, LATQ_UNIT_FRAC, &q.act_g0_q30) &&
                latq_from_f32_i32(t->act_g1, LATQ_UNIT_FRAC, &q.act_g1_q30) &&
-               latq_from_f32_i32(t->params.actuator_delay_s + t->params.actuator_lag_s,
-                                 LATQ_TIME_FRAC, &q.latency_q24);
+               latq_from_f32_i32(t->params.actuator_delay_s, LATQ_TIME_FRAC, &delay_q24) &&
+               latq_from_f32_i32(t->params.actuator_lag_s, LATQ_TIME_FRAC, &lag_q24);
+        /* both < 128 s in Q24 fit an int64 sum; the latency (< 2.2 s in practice) an int32 */
+        q.latency_q24 = latq_sat32((int64_t)delay_q24 + lag_q24, &sat);
+        fits = fits && sat == 0u;
     }
     for (uint32_t i = 0; fits && i < t->n_segments; i++) {
         fits = convert_segment(&t->segments[i], &q.segments[i]);

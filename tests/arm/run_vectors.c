@@ -3,8 +3,9 @@
  * reference) through the fixed-point core and, where the build has an FPU (ARM_VECTORS_FLOAT),
  * the float core; the same file runs on the host, on a Cortex-M4F and on a Cortex-M0 under qemu.
  *
- * Per vector: the matched index equal, the flags equal (but for the bits UNCOMPARED_BITS
- * names), δ and δ before limits within
+ * Per vector (after the caller's inputs: hold, blend, measured angle): the matched index equal,
+ * the flags equal (but for the bits UNCOMPARED_BITS names), δ, δ before limits and the
+ * actuator model's prediction within
  * DELTA_TOL_RAD (the bound tests/python/test_fixed_vs_float.py states), the errors within
  * E_TOL. Prints per core the vectors run, failures, worst |Δδ| in nrad and a CRC-32 of the
  * fixed core's raw results (integer arithmetic: identical on every target, which make checks).
@@ -28,13 +29,12 @@ static const float E_TOL[LAT_N_STATES] = { 5e-5f, 1e-4f, 1e-5f, 1e-5f };
  * the reference searches fully every cycle, so FULL_SEARCH is its constant */
 #define UNCOMPARED_BITS \
     ((uint32_t)(LAT_FLAG_ANGLE_LIMIT | LAT_FLAG_RATE_LIMIT | LAT_FLAG_FULL_SEARCH))
-#define MAX_POINTS 320u
-#define MAX_GAINS 2048u /* ≥ n_rows·n_gains of an 8 KiB table */
 
 /* what each core produced for one vector, as floats */
 typedef struct {
     float delta, delta_unlimited, e[LAT_N_STATES];
     uint32_t index, flags;
+    float act_pred;
 } outcome_t;
 
 typedef struct {
@@ -45,8 +45,9 @@ typedef struct {
 static bool check(const arm_vector_t *v, const outcome_t *o, tally_t *t)
 {
     bool ok = o->index == v->index && (o->flags & ~UNCOMPARED_BITS) == (v->flags & ~UNCOMPARED_BITS);
-    const float dd = fmaxf(fabsf(o->delta - v->delta_rad),
-                           fabsf(o->delta_unlimited - v->delta_unlimited_rad));
+    const float dd = fmaxf(fmaxf(fabsf(o->delta - v->delta_rad),
+                                 fabsf(o->delta_unlimited - v->delta_unlimited_rad)),
+                           fabsf(o->act_pred - v->act_pred_rad));
     ok = ok && dd <= DELTA_TOL_RAD;
     for (uint32_t i = 0; i < LAT_N_STATES; i++) {
         ok = ok && fabsf(o->e[i] - v->e[i]) <= E_TOL[i];
@@ -74,13 +75,13 @@ static float q_to_f(int32_t v, unsigned frac) { return ldexpf((float)v, -(int)fr
 
 static bool run_fixed(const lat_table_t *table)
 {
-    static int32_t gains[MAX_GAINS];
-    static latq_traj_point_t pts[MAX_POINTS];
     latq_vehicle_t veh;
     latq_table_t qt;
     latq_traj_t traj;
-    if (!latq_vehicle_init(&arm_vehicle, &veh) || !latq_table_init(table, gains, MAX_GAINS, &qt) ||
-        latq_traj_init(&arm_traj, pts, MAX_POINTS, &traj, NULL) != LATQ_TRAJ_OK) {
+    if (!latq_vehicle_init(&arm_vehicle, &veh) ||
+        !latq_table_init(table, arm_gains_q24, arm_gains_capacity, &qt) ||
+        latq_traj_init(&arm_traj, arm_points_q, arm_points_capacity, &traj, NULL) !=
+            LATQ_TRAJ_OK) {
         report_text("fixed core: conversion at start-up failed\n");
         return false;
     }
@@ -93,6 +94,12 @@ static bool run_fixed(const lat_table_t *table)
         if (v->fresh) {
             latq_cycle_reset(&ctx);
         }
+        if (v->hold) {
+            latq_cycle_hold(&ctx, v->hold_q24);
+        }
+        ctx.blend_q30 = v->blend_q30;
+        ctx.measured_valid = v->measured;
+        ctx.measured_delta_q28 = v->measured_q28;
         latq_result_t r;
         latq_cycle_run(&ctx, &veh, &qt, &traj, &v->state, arm_dt_s, &r);
         crc = lat_crc32_update(crc, &r, sizeof r);
@@ -101,7 +108,7 @@ static bool run_fixed(const lat_table_t *table)
             q_to_f(r.delta_q24, LATQ_DELTA_FRAC), q_to_f(r.delta_unlimited_q24, LATQ_DELTA_FRAC),
             { q_to_f(r.e_d_q16, LATQ_POS_FRAC), q_to_f(r.e_d_dot_q20, LATQ_SPEED_FRAC),
               q_to_f(r.e_phi_q29, LATQ_RAD_FRAC), q_to_f(r.e_phi_dot_q24, LATQ_RATE_FRAC) },
-            r.match_index, r.flags,
+            r.match_index, r.flags, q_to_f(r.act_pred_q28, LATQ_ANGLE_FRAC),
         };
         if (!check(v, &o, &t) && t.failures <= 3u) {
             report_text("fixed core: vector ");
@@ -129,9 +136,16 @@ static bool run_float(const lat_table_t *table)
         if (v->fresh) {
             lat_cycle_reset(&ctx);
         }
+        if (v->hold) {
+            lat_cycle_hold(&ctx, v->hold_rad);
+        }
+        ctx.blend = v->blend;
+        ctx.measured_valid = v->measured;
+        ctx.measured_delta_rad = v->measured_rad;
         lat_result_t r;
         lat_cycle_run(&ctx, &arm_vehicle, table, &arm_traj, &v->state, arm_dt_s, &r);
-        outcome_t o = { r.delta_rad, r.delta_unlimited_rad, { 0 }, r.match_index, r.flags };
+        outcome_t o = { r.delta_rad, r.delta_unlimited_rad, { 0 }, r.match_index, r.flags,
+                        r.act_pred_rad };
         memcpy(o.e, r.e, sizeof o.e);
         if (!check(v, &o, &t) && t.failures <= 3u) {
             report_text("float core: vector ");

@@ -9,11 +9,17 @@
 #include <stdint.h>
 
 #include "lat_types.h"
+#include "latq_types.h"
 
-/** One state and what the float64 reference computed for it. */
+/** One state, the caller's per-cycle inputs, and what the float64 reference computed. */
 typedef struct {
     lat_state_t state;
     bool fresh;                /**< reset the context before this row */
+    bool hold;                 /**< lat_cycle_hold(hold_rad) before this row */
+    bool measured;             /**< a measured road-wheel angle is given */
+    float hold_rad, measured_rad, blend;
+    int32_t hold_q24, measured_q28, blend_q30; /**< the same for the fixed core */
+    float act_pred_rad;        /**< this cycle's δ as the model predicted it last cycle */
     float delta_rad;           /**< output after limits */
     float delta_unlimited_rad; /**< −K·e + δ_f */
     float e[LAT_N_STATES];
@@ -23,6 +29,10 @@ typedef struct {
 
 extern const uint32_t arm_table_words[]; /**< the gain table file, little-endian words */
 extern const uint32_t arm_table_bytes;
+extern int32_t arm_gains_q24[];          /**< storage for the fixed core's gains */
+extern const uint32_t arm_gains_capacity;
+extern latq_traj_point_t arm_points_q[]; /**< storage for its trajectory */
+extern const uint32_t arm_points_capacity;
 extern const lat_traj_t arm_traj;
 extern const lat_vehicle_t arm_vehicle;
 extern const float arm_dt_s;
