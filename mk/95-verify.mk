@@ -49,8 +49,8 @@ test-tidy: $(CAN_GEN_SRC) $(CAN_GEN_HDRS) $(LCM_GEN_C) .clang-tidy
 	    $(addprefix -I ,$(VERIFY_INC)) -D _DEFAULT_SOURCE --jobs 2 -- $(TIDY_SRC)
 
 TESTS += test-misra test-tidy
-HELP_LINES += test-misra:MISRA-C:2012-(cppcheck)-against-tests/verify/misra-deviations.txt \
-              test-tidy:clang-tidy-bugprone+cert-against-tests/verify/tidy-suppressions.txt
+HELP_LINES += test-misra:MISRA-C:2012-(cppcheck)-against-the-committed-deviation-list-in-tests/verify \
+              test-tidy:clang-tidy-bugprone+cert-against-the-committed-suppression-list-in-tests/verify
 
 # ---- coverage (gcov + gcovr) ------------------------------------------------------------------
 # A copy of the tree (tracked and new files, as they are now) is built with --coverage at -O0 and
