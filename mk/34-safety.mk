@@ -1,6 +1,7 @@
-# mk/36-safety.mk — firmware/safety/: the ISO 11270 envelope at the transmit point (portable C,
+# mk/34-safety.mk — firmware/safety/: the ISO 11270 envelope at the transmit point (portable C,
 # no dependency on the core, the CAN layer or the vehicle-file parser).
-#   SAFETY_SRC + SAFETY_INC  compiled into the app library (mk/35-app.mk) and its tests
+#   SAFETY_SRC + SAFETY_INC  part of APP_SRC / APP_INC (mk/35-app.mk): the app library, its
+#                            tests, the daemon, replay and the in-process sim all carry it
 #   $(SAFETY_CLI)            the envelope over stdin/stdout, for the independent Python oracle
 #                            tests/python/test_safety_envelope.py (≥ 10 000 random triples; it
 #                            runs in test-python; `make test-safety` runs it alone)

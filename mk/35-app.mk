@@ -5,13 +5,15 @@
 #   test-unit-app          tests/unit/app/ (cmocka; frames packed by the DBC-generated codec)
 #   test-unit-app-asan     the same under ASan+UBSan, no recovery
 
-APP_SRC := $(sort $(wildcard firmware/app/*.c))
-APP_HDRS := $(wildcard firmware/app/*.h)
-APP_OBJ := $(patsubst firmware/app/%.c,$(OBJ)/app/%.o,$(APP_SRC))
+# The safety envelope (firmware/safety, mk/34-safety.mk) is part of the app: the transmit point
+# is output.c's, so everything that runs the cycle carries it.
+APP_SRC := $(sort $(wildcard firmware/app/*.c)) $(SAFETY_SRC)
+APP_HDRS := $(wildcard firmware/app/*.h) $(SAFETY_HDRS) firmware/config/vehicle_file.h
+APP_OBJ := $(patsubst firmware/%.c,$(OBJ)/app/%.o,$(APP_SRC))
 APP_LIB := $(BUILD)/lib/liblatapp.a
-APP_INC := -Ifirmware/app
+APP_INC := -Ifirmware/app $(SAFETY_INC) -Ifirmware/config
 
-$(OBJ)/app/%.o: firmware/app/%.c $(APP_HDRS) $(wildcard firmware/core/*.h) $(CAN_GEN_HDRS)
+$(OBJ)/app/%.o: firmware/%.c $(APP_HDRS) $(wildcard firmware/core/*.h) $(CAN_GEN_HDRS)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(APP_INC) $(CORE_INC) $(CAN_INC) -c $< -o $@
 
@@ -19,7 +21,7 @@ $(APP_LIB): $(APP_OBJ)
 	@mkdir -p $(@D)
 	$(AR) rcs $@ $^
 
-APP_TEST_NAMES := test_faults test_inputs test_frame_rx test_cycle
+APP_TEST_NAMES := test_faults test_inputs test_frame_rx test_cycle test_engage test_actuator_monitor
 APP_TEST_SRC = $(APP_SRC) firmware/config/vehicle_file.c $(CAN_SRC) $(CAN_GEN_SRC) $(CORE_SRC)
 APP_TEST_INC = $(APP_INC) $(CORE_INC) $(CAN_INC) -Ifirmware/config -Itests/unit/app
 APP_TEST_DIR := $(BUILD)/tests/app
@@ -37,12 +39,12 @@ $(APP_ASAN_DIR)/test_%: tests/unit/app/test_%.c $(APP_TEST_DEPS)
 APP_TEST_BINS := $(addprefix $(APP_TEST_DIR)/,$(APP_TEST_NAMES))
 
 .PHONY: test-unit-app test-unit-app-asan
-test-unit-app: $(APP_TEST_BINS)
-	@set -e; for t in $^; do echo "-- $$t"; $$t; done
-test-unit-app-asan: $(addprefix $(APP_ASAN_DIR)/,$(APP_TEST_NAMES))
-	@set -e; for t in $^; do echo "-- $$t"; ASAN_OPTIONS=detect_leaks=1 $$t; done
+test-unit-app: $(APP_TEST_BINS) $(BUILD)/tables/sedan.bin
+	@set -e; for t in $(filter-out %.bin,$^); do echo "-- $$t"; $$t; done
+test-unit-app-asan: $(addprefix $(APP_ASAN_DIR)/,$(APP_TEST_NAMES)) $(BUILD)/tables/sedan.bin
+	@set -e; for t in $(filter-out %.bin,$^); do echo "-- $$t"; ASAN_OPTIONS=detect_leaks=1 $$t; done
 
 BINS += $(APP_LIB)
 TESTS += test-unit-app test-unit-app-asan
-HELP_LINES += test-unit-app:cmocka-inputs,faults,frame-checks,one-cycle-(firmware/app) \
+HELP_LINES += test-unit-app:cmocka-inputs,faults,frame-checks,engage,actuator-monitor,one-cycle-(firmware/app) \
               test-unit-app-asan:the-same-under-ASan+UBSan

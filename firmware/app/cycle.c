@@ -9,69 +9,157 @@
 
 #define TIMEOUT_CYCLES 3
 
-void cycle_init(cycle_t *c, const lat_vehicle_t *vehicle, const lat_table_t *table,
-                int64_t cycle_ns, int64_t hold_ns)
+/** The streams the core needs (the integration streams only gate engaging). */
+#define CORE_TIMEOUTS ((uint16_t)(FAULT_SPEED_TIMEOUT | FAULT_YAW_RATE_TIMEOUT | FAULT_POSE_TIMEOUT))
+
+/* A vehicle-file time in ns, rounded to the µs: 0.1 s is float32 0.100000001, which would make
+ * "at least 0.1 s" one 10 ms cycle late. */
+static int64_t seconds_to_ns(float s)
+{
+    return (int64_t)llround((double)s * 1e6) * 1000;
+}
+
+bool cycle_init(cycle_t *c, const vehicle_file_t *vf, const lat_table_t *table, int64_t cycle_ns,
+                int64_t hold_ns)
 {
     memset(c, 0, sizeof *c);
-    c->vehicle = vehicle;
+    c->vehicle = &vf->vehicle;
     c->table = table;
     c->dt_s = (float)((double)cycle_ns * 1e-9);
     inputs_init(&c->inputs, TIMEOUT_CYCLES * cycle_ns);
     frame_rx_init(&c->rx);
     faults_init(&c->faults, hold_ns);
+    const vehicle_integration_t *vi = &vf->integration;
+    const engage_params_t ep = {
+        .blend_time_s = vi->engage_blend_time_s,
+        .max_lat_error_m = vi->engage_max_lat_error_m,
+        .max_heading_error_rad = vi->engage_max_heading_error_rad,
+        .torque_threshold_nm = vi->driver_torque_threshold_nm,
+        .override_ns = seconds_to_ns(vi->driver_override_time_s),
+        .release_ns = seconds_to_ns(vi->driver_release_time_s),
+    };
+    engage_init(&c->engage, &ep);
     lat_cycle_reset(&c->core);
     output_init(&c->out);
+    const lat_vehicle_t *v = &vf->vehicle;
+    const safety_vehicle_t sv = {
+        .a_m = v->a_m, .b_m = v->b_m, .cf_n_rad = v->cf_n_rad, .cr_n_rad = v->cr_n_rad,
+        .m_kg = v->m_kg, .max_lat_accel_m_s2 = vi->max_lat_accel_m_s2,
+        .max_lat_jerk_m_s3 = vi->max_lat_jerk_m_s3, .max_steer_rad = v->max_steer_rad,
+        .max_steer_rate_rad_s = v->max_steer_rate_rad_s, .cycle_s = c->dt_s,
+        .angle_lsb_rad = (float)can_steer_angle_lsb_rad(),
+    };
+    return safety_limits_init(&c->limits, &sv) &&
+           actuator_monitor_init(&c->monitor, vf->actuator_delay_s, vf->actuator_lag_s, c->dt_s,
+                                 vi->actuator_mismatch_tolerance_rad,
+                                 vi->actuator_mismatch_time_s);
 }
 
 void cycle_set_table(cycle_t *c, const lat_table_t *table)
 {
     c->table = table;
-    /* forget the search state, but keep the last output: the rate limit goes on from the
-     * angle actually commanded, so a reload while steering moves the wheel no faster */
-    const float last_delta_rad = c->core.last_delta_rad;
+    /* forget the search state, but hold at the angle actually commanded: the rate limit goes
+     * on from there, so a reload while steering moves the wheel no faster */
     lat_cycle_reset(&c->core);
-    c->core.last_delta_rad = last_delta_rad;
+    lat_cycle_hold(&c->core, output_last_angle_rad(&c->out));
+}
+
+/* The envelope sent less than the core asked for: the core's history must hold what went on the
+ * bus (as its own limits do), or its next increment would start from an angle never sent. */
+static void core_takes_sent_angle(lat_ctx_t *core, float sent_rad)
+{
+    core->last_delta_rad = sent_rad;
+    core->cmd_hist_rad[0] = sent_rad;
 }
 
 void cycle_run(cycle_t *c, int64_t now_ns, const lat_traj_t *traj, uint16_t loop_faults,
                cycle_output_t *out)
 {
-    const uint16_t timeouts = inputs_timeout_faults(&c->inputs, now_ns);
+    const inputs_t *in = &c->inputs;
+    const uint16_t timeouts = inputs_timeout_faults(in, now_ns);
     uint16_t bits = (uint16_t)(timeouts | frame_rx_take_faults(&c->rx, timeouts) | loop_faults |
                                c->carried_faults);
     c->carried_faults = 0;
     if (c->table == NULL) {
         bits |= FAULT_TABLE_INVALID;
     }
+    const bool fresh = in->updates[INPUT_STREAM_STEERING] != c->steering_seen;
+    c->steering_seen = in->updates[INPUT_STREAM_STEERING];
+    const bool steering_live =
+        in->seen[INPUT_STREAM_STEERING] && now_ns - in->last_ns[INPUT_STREAM_STEERING] <= in->timeout_ns;
+    const float measured_rad = in->steering.road_wheel_angle_rad;
+    const float hold_rad = steering_live ? measured_rad : output_last_angle_rad(&c->out);
+    const bool was_active = c->faults.state == CAN_STATE_ACTIVE;
 
-    out->core_ran = c->table != NULL && traj != NULL && timeouts == 0;
+    if (actuator_monitor_check(&c->monitor, fresh, measured_rad, now_ns)) {
+        engage_latch_actuator_fault(&c->engage);
+    }
+    engage_inputs_t ei = {
+        .engage = in->engage,
+        .eps_state = in->steering.eps_state,
+        .driver_torque_nm = in->steering.driver_torque_nm,
+    };
+    bits |= engage_update(&c->engage, &ei, now_ns);
+
+    out->core_ran = c->table != NULL && traj != NULL && (timeouts & CORE_TIMEOUTS) == 0;
+    out->blend = engage_blend(&c->engage, now_ns);
     if (out->core_ran) {
-        if (c->faults.state != CAN_STATE_ACTIVE) {
-            /* not steering: anchor the core's rate limit at the angle STEER_ANGLE holds, so
-             * the first active command is at most max_steer_rate·dt away from it */
-            lat_cycle_hold(&c->core, c->out.last_active_angle_rad);
+        if (!was_active) {
+            /* not steering: the core starts from where the wheel is, so the first active
+             * command is at most max_steer_rate·dt away from the angle STEER_ANGLE echoes */
+            lat_cycle_hold(&c->core, hold_rad);
         }
-        lat_cycle_run(&c->core, c->vehicle, c->table, traj, inputs_sample(&c->inputs), c->dt_s,
+        c->core.blend = out->blend;
+        c->core.measured_valid = fresh;
+        c->core.measured_delta_rad = measured_rad;
+        lat_cycle_run(&c->core, c->vehicle, c->table, traj, inputs_sample(in), c->dt_s,
                       &out->result);
         if ((out->result.flags & (LAT_FLAG_REVERSE | LAT_FLAG_BAD_INPUT)) != 0) {
             bits |= FAULT_BAD_STATE;
         }
+        ei.errors_known = true;
+        ei.e_d_m = out->result.e[LAT_E_D];
+        ei.e_phi_rad = out->result.e[LAT_E_PHI];
     } else {
         memset(&out->result, 0, sizeof out->result);
     }
-    const bool engage_ok = out->core_ran && (out->result.flags & LAT_FLAG_BELOW_ENGAGE) == 0;
-    out->state = faults_step(&c->faults, bits, engage_ok, now_ns);
+    const bool speed_ok = out->core_ran && (out->result.flags & LAT_FLAG_BELOW_ENGAGE) == 0;
+    const bool allowed = speed_ok && engage_allowed(&c->engage, &ei, was_active);
+    out->state = faults_step(&c->faults, bits, allowed, now_ns);
     out->faults = bits;
+    engage_note_state(&c->engage, out->state, now_ns);
+    const engage_situation_t situation = {out->state, bits, faults_hold_done(&c->faults, now_ns),
+                                          speed_ok};
+    out->reason = engage_reason(&c->engage, &ei, &situation);
+    out->actuator_residual_rad = c->monitor.residual_rad;
 
+    const bool active = out->state == CAN_STATE_ACTIVE;
     const can_latctl_status_t status = {
         out->state,
         bits,
         out->core_ran ? out->result.e[LAT_E_D] : NAN,
         out->core_ran ? out->result.e[LAT_E_PHI] : NAN,
     };
-    const bool active = out->state == CAN_STATE_ACTIVE;
-    if (!output_build(&c->out, active, out->result.delta_rad, &status, &out->steering,
-                      &out->status)) {
+    can_latctl_engage_status_t engage_status = {
+        .reason = out->reason,
+        .engage_blend = active ? out->blend : 0.0f,
+        .actuator_residual_rad = out->actuator_residual_rad,
+    };
+    const output_cmd_t cmd = {active, out->result.delta_rad, hold_rad,
+                              inputs_sample(in)->vx_m_s};
+    const output_sent_t sent = output_build(&c->out, &c->limits, &cmd, &status, &engage_status,
+                                            &out->steering, &out->status, &out->engage_status);
+    out->envelope_clamp = sent.clamped;
+    out->sent_angle_rad = sent.sent_rad;
+    if (sent.refused) {
         c->carried_faults |= FAULT_BAD_STATE;
+    }
+    if (active && !sent.refused) {
+        if (sent.clamped) {
+            core_takes_sent_angle(&c->core, sent.sent_rad);
+        }
+        actuator_monitor_follow(&c->monitor, sent.sent_rad);
+    } else {
+        actuator_monitor_restart(&c->monitor);
     }
 }

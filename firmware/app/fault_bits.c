@@ -6,7 +6,8 @@
 static const char *const fault_names[FAULT_N_BITS] = {
     "TABLE_INVALID", "SPEED_TIMEOUT", "YAW_RATE_TIMEOUT", "POSE_TIMEOUT", "CHECKSUM_ERROR",
     "COUNTER_ERROR", "RANGE_ERROR",   "TRAJ_INVALID",     "TRAJ_STALE",   "NO_TRAJ",
-    "BUS_ERROR",     "CYCLE_OVERRUN", "BAD_STATE",        "TX_ERROR",
+    "BUS_ERROR",     "CYCLE_OVERRUN", "BAD_STATE",        "TX_ERROR",     "EPS_FAULT",
+    "INTEGRATION_TIMEOUT",
 };
 
 const char *fault_bit_name(unsigned bit)

@@ -26,9 +26,13 @@ enum {
     FAULT_CYCLE_OVERRUN = 1u << 11,   /**< a cycle tick was missed */
     FAULT_BAD_STATE = 1u << 12,       /**< the core refused the sample (reverse / non-finite) */
     FAULT_TX_ERROR = 1u << 13,        /**< a frame could not be sent last cycle */
+    FAULT_EPS_FAULT = 1u << 14,       /**< EPS_STATE TEMP/PERM_FAULT, or the actuator monitor's
+                                           mismatch (LATCTL_ENGAGE_STATUS says which) */
+    FAULT_INTEGRATION_TIMEOUT = 1u << 15, /**< STEERING_STATUS or ADAS_REQUEST missing > 3 cycle
+                                               times */
 };
 
-#define FAULT_N_BITS 14u
+#define FAULT_N_BITS 16u
 
 /** The DBC VAL_ name of bit `bit` (0..15), or "?" for an unused bit. */
 const char *fault_bit_name(unsigned bit);

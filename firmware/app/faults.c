@@ -26,9 +26,14 @@ can_latctl_state_t faults_step(faults_t *fm, uint16_t bits, bool engage_speed_ok
     }
     /* The hold counts from the first good cycle, so "good for hold_ns" means hold_ns have
      * elapsed between that cycle's time and this one's. */
-    const bool held = now_ns - fm->good_since_ns >= fm->hold_ns;
+    const bool held = faults_hold_done(fm, now_ns);
     fm->state = held && engage_speed_ok ? CAN_STATE_ACTIVE : CAN_STATE_READY;
     return fm->state;
+}
+
+bool faults_hold_done(const faults_t *fm, int64_t now_ns)
+{
+    return fm->good_since_valid && now_ns - fm->good_since_ns >= fm->hold_ns;
 }
 
 const char *latctl_state_name(can_latctl_state_t state)

@@ -11,7 +11,8 @@
  *   first data (timeouts of never-received streams, NO_TRAJ) it stays INIT and FAULTS names
  *   what is missing; any other fault (bad checksum, table, bus...) makes it FAULT.
  * - READY: no fault, but either the inputs have not yet been good for hold_ns continuously, or
- *   vx is below the engage speed. ACTIVE = 0.
+ *   the caller says it may not engage (vx below the engage speed, ENGAGE = 0, EPS not ready,
+ *   driver override, errors too large to engage: engage.h). ACTIVE = 0.
  * - ACTIVE: steering. ACTIVE = 1.
  * - FAULT: at least one fault bit this cycle. ACTIVE = 0 in the very cycle the fault is seen.
  *   Leaving FAULT goes through READY, and ACTIVE needs hold_ns of fault-free cycles again.
@@ -33,7 +34,8 @@
 
 /** Faults that mean "still waiting for the first data" while in INIT. */
 #define FAULT_WAITING_MASK                                                                     \
-    ((uint16_t)(FAULT_SPEED_TIMEOUT | FAULT_YAW_RATE_TIMEOUT | FAULT_POSE_TIMEOUT | FAULT_NO_TRAJ))
+    ((uint16_t)(FAULT_SPEED_TIMEOUT | FAULT_YAW_RATE_TIMEOUT | FAULT_POSE_TIMEOUT |            \
+                FAULT_NO_TRAJ | FAULT_INTEGRATION_TIMEOUT))
 
 /** Bits reported in FAULTS that do not by themselves stop steering. */
 #define FAULT_ADVISORY_MASK ((uint16_t)FAULT_TRAJ_INVALID)
@@ -53,10 +55,14 @@ void faults_init(faults_t *fm, int64_t hold_ns);
 
 /**
  * Advance one cycle. `bits` are all FAULTS bits of this cycle, `engage_speed_ok` whether
- * vx ≥ the engage speed, `now_ns` the cycle's time (non-decreasing). Returns the new state;
+ * everything but the faults allows steering (vx ≥ the engage speed and engage.h's conditions),
+ * `now_ns` the cycle's time (non-decreasing). Returns the new state;
  * ACTIVE=1 exactly when it returns CAN_STATE_ACTIVE. O(1).
  */
 can_latctl_state_t faults_step(faults_t *fm, uint16_t bits, bool engage_speed_ok, int64_t now_ns);
+
+/** True once the fault-free inputs have lasted hold_ns at now_ns (READY may become ACTIVE). */
+bool faults_hold_done(const faults_t *fm, int64_t now_ns);
 
 /** "INIT", "READY", "ACTIVE", "FAULT". */
 const char *latctl_state_name(can_latctl_state_t state);

@@ -38,6 +38,12 @@ static void use_frame(inputs_t *in, const can_input_frame_t *f, int64_t t_ns)
     case CAN_INPUT_POSE_HEADING:
         inputs_on_pose_heading(in, f->u.pose_heading.heading_rad, f->counter, t_ns);
         break;
+    case CAN_INPUT_STEERING_STATUS:
+        inputs_on_steering_status(in, &f->u.steering_status, t_ns);
+        break;
+    case CAN_INPUT_ADAS_REQUEST:
+        inputs_on_adas_request(in, f->u.adas_request.engage, t_ns);
+        break;
     case CAN_INPUT_KINDS:
         break;
     }
@@ -88,6 +94,9 @@ static uint16_t stream_timeout_bit(can_input_kind_t kind)
     case CAN_INPUT_POSE_XY:
     case CAN_INPUT_POSE_HEADING:
         return FAULT_POSE_TIMEOUT;
+    case CAN_INPUT_STEERING_STATUS:
+    case CAN_INPUT_ADAS_REQUEST:
+        return FAULT_INTEGRATION_TIMEOUT;
     case CAN_INPUT_KINDS:
         break;
     }

@@ -15,6 +15,7 @@ static void stream_updated(inputs_t *in, input_stream_t s, int64_t t_ns)
 {
     in->seen[s] = true;
     in->last_ns[s] = t_ns;
+    in->updates[s]++;
 }
 
 void inputs_on_speed(inputs_t *in, float vx_m_s, float vy_m_s, int64_t t_ns)
@@ -57,12 +58,26 @@ bool inputs_on_pose_heading(inputs_t *in, float heading_rad, uint8_t counter, in
     return true;
 }
 
+void inputs_on_steering_status(inputs_t *in, const can_steering_status_t *st, int64_t t_ns)
+{
+    in->steering = *st;
+    stream_updated(in, INPUT_STREAM_STEERING, t_ns);
+}
+
+void inputs_on_adas_request(inputs_t *in, bool engage, int64_t t_ns)
+{
+    in->engage = engage;
+    stream_updated(in, INPUT_STREAM_ADAS, t_ns);
+}
+
 uint16_t inputs_timeout_faults(const inputs_t *in, int64_t now_ns)
 {
     static const uint16_t bit[INPUT_N_STREAMS] = {
         [INPUT_STREAM_SPEED] = FAULT_SPEED_TIMEOUT,
         [INPUT_STREAM_YAW_RATE] = FAULT_YAW_RATE_TIMEOUT,
         [INPUT_STREAM_POSE] = FAULT_POSE_TIMEOUT,
+        [INPUT_STREAM_STEERING] = FAULT_INTEGRATION_TIMEOUT,
+        [INPUT_STREAM_ADAS] = FAULT_INTEGRATION_TIMEOUT,
     };
     uint16_t faults = 0;
     for (unsigned s = 0; s < INPUT_N_STREAMS; s++) {

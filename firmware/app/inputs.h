@@ -8,6 +8,11 @@
  * than timeout_ns (3 cycle times) at a cycle is a timeout fault. Values handed in here have
  * already passed the CAN layer's checksum, counter and range checks.
  *
+ * Two more streams are latest-value inputs, not part of the sample: STEERING_STATUS (the EPS's
+ * measured road-wheel angle, driver torque and state) and ADAS_REQUEST (the ENGAGE switch). In
+ * frame-trigger mode those received before the closing POSE_HEADING count for its cycle. Either
+ * older than timeout_ns is the INTEGRATION_TIMEOUT fault.
+ *
  * Time is the daemon clock in ns (CLOCK_MONOTONIC in timer mode, closed samples × cycle time in
  * frame mode). Pure logic: no I/O. Every call O(1).
  */
@@ -17,20 +22,26 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "can_frames.h"
 #include "lat_types.h"
 
 typedef enum {
     INPUT_STREAM_SPEED = 0,
     INPUT_STREAM_YAW_RATE = 1,
     INPUT_STREAM_POSE = 2,
-    INPUT_N_STREAMS = 3,
+    INPUT_STREAM_STEERING = 3, /**< STEERING_STATUS */
+    INPUT_STREAM_ADAS = 4,     /**< ADAS_REQUEST */
+    INPUT_N_STREAMS = 5,
 } input_stream_t;
 
 typedef struct {
     int64_t timeout_ns;               /**< a stream older than this is a timeout */
     bool seen[INPUT_N_STREAMS];       /**< ever updated */
     int64_t last_ns[INPUT_N_STREAMS]; /**< time of the last update */
+    uint32_t updates[INPUT_N_STREAMS]; /**< updates so far (wraps): tells a fresh value */
     lat_state_t state;                /**< latest values of every stream */
+    can_steering_status_t steering;   /**< latest STEERING_STATUS */
+    bool engage;                      /**< latest ADAS_REQUEST.ENGAGE (false before one) */
     bool xy_pending;                  /**< a POSE_XY half waits for its heading */
     uint8_t xy_counter;
     int32_t xy_x_mm, xy_y_mm;
@@ -55,6 +66,12 @@ void inputs_on_pose_xy(inputs_t *in, int32_t x_mm, int32_t y_mm, uint8_t counter
  * unpaired_halves) and false returned.
  */
 bool inputs_on_pose_heading(inputs_t *in, float heading_rad, uint8_t counter, int64_t t_ns);
+
+/** A valid STEERING_STATUS frame received at t_ns. */
+void inputs_on_steering_status(inputs_t *in, const can_steering_status_t *st, int64_t t_ns);
+
+/** A valid ADAS_REQUEST frame received at t_ns. */
+void inputs_on_adas_request(inputs_t *in, bool engage, int64_t t_ns);
 
 /** FAULT_*_TIMEOUT bits of the streams older than timeout_ns (or never seen) at now_ns. */
 uint16_t inputs_timeout_faults(const inputs_t *in, int64_t now_ns);

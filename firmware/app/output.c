@@ -1,6 +1,7 @@
-/* output.c — STEERING_CMD and LATCTL_STATUS frames (see output.h). */
+/* output.c — STEERING_CMD (through the safety envelope), LATCTL_STATUS, LATCTL_ENGAGE_STATUS. */
 #include "output.h"
 
+#include <math.h>
 #include <string.h>
 
 #include "can_counter.h"
@@ -17,41 +18,67 @@ static void frame_header(struct can_frame *f, uint32_t id)
     f->len = CAN_FRAME_DLC;
 }
 
-/** The held, inactive command. Its angle encoded once already (or is 0), so it encodes. */
-static void build_inactive(output_t *o, struct can_frame *steering)
+/** One STEERING_CMD with a raw angle already known to be in range. */
+static void build_steering(output_t *o, int32_t raw, bool active, struct can_frame *steering)
 {
-    const can_steering_cmd_t cmd = {o->last_active_angle_rad, false};
     frame_header(steering, can_steering_cmd_frame_id);
-    (void)can_frame_encode_steering_cmd(&cmd, o->steering_counter, steering->data);
+    /* raw is the last frame's or came from can_steer_angle_to_raw / the envelope (which only
+     * moves it towards the last frame or zero): always inside the DBC range */
+    (void)can_frame_encode_steering_cmd_raw(raw, active, o->steering_counter, steering->data);
     o->steering_counter = can_counter_next(o->steering_counter);
+    o->last_raw = raw;
 }
 
-bool output_build(output_t *o, bool active, float delta_rad, const can_latctl_status_t *status,
-                  struct can_frame *steering, struct can_frame *status_frame)
+output_sent_t output_build(output_t *o, const safety_limits_t *limits, const output_cmd_t *cmd,
+                           const can_latctl_status_t *status, can_latctl_engage_status_t *engage,
+                           struct can_frame *steering, struct can_frame *status_frame,
+                           struct can_frame *engage_frame)
 {
-    bool ok = true;
+    output_sent_t sent = {false, false, 0.0f};
+    int32_t raw = o->last_raw;
+    bool active = cmd->active;
     if (active) {
-        const can_steering_cmd_t cmd = {delta_rad, true};
-        frame_header(steering, can_steering_cmd_frame_id);
-        if (can_frame_encode_steering_cmd(&cmd, o->steering_counter, steering->data) ==
-            CAN_FRAME_OK) {
-            o->last_active_angle_rad = delta_rad;
-            o->steering_counter = can_counter_next(o->steering_counter);
+        int32_t asked = 0;
+        if (can_steer_angle_to_raw(cmd->delta_rad, &asked) == CAN_FRAME_OK) {
+            raw = safety_envelope_check_raw(limits, cmd->vx_m_s, asked, o->last_raw,
+                                            &sent.clamped);
+            if (sent.clamped) {
+                o->clamp_count = o->clamp_count == UINT32_MAX ? UINT32_MAX : o->clamp_count + 1u;
+            }
         } else {
-            ok = false;
-            build_inactive(o, steering);
+            sent.refused = true;
+            active = false;
         }
-    } else {
-        build_inactive(o, steering);
+    } else if (isfinite(cmd->hold_rad)) {
+        int32_t hold = 0;
+        if (can_steer_angle_to_raw(cmd->hold_rad, &hold) == CAN_FRAME_OK) {
+            raw = hold;
+        }
     }
+    build_steering(o, raw, active, steering);
+    sent.sent_rad = (float)can_steer_angle_from_raw(raw);
+
     frame_header(status_frame, can_latctl_status_frame_id);
     /* state comes from faults_step, always inside the VAL_ table: the encoder cannot refuse */
     (void)can_frame_encode_latctl_status(status, o->status_counter, status_frame->data);
     o->status_counter = can_counter_next(o->status_counter);
-    return ok;
+
+    engage->envelope_clamp = sent.clamped;
+    engage->envelope_clamp_count = o->clamp_count;
+    frame_header(engage_frame, can_latctl_engage_status_frame_id);
+    /* the reason comes from engage_reason, always inside the VAL_ table */
+    (void)can_frame_encode_latctl_engage_status(engage, o->engage_status_counter,
+                                                engage_frame->data);
+    o->engage_status_counter = can_counter_next(o->engage_status_counter);
+    return sent;
 }
 
 void output_build_final(output_t *o, struct can_frame *steering)
 {
-    build_inactive(o, steering);
+    build_steering(o, o->last_raw, false, steering);
+}
+
+float output_last_angle_rad(const output_t *o)
+{
+    return (float)can_steer_angle_from_raw(o->last_raw);
 }

@@ -202,6 +202,7 @@ static void run_cycle(daemon_t *d, loop_state_t *ls, int64_t now_ns, uint16_t fo
     cycle_run(&d->cycle, now_ns, traj_input_view(&d->traj, now_ns), loop_faults, &out);
     send_frame(d, ls, &out.steering);
     send_frame(d, ls, &out.status);
+    send_frame(d, ls, &out.engage_status);
     const int64_t sent_ns = daemon_clock_ns(CLOCK_MONOTONIC);
     cycle_stats_add(&d->compute_stats, sent_ns - start_ns);
     cycle_telemetry_publish(d, &out, ls->cycles, start_ns, sent_ns);

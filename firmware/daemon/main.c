@@ -2,9 +2,10 @@
  * main.c — latctld: parse, load and check everything once, then hand over to the loop.
  *
  * Start-up order (each step's failure prints one line and exits with the code of cli.h):
- * command line (1) → vehicle file (2) → limits the CAN matrix can carry, DARE sample time vs
- * --rate (2) → gain table: readable, valid, solved for this vehicle and Q/R (2) → CAN interface
- * (3) → LCM telemetry when --lcm (3) → trace file (3) → trajectory buffers, signals, timer, epoll (3) → SCHED_FIFO + mlockall
+ * command line (1) → vehicle file (2) → limits the CAN matrix can carry, DARE / dare-actuator
+ * sample time vs --rate (2) → gain table: readable, valid, solved for this vehicle and Q/R (2) → CAN interface
+ * (3) → LCM telemetry when --lcm (3) → trace file (3) → trajectory buffers (3) → the cycle: envelope and actuator monitor from the vehicle
+ * file (2) → signals, timer, epoll (3) → SCHED_FIFO + mlockall
  * (a warning when not permitted) → loop. A missing trajectory is not a start-up error: it is
  * the NO_TRAJ fault, reported on the bus until the planner publishes.
  */
@@ -40,11 +41,13 @@ static bool config_consistent(const daemon_t *d, char *err, size_t err_len)
     }
     const double period_s = (double)d->cycle_ns * 1e-9;
     const double ts_s = (double)d->vf.ts_s;
-    if (d->vf.method == LAT_METHOD_DARE && fabs(ts_s - period_s) > 1e-6 * ts_s) {
+    const bool discrete = d->vf.method == LAT_METHOD_DARE || d->vf.method == LAT_METHOD_DARE_ACTUATOR;
+    if (discrete && fabs(ts_s - period_s) > 1e-6 * ts_s) {
         snprintf(err, err_len,
-                 "vehicle file '%s': DARE gains are for ts = %g s but --rate %u Hz runs every "
+                 "vehicle file '%s': %s gains are for ts = %g s but --rate %u Hz runs every "
                  "%g s",
-                 d->cfg->vehicle_path, ts_s, (unsigned)d->cfg->rate_hz, period_s);
+                 d->cfg->vehicle_path, d->vf.method == LAT_METHOD_DARE ? "DARE" : "dare-actuator",
+                 ts_s, (unsigned)d->cfg->rate_hz, period_s);
         return false;
     }
     return true;
@@ -88,8 +91,13 @@ static int run(const daemon_config_t *cfg, daemon_t *d)
                          d->log)) {
         return start_error(d->log, EXIT_SYSTEM, "trajectory buffers: out of memory");
     }
-    cycle_init(&d->cycle, &d->vf.vehicle, &d->tables[0].table, d->cycle_ns,
-               (int64_t)cfg->engage_hold_ms * 1000000ll);
+    if (!cycle_init(&d->cycle, &d->vf, &d->tables[0].table, d->cycle_ns,
+                    (int64_t)cfg->engage_hold_ms * 1000000ll)) {
+        snprintf(err, sizeof err,
+                 "vehicle file '%s': its figures make no safety envelope or actuator monitor",
+                 cfg->vehicle_path);
+        return start_error(d->log, EXIT_CONFIG, err);
+    }
     if (!loop_setup(d)) {
         return EXIT_SYSTEM;
     }

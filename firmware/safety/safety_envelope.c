@@ -55,10 +55,10 @@ float safety_rad_per_lat_accel(const safety_limits_t *lim, float vx_m_s)
     return num > 0.0f ? num / v2 : 0.0f;
 }
 
-/** floor(bound / lsb) as a raw step count, never negative; +∞ saturates at INT32_MAX / 4. */
+/** ⌊bound / lsb⌋' as a raw step count, never negative; +∞ saturates at INT32_MAX / 4. */
 static int32_t raw_floor(float bound_rad, float lsb_rad)
 {
-    const float steps = floorf(bound_rad / lsb_rad);
+    const float steps = floorf(bound_rad / lsb_rad + SAFETY_RAW_SLACK);
     const float cap = (float)(INT32_MAX / 4);
     if (!(steps > 0.0f)) {
         return 0;
@@ -76,10 +76,12 @@ int32_t safety_envelope_check_raw(const safety_limits_t *lim, float vx_m_s, int3
 {
     const float g = safety_rad_per_lat_accel(lim, vx_m_s);
     const float angle_bound = fminf(lim->max_steer_rad, lim->max_lat_accel_m_s2 * g);
-    const float step_bound = fminf(lim->max_steer_rate_rad_s * lim->cycle_s,
-                                   lim->max_lat_jerk_m_s3 * lim->cycle_s * g);
     const int32_t a_raw = raw_floor(angle_bound, lim->angle_lsb_rad);
-    const int32_t s_raw = raw_floor(step_bound, lim->angle_lsb_rad);
+    const int32_t rate_raw =
+        raw_floor(lim->max_steer_rate_rad_s * lim->cycle_s, lim->angle_lsb_rad) + 1;
+    const int32_t jerk_raw =
+        raw_floor(lim->max_lat_jerk_m_s3 * lim->cycle_s * g, lim->angle_lsb_rad);
+    const int32_t s_raw = rate_raw < jerk_raw ? rate_raw : jerk_raw;
     /* the raw values are 16-bit CAN fields: the sums below cannot overflow int32 */
     const int32_t prev = clamp_i32(prev_raw, -(INT32_MAX / 4), INT32_MAX / 4);
     int32_t out = clamp_i32(raw, prev - s_raw, prev + s_raw);

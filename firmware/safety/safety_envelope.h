@@ -14,8 +14,14 @@
  * with g = +∞ at v = 0 (only max_steer / max_steer_rate bound a standing car) and g = 0 when
  * L + K·v² ≤ 0 (an oversteering car beyond its critical speed has no steady state: no angle is
  * allowed). Negative v (reverse) counts as |v|; a non-finite v as v = +∞ (g → K, or 0 if K ≤ 0).
- * In raw steps: A_raw = floor(A / lsb), S_raw = floor(S / lsb), and
+ * In raw steps, with ⌊x⌋' = floor(x + 1e-3) (a bound within a thousandth of a step counts as
+ * that step, so 0.6 rad / 1e-4 rad is 6000 steps whatever float32 makes of the division):
+ *     A_raw = ⌊A / lsb⌋'
+ *     S_raw = min(⌊max_steer_rate · cycle / lsb⌋' + 1, ⌊max_lat_jerk · cycle · g(v) / lsb⌋')
  *     out = clamp(clamp(raw, prev − S_raw, prev + S_raw), −A_raw, A_raw)
+ * The one step on the rate part allows for rounding: the controller limits its unrounded angle
+ * to max_steer_rate·cycle, and both frames round to the nearest step. The lateral-acceleration
+ * and jerk parts have no such allowance: they are the hard ISO limits.
  * The angle bound is applied last: when the previous frame was itself beyond A (the speed rose,
  * or the first active frame starts from a measured angle beyond it) the angle bound wins over
  * the step bound.
@@ -56,6 +62,9 @@ typedef struct {
  * non-finite or outside its range above. O(1).
  */
 bool safety_limits_init(safety_limits_t *out, const safety_vehicle_t *v);
+
+/** Slack of the raw bounds, in steps (see ⌊x⌋' above). */
+#define SAFETY_RAW_SLACK 1e-3f
 
 /** g(v) = (L + K·v²)/v², rad of δ per m/s² of steady-state lateral acceleration (+∞ at v = 0). */
 float safety_rad_per_lat_accel(const safety_limits_t *lim, float vx_m_s);

@@ -190,7 +190,11 @@ static int replay(const replay_args_t *a, const vehicle_file_t *vf, const lat_ta
 {
     const int64_t cycle_ns = (1000000000ll + a->rate_hz / 2u) / (int64_t)a->rate_hz;
     static cycle_t cycle; /* large (the core context and counters): keep it off the stack */
-    cycle_init(&cycle, &vf->vehicle, table, cycle_ns, (int64_t)a->engage_hold_ms * 1000000ll);
+    if (!cycle_init(&cycle, vf, table, cycle_ns, (int64_t)a->engage_hold_ms * 1000000ll)) {
+        fprintf(stderr, "latctl-replay: the vehicle file's figures make no safety envelope or "
+                        "actuator monitor\n");
+        return EXIT_INPUT;
+    }
     size_t cycles = 0;
     for (size_t i = first_input; i < inputs->count; i++) {
         const candump_frame_t *fr = &inputs->frames[i];

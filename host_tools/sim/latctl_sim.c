@@ -81,9 +81,12 @@ latctl_sim_t *latctl_sim_create(const char *vehicle_path, const char *table_path
     } else {
         /* latctld's own rounding of the period (daemon_cycle_ns) */
         sim->cycle_ns = (1000000000ll + rate_hz / 2u) / (int64_t)rate_hz;
-        cycle_init(&sim->cycle, &sim->vf.vehicle, &sim->table, sim->cycle_ns,
-                   (int64_t)engage_hold_ms * 1000000ll);
-        return sim;
+        if (cycle_init(&sim->cycle, &sim->vf, &sim->table, sim->cycle_ns,
+                       (int64_t)engage_hold_ms * 1000000ll)) {
+            return sim;
+        }
+        snprintf(err, err_len, "vehicle file %s: no safety envelope or actuator monitor from its "
+                               "figures", vehicle_path);
     }
     latctl_sim_destroy(sim);
     return NULL;
@@ -135,6 +138,7 @@ bool latctl_sim_frame(latctl_sim_t *sim, uint32_t can_id, const uint8_t *data, s
     sim->samples++;
     copy_frame(&out->steering, &co.steering);
     copy_frame(&out->status, &co.status);
+    copy_frame(&out->engage_status, &co.engage_status);
     out->state = (uint32_t)co.state;
     out->faults = co.faults;
     out->core_ran = co.core_ran ? 1u : 0u;

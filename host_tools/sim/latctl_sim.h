@@ -46,6 +46,7 @@ typedef struct {
     float delta_ff_rad;          /**< its feedforward (steady-state) δ, rad */
     float e_d_m;                 /**< lateral error, m */
     float e_phi_rad;             /**< heading error, rad */
+    latctl_sim_frame_t engage_status; /**< LATCTL_ENGAGE_STATUS (sent after LATCTL_STATUS) */
 } latctl_sim_output_t;
 
 /**

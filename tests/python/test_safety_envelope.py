@@ -7,8 +7,9 @@ The oracle derives L and K itself from the vehicle parameters and checks two thi
   1e-4 of a raw step, where float32 and float64 may floor to neighbouring steps);
 - whatever it answers is inside the envelope: its steady-state lateral acceleration ≤
   max_lat_accel and its change from the previous frame ≤ max_lat_jerk·cycle (in a_y), both
-  within max_steer / max_steer_rate — unless the previous frame itself was beyond the angle
-  bound, where only the angle bound is required.
+  within max_steer / max_steer_rate (+ one step for rounding) — unless the previous frame itself
+  was beyond the angle bound, where only the angle bound is required. "Within" allows the
+  envelope's documented thousandth of a step (1e-7 rad) of float32 slack.
 """
 from __future__ import annotations
 
@@ -62,12 +63,16 @@ def oracle_geom(p: dict, v: float) -> float:
     return max(L + K * v * v, 0.0) / (v * v)
 
 
-def oracle_bounds(p: dict, lsb: float, v: float) -> tuple[float, float]:
-    """(angle bound, step bound) in raw steps, before flooring."""
+SLACK = 1e-3  # a bound within a thousandth of a step counts as that step
+
+
+def oracle_bounds(p: dict, lsb: float, v: float) -> tuple[float, float, float]:
+    """(angle bound, rate bound, jerk bound) in raw steps, before flooring."""
     g = oracle_geom(p, v)
     A = min(f32(p["max_steer"]), f32(p["max_lat_accel"]) * g)
-    S = min(f32(p["max_steer_rate"]) * f32(p["cycle"]), f32(p["max_lat_jerk"]) * f32(p["cycle"]) * g)
-    return A / lsb, S / lsb
+    rate = f32(p["max_steer_rate"]) * f32(p["cycle"])
+    jerk = f32(p["max_lat_jerk"]) * f32(p["cycle"]) * g
+    return A / lsb, rate / lsb, jerk / lsb
 
 
 def clamp(x: int, lo: int, hi: int) -> int:
@@ -75,13 +80,19 @@ def clamp(x: int, lo: int, hi: int) -> int:
 
 
 def oracle_outputs(p: dict, lsb: float, v: float, raw: int, prev: int) -> set[int]:
-    A, S = oracle_bounds(p, lsb, v)
+    A, R, J = oracle_bounds(p, lsb, v)
     near = 1e-4  # float32 and float64 may floor a bound this close to a step differently
+
+    def floors(x: float) -> set[int]:
+        if not math.isfinite(x):
+            return {10**9}
+        return {max(math.floor(x + SLACK - near), 0), max(math.floor(x + SLACK + near), 0)}
     outs = set()
-    for a in {math.floor(A - near), math.floor(A + near)}:
-        for s in {math.floor(S - near), math.floor(S + near)}:
-            a_, s_ = max(a, 0), max(s, 0)
-            outs.add(clamp(clamp(raw, prev - s_, prev + s_), -a_, a_))
+    for a in floors(A):
+        for r in floors(R):
+            for j in floors(J):
+                s = min(r + 1, j)  # one step of rounding allowance on the rate part only
+                outs.add(clamp(clamp(raw, prev - s, prev + s), -a, a))
     return outs
 
 
@@ -118,16 +129,16 @@ def test_envelope_matches_the_oracle_on_random_triples(lsb, name, p):
         n_clamped += flag
         g = oracle_geom(p, v)
         delta = out * lsb
-        assert abs(delta) <= max_steer * (1 + 1e-6)
+        tol = 1.01 * SLACK * lsb  # the documented thousandth of a step (1e-7 rad)
+        assert abs(delta) <= max_steer + tol
         if math.isfinite(g):
-            ay = abs(delta) / g if g > 0 else (0.0 if out == 0 else math.inf)
-            assert ay <= a_max * (1 + 1e-5), (v, raw, prev, out, ay)
-        A, _ = oracle_bounds(p, lsb, v)
+            assert abs(delta) <= a_max * g + tol, (v, raw, prev, out)  # a_y ≤ max_lat_accel
+        A, _, _ = oracle_bounds(p, lsb, v)
         if abs(prev) <= math.floor(A - 1e-3):  # the previous frame was inside: step bound holds
             step = abs(out - prev) * lsb
-            assert step <= max_rate * cyc * (1 + 1e-5) + 1e-12
-            if math.isfinite(g) and g > 0:
-                assert step / g / cyc <= j_max * (1 + 1e-5), (v, raw, prev, out)
+            assert step <= max_rate * cyc + lsb + tol
+            if math.isfinite(g):
+                assert step <= j_max * cyc * g + tol, (v, raw, prev, out)  # jerk ≤ max_lat_jerk
     # the random draw exercised both sides of the envelope
     assert 0.2 * N_TRIPLES < n_clamped < 0.98 * N_TRIPLES, n_clamped
 
@@ -137,8 +148,8 @@ def test_inside_commands_pass_unchanged(lsb):
     rng = np.random.default_rng(7)
     rows = []
     for v in rng.uniform(0.5, 60.0, 2000):
-        A, S = oracle_bounds(SEDAN, lsb, v)
-        a, s = int(math.floor(A)) - 1, int(math.floor(S)) - 1
+        A, R, J = oracle_bounds(SEDAN, lsb, v)
+        a, s = int(math.floor(A)) - 1, int(math.floor(min(R, J))) - 1
         if a < 1 or s < 1:
             continue
         prev = int(rng.integers(-a, a + 1))
@@ -154,9 +165,17 @@ def test_sedan_figures_at_30_m_s(lsb):
     move 3 steps (3e-4 rad, 4.2 m/s³ of the allowed 5) per 10 ms cycle."""
     got = run_cli(SEDAN, lsb, np.array([[30.0, 8000, 0], [30.0, 8000, 8000], [30.0, -8000, 0]]))
     assert got[0].tolist() == [3, 1]
-    A, _ = oracle_bounds(SEDAN, lsb, 30.0)
+    A, _, _ = oracle_bounds(SEDAN, lsb, 30.0)
     assert got[1].tolist() == [math.floor(A), 1] and math.floor(A) == 255
     assert got[2].tolist() == [-3, 1]
+
+
+def test_full_lock_and_the_rate_limit_are_not_clamped_at_low_speed(lsb):
+    """0.6 rad is 6000 steps and a 0.4 rad/s step 40 (+1 for rounding): a controller within
+    max_steer / max_steer_rate is never clamped where they, not ISO, bind."""
+    got = run_cli(SEDAN, lsb, np.array([[1.0, 6000, 5990], [1.0, -6000, -5960], [1.0, 41, 0],
+                                        [1.0, 42, 0], [0.0, 6001, 6000]]))
+    assert got.tolist() == [[6000, 0], [-6000, 0], [41, 0], [41, 1], [6000, 1]]
 
 
 def test_refuses_bad_limits(lsb):

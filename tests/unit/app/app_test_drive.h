@@ -1,7 +1,9 @@
 /*
  * app_test_drive.h — drive cycle_t (firmware/app/cycle.h) sample by sample, as the loop
  * does in frame mode, with the default vehicle and table and a straight trajectory along +x;
- * the car runs 0.5 m left of it at 10 m/s. A per-sample injection says what to do wrong.
+ * the car runs 0.5 m left of it at 10 m/s. The EPS is ideal unless told otherwise: its measured
+ * angle is the last STEER_ANGLE sent with ACTIVE = 1, its state ACTIVE, no driver torque, and
+ * ENGAGE = 1. A per-sample injection says what to do wrong.
  * Header-only, for test_cycle.c.
  */
 #ifndef APP_TEST_DRIVE_H
@@ -27,6 +29,13 @@ typedef struct {
     double vx;
     bool no_traj;            /* the loop has no trajectory to give */
     uint16_t loop_faults;    /* what the loop found (bus, overrun, tx, trajectory) */
+    bool drop_steering, drop_adas; /* STEERING_STATUS / ADAS_REQUEST not sent */
+    bool engage_off;         /* ADAS_REQUEST.ENGAGE = 0 */
+    bool set_eps;            /* send EPS_STATE eps instead of ACTIVE */
+    unsigned eps;
+    double torque_nm;        /* DRIVER_TORQUE */
+    bool stuck;              /* the wheel stays where it is (measured angle frozen) */
+    double y_m;              /* added to the car's lateral position */
 } drive_injection_t;
 
 typedef struct {
@@ -38,12 +47,14 @@ typedef struct {
     cycle_t cycle;
     int64_t k;
     uint8_t speed_counter;
+    double wheel_rad;        /* the EPS's road-wheel angle */
 } drive_t;
 
 typedef struct {
     cycle_output_t out;
     test_steering_t cmd;
     test_status_t status;
+    test_engage_status_t engage;
 } drive_result_t;
 
 static inline bool drive_setup(drive_t *d)
@@ -54,7 +65,7 @@ static inline bool drive_setup(drive_t *d)
         fprintf(stderr, "%s\n", err);
         return false;
     }
-    FILE *f = fopen("tables/sedan.bin", "rb");
+    FILE *f = fopen("build/tables/sedan.bin", "rb"); /* made from tables/sedan.toml */
     if (f == NULL) {
         return false;
     }
@@ -68,8 +79,7 @@ static inline bool drive_setup(drive_t *d)
         d->points[i] = (lat_traj_point_t){0.5f * (float)i, 0.0f, 0.0f, 0.0f};
     }
     d->traj = (lat_traj_t){d->points, DRIVE_POINTS, 0, 0, 2};
-    cycle_init(&d->cycle, &d->vf.vehicle, &d->table, DRIVE_T_NS, DRIVE_HOLD_NS);
-    return true;
+    return cycle_init(&d->cycle, &d->vf, &d->table, DRIVE_T_NS, DRIVE_HOLD_NS);
 }
 
 static inline void drive_teardown(drive_t *d)
@@ -95,14 +105,25 @@ static inline drive_result_t drive_step(drive_t *d, const drive_injection_t *inj
     if (!inj->drop_yaw) {
         drive_frame(d, test_yaw_rate(0.0, c, false), t);
     }
+    if (!inj->drop_steering) {
+        drive_frame(d, test_steering_status(d->wheel_rad, inj->torque_nm,
+                                            inj->set_eps ? inj->eps : 2u, c, false), t);
+    }
+    if (!inj->drop_adas) {
+        drive_frame(d, test_adas_request(!inj->engage_off, c, false), t);
+    }
     if (!inj->drop_pose) {
-        drive_frame(d, test_pose_xy(0.1 * (double)d->k, 0.5, c, inj->corrupt_xy), t);
+        drive_frame(d, test_pose_xy(0.1 * (double)d->k, 0.5 + inj->y_m, c, inj->corrupt_xy), t);
         drive_frame(d, test_pose_heading(0.0, c, false), t);
     }
     drive_result_t r;
     cycle_run(&d->cycle, t, inj->no_traj ? NULL : &d->traj, inj->loop_faults, &r.out);
     r.cmd = test_unpack_steering(r.out.steering.data);
     r.status = test_unpack_status(r.out.status.data);
+    r.engage = test_unpack_engage_status(r.out.engage_status.data);
+    if (r.cmd.active && !inj->stuck) {
+        d->wheel_rad = r.cmd.angle_rad;
+    }
     d->k++;
     return r;
 }

@@ -70,6 +70,29 @@ static inline test_frame_t test_pose_heading(double h, uint8_t counter, bool cor
     return test_seal(LATCTL_POSE_HEADING_FRAME_ID, d, corrupt);
 }
 
+static inline test_frame_t test_steering_status(double angle_rad, double torque_nm, unsigned eps,
+                                                uint8_t counter, bool corrupt)
+{
+    struct latctl_steering_status_t m = {0};
+    m.road_wheel_angle = latctl_steering_status_road_wheel_angle_encode(angle_rad);
+    m.driver_torque = latctl_steering_status_driver_torque_encode(torque_nm);
+    m.eps_state = (uint8_t)eps;
+    m.counter = counter;
+    uint8_t d[8];
+    (void)latctl_steering_status_pack(d, &m, sizeof d);
+    return test_seal(LATCTL_STEERING_STATUS_FRAME_ID, d, corrupt);
+}
+
+static inline test_frame_t test_adas_request(bool engage, uint8_t counter, bool corrupt)
+{
+    struct latctl_adas_request_t m = {0};
+    m.engage = engage ? 1u : 0u;
+    m.counter = counter;
+    uint8_t d[8];
+    (void)latctl_adas_request_pack(d, &m, sizeof d);
+    return test_seal(LATCTL_ADAS_REQUEST_FRAME_ID, d, corrupt);
+}
+
 /** STEERING_CMD as decoded by the generated codec. */
 typedef struct {
     double angle_rad;
@@ -99,6 +122,23 @@ static inline test_status_t test_unpack_status(const uint8_t data[8])
                            latctl_latctl_status_lat_error_decode(m.lat_error),
                            latctl_latctl_status_heading_error_decode(m.heading_error),
                            can_checksum_matches(LATCTL_LATCTL_STATUS_FRAME_ID, data)};
+}
+
+typedef struct {
+    unsigned reason, clamp, clamp_count, counter;
+    double blend, residual_rad;
+    bool crc_ok;
+} test_engage_status_t;
+
+static inline test_engage_status_t test_unpack_engage_status(const uint8_t data[8])
+{
+    struct latctl_latctl_engage_status_t m;
+    (void)latctl_latctl_engage_status_unpack(&m, data, 8);
+    return (test_engage_status_t){
+        m.inactive_reason, m.envelope_clamp, m.envelope_clamp_count, m.counter,
+        latctl_latctl_engage_status_engage_blend_decode(m.engage_blend),
+        latctl_latctl_engage_status_actuator_residual_decode(m.actuator_residual),
+        can_checksum_matches(LATCTL_LATCTL_ENGAGE_STATUS_FRAME_ID, data)};
 }
 
 #endif /* APP_TEST_FRAMES_H */

@@ -15,6 +15,8 @@
 
 #include <cmocka.h>
 
+#include <math.h>
+
 #include "app_test_drive.h"
 #include "fault_bits.h"
 
@@ -73,7 +75,18 @@ static void test_outputs_from_the_first_cycle_and_engage_after_the_hold(void **s
         } else {
             assert_int_equal(r.status.state, CAN_STATE_ACTIVE);
             assert_int_equal(r.cmd.active, 1);
-            assert_true(r.cmd.angle_rad < 0.0); /* steer right, towards the path */
+            assert_true(r.cmd.angle_rad <= 0.0); /* steer right, towards the path */
+            /* the engage blend: α = 0 in the first active cycle, then + dt / blend time */
+            const double alpha = (double)(k - DRIVE_HOLD_CYCLES) * 0.01 /
+                                 (double)d->vf.integration.engage_blend_time_s;
+            assert_true(fabs(r.engage.blend - (alpha > 1.0 ? 1.0 : alpha)) <= 0.006);
+            assert_int_equal(r.engage.reason, CAN_REASON_NONE);
+            if (k == DRIVE_HOLD_CYCLES + 19) {
+                assert_true(r.cmd.angle_rad < -1e-3);
+            }
+        }
+        if (k < DRIVE_HOLD_CYCLES) {
+            assert_int_equal(r.engage.reason, CAN_REASON_ENGAGE_HOLD);
         }
     }
 }
@@ -81,10 +94,29 @@ static void test_outputs_from_the_first_cycle_and_engage_after_the_hold(void **s
 static void test_first_active_command_is_bumpless(void **state)
 {
     drive_t *d = *state;
-    const drive_result_t r = engage(d, 1);
+    /* the wheel is at 0.05 rad (the driver's) when latctl engages: the inactive frames echo it
+     * and the first active command starts there, with no error feedback yet (α = 0) */
+    d->wheel_rad = 0.05;
+    drive_result_t r;
+    for (int k = 0; k < DRIVE_HOLD_CYCLES; k++) {
+        r = drive_step(d, &GOOD);
+        assert_int_equal(r.cmd.active, 0);
+        assert_float_equal(r.cmd.angle_rad, 0.05, 0.6e-4);
+    }
+    r = drive_step(d, &GOOD);
     const double step = (double)d->vf.vehicle.max_steer_rate_rad_s * 0.01;
-    assert_true(r.cmd.angle_rad < 0.0);
-    assert_true(-r.cmd.angle_rad <= step + 1e-4);
+    assert_int_equal(r.cmd.active, 1);
+    assert_float_equal(r.engage.blend, 0.0, 0.0);
+    assert_true(fabs(r.cmd.angle_rad - 0.05) <= step + 1e-4);
+    /* then it moves towards the path at no more than the rate limit per cycle */
+    double last = r.cmd.angle_rad;
+    for (int k = 0; k < 100; k++) {
+        r = drive_step(d, &GOOD);
+        assert_int_equal(r.cmd.active, 1);
+        assert_true(fabs(r.cmd.angle_rad - last) <= step + 1.5e-4);
+        last = r.cmd.angle_rad;
+    }
+    assert_true(last < 0.05);
 }
 
 typedef struct {

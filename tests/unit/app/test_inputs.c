@@ -10,7 +10,8 @@
 #include "inputs.h"
 
 #define T 10000000ll /* 10 ms */
-#define ALL_TIMEOUTS (FAULT_SPEED_TIMEOUT | FAULT_YAW_RATE_TIMEOUT | FAULT_POSE_TIMEOUT)
+#define ALL_TIMEOUTS                                                                           \
+    (FAULT_SPEED_TIMEOUT | FAULT_YAW_RATE_TIMEOUT | FAULT_POSE_TIMEOUT | FAULT_INTEGRATION_TIMEOUT)
 
 static void feed_all(inputs_t *in, int64_t t, uint8_t c)
 {
@@ -18,6 +19,9 @@ static void feed_all(inputs_t *in, int64_t t, uint8_t c)
     inputs_on_yaw_rate(in, 0.125f, t);
     inputs_on_pose_xy(in, 1000, -2000, c);
     assert_true(inputs_on_pose_heading(in, 0.5f, c, t));
+    const can_steering_status_t st = {0.125f, -2.5f, CAN_EPS_READY};
+    inputs_on_steering_status(in, &st, t);
+    inputs_on_adas_request(in, true, t);
 }
 
 static void test_never_seen_streams_are_timed_out(void **state)
@@ -27,7 +31,12 @@ static void test_never_seen_streams_are_timed_out(void **state)
     inputs_init(&in, 3 * T);
     assert_int_equal(inputs_timeout_faults(&in, 0), ALL_TIMEOUTS);
     inputs_on_speed(&in, 1.0f, 0.0f, 0);
-    assert_int_equal(inputs_timeout_faults(&in, 0), FAULT_YAW_RATE_TIMEOUT | FAULT_POSE_TIMEOUT);
+    assert_int_equal(inputs_timeout_faults(&in, 0),
+                     FAULT_YAW_RATE_TIMEOUT | FAULT_POSE_TIMEOUT | FAULT_INTEGRATION_TIMEOUT);
+    /* both integration streams must be there */
+    inputs_on_adas_request(&in, false, 0);
+    assert_int_equal(inputs_timeout_faults(&in, 0) & FAULT_INTEGRATION_TIMEOUT,
+                     FAULT_INTEGRATION_TIMEOUT);
 }
 
 static void test_values_land_in_the_sample(void **state)
@@ -43,6 +52,10 @@ static void test_values_land_in_the_sample(void **state)
     assert_float_equal(s->vx_m_s, 12.5f, 0.0f);
     assert_float_equal(s->vy_m_s, -0.25f, 0.0f);
     assert_float_equal(s->yaw_rate_rad_s, 0.125f, 0.0f);
+    assert_float_equal(in.steering.road_wheel_angle_rad, 0.125f, 0.0f);
+    assert_float_equal(in.steering.driver_torque_nm, -2.5f, 0.0f);
+    assert_int_equal(in.steering.eps_state, CAN_EPS_READY);
+    assert_true(in.engage);
     assert_int_equal(inputs_timeout_faults(&in, 0), 0);
 }
 
@@ -56,7 +69,8 @@ static void test_timeout_is_strictly_more_than_three_cycles(void **state)
     assert_int_equal(inputs_timeout_faults(&in, 103 * T + 1), ALL_TIMEOUTS);
     /* each stream ages on its own */
     inputs_on_yaw_rate(&in, 0.0f, 103 * T);
-    assert_int_equal(inputs_timeout_faults(&in, 104 * T), FAULT_SPEED_TIMEOUT | FAULT_POSE_TIMEOUT);
+    assert_int_equal(inputs_timeout_faults(&in, 104 * T),
+                     FAULT_SPEED_TIMEOUT | FAULT_POSE_TIMEOUT | FAULT_INTEGRATION_TIMEOUT);
 }
 
 static void test_pose_halves_pair_only_on_equal_counters(void **state)

@@ -65,7 +65,7 @@ static void unknown_ids_are_refused(void **state)
     uint8_t f[CAN_FRAME_DLC];
     speed_frame(0, 0, 0, f);
     can_input_frame_t out;
-    const uint32_t ids[] = {0x0FFu, 0x104u, LATCTL_STEERING_CMD_FRAME_ID,
+    const uint32_t ids[] = {0x0FFu, 0x106u, LATCTL_STEERING_CMD_FRAME_ID,
                             LATCTL_VEHICLE_SPEED_FRAME_ID | 0x80000000u /* CAN_EFF_FLAG */};
     for (size_t i = 0; i < sizeof ids / sizeof ids[0]; ++i) {
         assert_int_equal(can_frame_decode_input(ids[i], f, sizeof f, &out), CAN_FRAME_UNKNOWN_ID);

@@ -39,7 +39,7 @@ class _Output(ctypes.Structure):
                 ("faults", ctypes.c_uint32), ("core_ran", ctypes.c_uint32),
                 ("flags", ctypes.c_uint32), ("delta_rad", ctypes.c_float),
                 ("delta_ff_rad", ctypes.c_float), ("e_d_m", ctypes.c_float),
-                ("e_phi_rad", ctypes.c_float)]
+                ("e_phi_rad", ctypes.c_float), ("engage_status", _Frame)]
 
 
 _lib: ctypes.CDLL | None = None
@@ -109,7 +109,8 @@ class SimBus(can.BusABC):
         if self._lib.latctl_sim_frame(self._sim, msg.arbitration_id, data, len(data),
                                       ctypes.byref(self._out)):
             o = self._out
-            self._queue += [_message(o.steering), _message(o.status)]
+            self._queue += [_message(o.steering), _message(o.status),
+                            _message(o.engage_status)]
             self.cycles.append((o.state, o.faults, o.core_ran, o.flags, o.delta_rad,
                                 o.delta_ff_rad, o.e_d_m, o.e_phi_rad))
 

@@ -1,0 +1,125 @@
+/* engage.c — ENGAGE, EPS state, driver override, engage bounds and blend (see engage.h). */
+#include "engage.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "fault_bits.h"
+
+void engage_init(engage_t *e, const engage_params_t *p)
+{
+    memset(e, 0, sizeof *e);
+    e->p = *p;
+}
+
+uint16_t engage_update(engage_t *e, const engage_inputs_t *in, int64_t now_ns)
+{
+    if (e->engage_last && !in->engage) {
+        e->actuator_fault = false; /* the driver switched off: a new engagement may try again */
+    }
+    e->engage_last = in->engage;
+    if (in->eps_state == CAN_EPS_PERM_FAULT) {
+        e->perm_fault = true;
+    }
+    const bool high = fabsf(in->driver_torque_nm) > e->p.torque_threshold_nm;
+    if (!e->torque_seen || high != e->torque_high) {
+        e->torque_seen = true;
+        e->torque_high = high;
+        e->torque_since_ns = now_ns;
+    }
+    const int64_t run_ns = now_ns - e->torque_since_ns;
+    if (!e->overriding && high && run_ns >= e->p.override_ns) {
+        e->overriding = true;
+    } else if (e->overriding && !high && run_ns >= e->p.release_ns) {
+        e->overriding = false;
+    }
+    const bool eps_fault = in->eps_state == CAN_EPS_TEMP_FAULT || e->perm_fault;
+    return eps_fault || e->actuator_fault ? (uint16_t)FAULT_EPS_FAULT : 0u;
+}
+
+void engage_latch_actuator_fault(engage_t *e)
+{
+    e->actuator_fault = true;
+}
+
+bool engage_overridden(const engage_t *e)
+{
+    return e->overriding;
+}
+
+static bool errors_small(const engage_t *e, const engage_inputs_t *in)
+{
+    return in->errors_known && fabsf(in->e_d_m) <= e->p.max_lat_error_m &&
+           fabsf(in->e_phi_rad) <= e->p.max_heading_error_rad;
+}
+
+static bool eps_ready(can_eps_state_t s)
+{
+    return s == CAN_EPS_READY || s == CAN_EPS_ACTIVE;
+}
+
+bool engage_allowed(const engage_t *e, const engage_inputs_t *in, bool was_active)
+{
+    return in->engage && eps_ready(in->eps_state) && !e->overriding &&
+           (was_active || errors_small(e, in));
+}
+
+float engage_blend(const engage_t *e, int64_t now_ns)
+{
+    if (!e->active) {
+        return 0.0f; /* if this cycle engages, its first command carries no error feedback */
+    }
+    if (!(e->p.blend_time_s > 0.0f)) {
+        return 1.0f;
+    }
+    const float alpha = (float)((double)(now_ns - e->active_since_ns) * 1e-9) / e->p.blend_time_s;
+    return alpha > 1.0f ? 1.0f : (alpha < 0.0f ? 0.0f : alpha);
+}
+
+void engage_note_state(engage_t *e, can_latctl_state_t state, int64_t now_ns)
+{
+    const bool active = state == CAN_STATE_ACTIVE;
+    if (active && !e->active) {
+        e->active_since_ns = now_ns;
+    }
+    e->active = active;
+}
+
+can_inactive_reason_t engage_reason(const engage_t *e, const engage_inputs_t *in,
+                                    const engage_situation_t *s)
+{
+    if (s->state == CAN_STATE_ACTIVE) {
+        return CAN_REASON_NONE;
+    }
+    if (s->state == CAN_STATE_INIT) {
+        return CAN_REASON_INIT;
+    }
+    if (e->perm_fault) {
+        return CAN_REASON_EPS_PERM_FAULT;
+    }
+    if (in->eps_state == CAN_EPS_TEMP_FAULT && (s->faults & FAULT_INTEGRATION_TIMEOUT) == 0) {
+        return CAN_REASON_EPS_TEMP_FAULT;
+    }
+    if (e->actuator_fault) {
+        return CAN_REASON_ACTUATOR_MISMATCH;
+    }
+    if (s->state == CAN_STATE_FAULT) {
+        return CAN_REASON_FAULT;
+    }
+    if (!in->engage) {
+        return CAN_REASON_NOT_ENGAGED;
+    }
+    if (!eps_ready(in->eps_state)) {
+        return CAN_REASON_EPS_NOT_READY;
+    }
+    if (e->overriding) {
+        return e->torque_high ? CAN_REASON_DRIVER_OVERRIDE : CAN_REASON_DRIVER_RELEASE;
+    }
+    if (!s->hold_done) {
+        return CAN_REASON_ENGAGE_HOLD;
+    }
+    if (!s->speed_ok) {
+        return CAN_REASON_BELOW_ENGAGE_SPEED;
+    }
+    return CAN_REASON_ERROR_TOO_LARGE;
+}
