@@ -1,11 +1,12 @@
-// gain_table.hpp — a gain table being built: segments, solved rows, and its file image in the
-// format of firmware/core/lat_table.h.
+// gain_table.hpp — a gain table being built: segments, solved rows, their certificates, and
+// its file image in the format of firmware/core/lat_table.h.
 #pragma once
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "certificate.hpp"
 #include "gain_problem.hpp"
 
 extern "C" {
@@ -30,7 +31,8 @@ inline double row_speed(const GridSegment &s, uint32_t j)
 /** A K per row, or the first speed that failed and why. */
 struct SolvedRows {
     bool ok = false;
-    std::vector<float> k;          ///< n_rows × 4, float32 as stored
+    int n_gains = 0;
+    std::vector<float> k;          ///< n_rows × n_gains, float32 as stored
     double max_residual = 0.0;     ///< largest relative residual over the rows
     double max_residual_speed = 0.0;
     double bad_speed = 0.0;
@@ -40,6 +42,15 @@ struct SolvedRows {
 /** Solve K at every row speed of `segments` (rows of consecutive segments are not shared). */
 SolvedRows solve_rows(const GainProblem &gp, const std::vector<GridSegment> &segments);
 
+/**
+ * The certificate of every row, at its grid speed, for the gains as stored (float32 widened):
+ * what the controller will run. Rows are independent; they are shared out over the machine's
+ * cores (the result does not depend on how). Cost: certify() per row.
+ */
+std::vector<Certificate> certify_rows(const GainProblem &gp,
+                                      const std::vector<GridSegment> &segments,
+                                      const SolvedRows &rows);
+
 /** A file image: 4-byte aligned storage (the core reads rows in place), `bytes` long. */
 struct TableImage {
     std::vector<uint32_t> words;
@@ -47,12 +58,19 @@ struct TableImage {
     const uint8_t *data() const { return reinterpret_cast<const uint8_t *>(words.data()); }
 };
 
-/** Serialise the header (from the vehicle file's float32 values), rows and CRC-32. */
+/**
+ * Serialise the header (from the vehicle file's float32 values and the actuator coefficients),
+ * rows (n_gains each), the certificate (one per row; empty = placeholder rows {0, 0, 1, 1},
+ * for images that only test interpolation) and CRC-32.
+ */
 TableImage table_image(const vehicle_file_t &vf, const std::vector<GridSegment> &segments,
-                       const std::vector<float> &k);
+                       const SolvedRows &rows, const std::vector<Certificate> &certificate);
 
-/** Total file size for n_rows rows. */
-constexpr size_t table_bytes(size_t n_rows) { return LAT_TABLE_HEADER_BYTES + 16u * n_rows + 4u; }
+/** Total file size for n_rows rows of n_gains gains. */
+constexpr size_t table_bytes(size_t n_rows, size_t n_gains)
+{
+    return LAT_TABLE_HEADER_BYTES + (4u * n_gains + LAT_TABLE_CERT_BYTES) * n_rows + 4u;
+}
 
 /** Read a table file (at most 64 MiB) into an aligned image; false and a message on failure. */
 bool read_table_file(const std::string &path, TableImage *out, std::string *why);

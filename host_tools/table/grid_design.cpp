@@ -10,11 +10,11 @@ namespace {
 
 constexpr int kCandidateStride = 20;  // every 20th curvature sample may be a segment boundary
 
-double relative_error(const float k_interp[LAT_N_STATES], const Eigen::RowVector4d &exact,
+double relative_error(const float k_interp[LAT_MAX_GAINS], const Eigen::RowVectorXd &exact,
                       const Gains &scale, int *worst)
 {
     double e = 0.0;
-    for (int i = 0; i < LAT_N_STATES; i++) {
+    for (int i = 0; i < int(scale.size()); i++) {
         const double s = scale[size_t(i)] > 0.0 ? scale[size_t(i)] : 1.0;
         const double ei = std::fabs(double(k_interp[i]) - exact[i]) / s;
         if (ei > e) {
@@ -25,11 +25,12 @@ double relative_error(const float k_interp[LAT_N_STATES], const Eigen::RowVector
     return e;
 }
 
-// Largest |k_i''|/scale_i at each sample (second divided differences; 0 at the ends).
+// Largest |k_i''|/scale_i at each sample (second divided differences; 0 at the ends and at the
+// samples in `kinks`, where the weight schedule bends the gains: segments end there).
 bool curvature(const GainProblem &gp, const Gains &scale, const std::vector<double> &v,
-               std::vector<double> *c, std::string *why)
+               const std::vector<size_t> &kinks, std::vector<double> *c, std::string *why)
 {
-    std::vector<Eigen::RowVector4d> k;
+    std::vector<Eigen::RowVectorXd> k;
     for (double s : v) {
         const RiccatiSolution sol = solve_gain(gp, s);
         if (!sol.ok) {
@@ -40,8 +41,11 @@ bool curvature(const GainProblem &gp, const Gains &scale, const std::vector<doub
     }
     c->assign(v.size(), 0.0);
     for (size_t j = 1; j + 1 < v.size(); j++) {
+        if (std::find(kinks.begin(), kinks.end(), j) != kinks.end()) {
+            continue;
+        }
         const double h1 = v[j] - v[j - 1], h2 = v[j + 1] - v[j];
-        for (int i = 0; i < LAT_N_STATES; i++) {
+        for (int i = 0; i < int(scale.size()); i++) {
             const double d2 = 2.0 * ((k[j + 1][i] - k[j][i]) / h2 - (k[j][i] - k[j - 1][i]) / h1) /
                               (h1 + h2);
             const double s = scale[size_t(i)] > 0.0 ? scale[size_t(i)] : 1.0;
@@ -76,7 +80,7 @@ bool segment_passes(const vehicle_file_t &vf, const GainProblem &gp, const Gains
     vehicle_file_t part = vf;
     part.v_min_m_s = s.v0_m_s;
     part.v_max_m_s = float(v1);
-    const TableImage img = table_image(part, {s}, rows.k);
+    const TableImage img = table_image(part, {s}, rows, {});
     lat_table_t t;
     if (lat_table_open(&t, img.data(), img.bytes) != LAT_TABLE_OK) {
         *solve_failed = true;  // cannot happen unless generator and core disagree on the format
@@ -95,7 +99,7 @@ InterpolationError interpolation_error(const GainProblem &gp, const lat_table_t 
     InterpolationError r;
     auto check = [&](double v_double) {
         const float v = float(v_double);
-        float k[LAT_N_STATES];
+        float k[LAT_MAX_GAINS];
         lat_table_gain_at(&t, v, k);
         const RiccatiSolution sol = solve_gain(gp, double(v));
         if (!sol.ok) {
@@ -148,21 +152,36 @@ GridDesign auto_grid(const vehicle_file_t &vf, const GainProblem &gp, const Gain
                      double tolerance, size_t max_rows)
 {
     GridDesign g;
-    const std::vector<double> v = geometric_speeds(gp.v_min_m_s, gp.v_max_m_s, kScaleSamples);
+    // The samples, with the weight schedule's interior speeds added: a boundary must fall on
+    // each (linear interpolation across a kink in the gains errs to first order).
+    std::vector<double> v = geometric_speeds(gp.v_min_m_s, gp.v_max_m_s, kScaleSamples);
+    const std::vector<double> kink_speeds = weight_kinks(gp);
+    v.insert(v.end(), kink_speeds.begin(), kink_speeds.end());
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+    std::vector<size_t> kinks;
+    for (double k : kink_speeds) {
+        kinks.push_back(size_t(std::lower_bound(v.begin(), v.end(), k) - v.begin()));
+    }
     std::vector<double> c;
-    if (!curvature(gp, scale, v, &c, &g.error)) {
+    if (!curvature(gp, scale, v, kinks, &c, &g.error)) {
         return g;
     }
     // Boundaries: DP over candidates cand[0] = v_min … cand.back() = v_max, minimising the
-    // estimated rows with at most LAT_TABLE_MAX_SEGMENTS segments.
+    // estimated rows with at most LAT_TABLE_MAX_SEGMENTS segments, none across a kink.
     std::vector<size_t> cand;
     for (size_t j = 0; j < v.size(); j += kCandidateStride) {
         cand.push_back(j);
     }
-    if (cand.back() != v.size() - 1u) {
-        cand.push_back(v.size() - 1u);
-    }
+    cand.insert(cand.end(), kinks.begin(), kinks.end());
+    cand.push_back(v.size() - 1u);
+    std::sort(cand.begin(), cand.end());
+    cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
     const size_t nc = cand.size();
+    auto crosses_kink = [&](size_t a, size_t b) {
+        return std::any_of(kinks.begin(), kinks.end(),
+                           [&](size_t k) { return k > cand[a] && k < cand[b]; });
+    };
     auto est = [&](size_t a, size_t b) {
         const double cmax = *std::max_element(c.begin() + long(cand[a]), c.begin() + long(cand[b]) + 1);
         return estimated_points(v[cand[b]] - v[cand[a]], cmax, tolerance);
@@ -175,7 +194,7 @@ GridDesign auto_grid(const vehicle_file_t &vf, const GainProblem &gp, const Gain
     for (size_t s = 1; s <= ns; s++) {
         for (size_t b = 1; b < nc; b++) {
             for (size_t a = 0; a < b; a++) {
-                if (best[s - 1u][a] == kInf) {
+                if (best[s - 1u][a] == kInf || crosses_kink(a, b)) {
                     continue;
                 }
                 const uint32_t total = best[s - 1u][a] + est(a, b);
@@ -191,6 +210,11 @@ GridDesign auto_grid(const vehicle_file_t &vf, const GainProblem &gp, const Gain
         if (best[s][nc - 1u] < best[segs][nc - 1u]) {
             segs = s;
         }
+    }
+    if (best[segs][nc - 1u] == kInf) {
+        g.error = "the weight schedule has more speeds inside (v_min, v_max) than the " +
+                  std::to_string(LAT_TABLE_MAX_SEGMENTS - 1u) + " segment boundaries allow";
+        return g;
     }
     std::vector<size_t> bounds{nc - 1u};
     for (size_t s = segs, b = nc - 1u; s > 0; s--) {

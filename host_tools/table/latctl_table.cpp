@@ -2,9 +2,13 @@
 //
 //   latctl-table gen VEHICLE.toml -o OUT.bin [--tolerance T] [--max-bytes N]
 //                                               solve K(v) over the file's grid, write the table
-//   latctl-table dump TABLE.bin --csv           grid rows: v,k1,k2,k3,k4
+//   latctl-table dump TABLE.bin --csv           grid rows: v,k1,…,kN
 //   latctl-table dump TABLE.bin --at 0.5,7.3    the core's interpolated K at those speeds
-//   latctl-table info TABLE.bin                 the header
+//   latctl-table info TABLE.bin                 the header, weights and stability certificate
+//
+// gen refuses (exit 2) a table whose closed loop (certificate.hpp) is unstable at any grid
+// speed, and warns on stderr, one line per speed, where the delay margin is below the file's
+// min_delay_margin or the stiffness range does not cover min_stiffness_factor_range.
 //
 // Exit status: 0 ok, 1 bad use (usage on stderr), 2 bad input (one line naming the problem).
 #include <cerrno>
@@ -15,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "actuator_model.hpp"
 #include "grid_design.hpp"
 
 namespace {
@@ -59,7 +64,90 @@ int input_error(const std::string &why)
     return kExitInput;
 }
 
-const char *method_name(lat_method_t m) { return m == LAT_METHOD_DARE ? "dare" : "care"; }
+/** The worst certificate figures over the rows, with their speeds. */
+struct WorstCertificate {
+    double rho = 0.0, rho_v = 0.0;
+    double delay = INFINITY, delay_v = 0.0;
+    double low = 0.0, low_v = 0.0;
+    double high = INFINITY, high_v = 0.0;
+};
+
+WorstCertificate worst_of(const std::vector<double> &v, const std::vector<Certificate> &c)
+{
+    WorstCertificate w;
+    for (size_t i = 0; i < c.size(); i++) {
+        if (c[i].spectral_radius >= w.rho) {
+            w.rho = c[i].spectral_radius;
+            w.rho_v = v[i];
+        }
+        if (c[i].delay_margin_s < w.delay) {
+            w.delay = c[i].delay_margin_s;
+            w.delay_v = v[i];
+        }
+        if (c[i].stiffness_low >= w.low) {
+            w.low = c[i].stiffness_low;
+            w.low_v = v[i];
+        }
+        if (c[i].stiffness_high < w.high) {
+            w.high = c[i].stiffness_high;
+            w.high_v = v[i];
+        }
+    }
+    return w;
+}
+
+void print_worst(const WorstCertificate &w)
+{
+    std::printf("max_spectral_radius: %.6f (at v = %.6g m/s)\n", w.rho, w.rho_v);
+    std::printf("min_delay_margin: %.1f ms (at v = %.6g m/s; searched up to %.0f ms)\n",
+                1e3 * w.delay, w.delay_v, 1e3 * kMaxDelayMargin);
+    std::printf("stiffness_factor_range: [%.4f, %.4f] (at v = %.6g and %.6g m/s; searched "
+                "%.1f … %.0f)\n", w.low, w.high, w.low_v, w.high_v, 1.0 / kMaxStiffnessFactor,
+                kMaxStiffnessFactor);
+}
+
+std::vector<double> grid_speeds(const std::vector<GridSegment> &segments)
+{
+    std::vector<double> v;
+    for (const GridSegment &s : segments) {
+        for (uint32_t j = 0; j < s.n_points; j++) {
+            v.push_back(row_speed(s, j));
+        }
+    }
+    return v;
+}
+
+// Refuse an unstable row; warn about thin margins. Returns false (after the message) to refuse.
+bool check_certificate(const std::string &in, const vehicle_file_t &vf,
+                       const std::vector<double> &v, const std::vector<Certificate> &c)
+{
+    for (size_t i = 0; i < c.size(); i++) {
+        if (!(c[i].spectral_radius < 1.0)) {
+            std::fprintf(stderr, "latctl-table: %s: v = %.6g m/s: the closed loop is unstable "
+                         "(spectral radius %.6f >= 1 with the actuator's %.0f ms delay and %.0f ms "
+                         "lag): raise r or lower q at this speed\n", in.c_str(), v[i],
+                         c[i].spectral_radius, 1e3 * double(vf.actuator_delay_s),
+                         1e3 * double(vf.actuator_lag_s));
+            return false;
+        }
+    }
+    for (size_t i = 0; i < c.size(); i++) {
+        if (c[i].delay_margin_s < double(vf.min_delay_margin_s)) {
+            std::fprintf(stderr, "latctl-table: warning: v = %.6g m/s: delay margin %.1f ms < "
+                         "min_delay_margin %.1f ms\n", v[i], 1e3 * c[i].delay_margin_s,
+                         1e3 * double(vf.min_delay_margin_s));
+        }
+        if (c[i].stiffness_low > double(vf.min_stiffness_factor_low) ||
+            c[i].stiffness_high < double(vf.min_stiffness_factor_high)) {
+            std::fprintf(stderr, "latctl-table: warning: v = %.6g m/s: stable for stiffness "
+                         "factors [%.4f, %.4f], not all of min_stiffness_factor_range [%.4g, "
+                         "%.4g]\n", v[i], c[i].stiffness_low, c[i].stiffness_high,
+                         double(vf.min_stiffness_factor_low),
+                         double(vf.min_stiffness_factor_high));
+        }
+    }
+    return true;
+}
 
 int cmd_gen(const std::string &in, const std::string &out, const AutoBounds &bounds)
 {
@@ -75,7 +163,11 @@ int cmd_gen(const std::string &in, const std::string &out, const AutoBounds &bou
     if (!gain_scale(gp, &scale, &bad, &why)) {
         return input_error(in + ": v = " + std::to_string(bad) + " m/s: " + why);
     }
-    const size_t max_rows = (bounds.max_bytes - table_bytes(0)) / 16u;
+    const size_t n_gains = size_t(gain_count(gp));
+    const size_t row_bytes = 4u * n_gains + LAT_TABLE_CERT_BYTES;
+    const size_t max_rows = bounds.max_bytes > table_bytes(0, n_gains)
+                                ? (bounds.max_bytes - table_bytes(0, n_gains)) / row_bytes
+                                : 0u;
     const GridDesign grid = vf.grid == VEHICLE_GRID_AUTO
                                 ? auto_grid(vf, gp, scale, kDesignMargin * bounds.tolerance, max_rows)
                                 : uniform_grid(gp.v_min_m_s, gp.v_max_m_s, double(vf.grid_step_m_s));
@@ -86,7 +178,12 @@ int cmd_gen(const std::string &in, const std::string &out, const AutoBounds &bou
     if (!rows.ok) {
         return input_error(in + ": v = " + std::to_string(rows.bad_speed) + " m/s: " + rows.error);
     }
-    const TableImage img = table_image(vf, grid.segments, rows.k);
+    const std::vector<Certificate> cert = certify_rows(gp, grid.segments, rows);
+    const std::vector<double> speeds = grid_speeds(grid.segments);
+    if (!check_certificate(in, vf, speeds, cert)) {
+        return kExitInput;
+    }
+    const TableImage img = table_image(vf, grid.segments, rows, cert);
     lat_table_t t;
     const lat_table_status_t st = lat_table_open(&t, img.data(), img.bytes);
     if (st != LAT_TABLE_OK) {  // the generator and the core disagree on the format: a bug
@@ -105,7 +202,8 @@ int cmd_gen(const std::string &in, const std::string &out, const AutoBounds &bou
         return input_error(why);
     }
     std::printf("table: %s -> %s\n", in.c_str(), out.c_str());
-    std::printf("method: %s\n", method_name(vf.method));
+    std::printf("method: %s\n", lat_table_method_name(vf.method));
+    std::printf("gains: %u (%u delay states)\n", t.n_gains, t.n_delay);
     std::printf("grid: %s, %zu segments\n", vf.grid == VEHICLE_GRID_AUTO ? "auto" : "uniform",
                 grid.segments.size());
     std::printf("rows: %u\n", t.n_rows);
@@ -114,6 +212,7 @@ int cmd_gen(const std::string &in, const std::string &out, const AutoBounds &bou
                 rows.max_residual_speed, kMaxRelativeResidual);
     std::printf("max_interp_error: %.3g (k%d at v = %.6g m/s; relative to max|k|; %zu speeds checked)\n",
                 e.max_error, e.gain + 1, e.at_speed, e.checks);
+    print_worst(worst_of(speeds, cert));
     return 0;
 }
 
@@ -130,10 +229,22 @@ bool open_table(const std::string &path, TableImage *img, lat_table_t *t, std::s
     return true;
 }
 
-void print_row(double v, const float k[LAT_N_STATES])
+void print_row(double v, const float *k, uint32_t n)
 {
-    std::printf("%.9g,%.9g,%.9g,%.9g,%.9g\n", v, double(k[0]), double(k[1]), double(k[2]),
-                double(k[3]));
+    std::printf("%.9g", v);
+    for (uint32_t i = 0; i < n; i++) {
+        std::printf(",%.9g", double(k[i]));
+    }
+    std::printf("\n");
+}
+
+void print_header(uint32_t n)
+{
+    std::printf("v");
+    for (uint32_t i = 0; i < n; i++) {
+        std::printf(",k%u", i + 1u);
+    }
+    std::printf("\n");
 }
 
 // "0.5,7.3" → speeds; false on anything that is not a comma-separated list of finite numbers.
@@ -170,7 +281,7 @@ bool parse_bounds(const std::vector<std::string> &a, size_t from, AutoBounds *b)
         }
         if (a[i] == "--tolerance" && v > 0.0 && v < 1.0) {
             b->tolerance = v;
-        } else if (a[i] == "--max-bytes" && v >= double(table_bytes(2)) && v <= 1e9 &&
+        } else if (a[i] == "--max-bytes" && v >= double(table_bytes(2, LAT_N_STATES)) && v <= 1e9 &&
                    v == std::floor(v)) {
             b->max_bytes = size_t(v);
         } else {
@@ -192,21 +303,21 @@ int cmd_dump(const std::string &path, const std::string &mode, const std::string
     if (!open_table(path, &img, &t, &why)) {
         return input_error(why);
     }
-    std::printf("v,k1,k2,k3,k4\n");
+    print_header(t.n_gains);
     if (mode == "--csv") {
         for (uint32_t si = 0; si < t.n_segments; si++) {
             const lat_table_segment_t &s = t.segments[si];
             for (uint32_t j = 0; j < s.n_points; j++) {
                 print_row(row_speed({s.v0_m_s, s.dv_m_s, s.n_points}, j),
-                          t.rows + size_t(s.first_row + j) * LAT_N_STATES);
+                          t.rows + size_t(s.first_row + j) * t.n_gains, t.n_gains);
             }
         }
         return 0;
     }
     for (float v : speeds) {
-        float k[LAT_N_STATES];
+        float k[LAT_MAX_GAINS];
         lat_table_gain_at(&t, v, k);
-        print_row(double(v), k);
+        print_row(double(v), k, t.n_gains);
     }
     return 0;
 }
@@ -220,19 +331,44 @@ int cmd_info(const std::string &path)
         return input_error(why);
     }
     const lat_table_params_t &p = t.params;
-    std::printf("file: %s\nversion: %u\nbytes: %zu\nrows: %u\nmethod: %s\nts: %.9g\n", path.c_str(),
-                LAT_TABLE_VERSION, img.bytes, t.n_rows, method_name(p.method), double(p.ts_s));
+    std::printf("file: %s\nversion: %u\nbytes: %zu\nrows: %u\nmethod: %s\ngains: %u\n"
+                "delay_states: %u\nts: %.9g\n", path.c_str(), LAT_TABLE_VERSION, img.bytes,
+                t.n_rows, lat_table_method_name(p.method), t.n_gains, t.n_delay, double(p.ts_s));
     std::printf("a: %.9g\nb: %.9g\ncf: %.9g\ncr: %.9g\nm: %.9g\niz: %.9g\n", double(p.a_m),
                 double(p.b_m), double(p.cf_n_rad), double(p.cr_n_rad), double(p.m_kg),
                 double(p.iz_kg_m2));
-    std::printf("q: [%.9g, %.9g, %.9g, %.9g]\nr: %.9g\nv_min: %.9g\nv_max: %.9g\nsegments: %u\n",
-                double(p.q[0]), double(p.q[1]), double(p.q[2]), double(p.q[3]), double(p.r),
-                double(t.v_min_m_s), double(t.v_max_m_s), t.n_segments);
+    std::printf("actuator_delay: %.9g\nactuator_lag: %.9g\n", double(p.actuator_delay_s),
+                double(p.actuator_lag_s));
+    std::printf("actuator_model: delta[k+1] = %.9g delta[k] + %.9g u[k-%u] + %.9g u[k-%u]\n",
+                double(t.act_phi), double(t.act_g0), t.act_m, double(t.act_g1), t.act_m + 1u);
+    std::printf("weights: %u\n", p.n_weights);
+    for (uint32_t w = 0; w < p.n_weights; w++) {
+        std::printf("weight %u: v %.9g q [%.9g, %.9g, %.9g, %.9g] r %.9g\n", w,
+                    double(p.weight_speeds_m_s[w]), double(p.q[w][0]), double(p.q[w][1]),
+                    double(p.q[w][2]), double(p.q[w][3]), double(p.r[w]));
+    }
+    std::printf("v_min: %.9g\nv_max: %.9g\nsegments: %u\n", double(t.v_min_m_s),
+                double(t.v_max_m_s), t.n_segments);
+    std::vector<double> speeds;
+    std::vector<Certificate> cert;
     for (uint32_t i = 0; i < t.n_segments; i++) {
         const lat_table_segment_t &s = t.segments[i];
         std::printf("segment %u: v0 %.9g dv %.9g points %u first_row %u\n", i, double(s.v0_m_s),
                     double(s.dv_m_s), s.n_points, s.first_row);
+        for (uint32_t j = 0; j < s.n_points; j++) {
+            speeds.push_back(row_speed({s.v0_m_s, s.dv_m_s, s.n_points}, j));
+        }
     }
+    std::printf("certificate: row,v,spectral_radius,delay_margin_ms,stiffness_low,stiffness_high\n");
+    for (uint32_t i = 0; i < t.n_rows; i++) {
+        const lat_table_certificate_t &c = t.certificate[i];
+        cert.push_back({double(c.spectral_radius), double(c.delay_margin_s),
+                        double(c.stiffness_factor_low), double(c.stiffness_factor_high)});
+        std::printf("certificate %u: %.6g,%.6f,%.1f,%.4f,%.4f\n", i, speeds[i],
+                    double(c.spectral_radius), 1e3 * double(c.delay_margin_s),
+                    double(c.stiffness_factor_low), double(c.stiffness_factor_high));
+    }
+    print_worst(worst_of(speeds, cert));
     return 0;
 }
 

@@ -14,7 +14,12 @@ constexpr int kMaxSignIterations = 100;
 constexpr int kMaxDoublingIterations = 100;
 constexpr int kMaxNewtonSteps = 8;
 
-Mat4 symmetric_part(const Mat4 &m) { return 0.5 * (m + m.transpose()); }
+// The symmetric part, evaluated into the argument's own matrix type.
+template <typename Derived>
+typename Derived::PlainObject symmetric_part(const Eigen::MatrixBase<Derived> &m)
+{
+    return 0.5 * (m + m.transpose());
+}
 
 // vec() stacks columns; (I ⊗ X + Y ⊗ I) vec(P) = vec(XP + PYᵀ).
 Mat16 kron(const Mat4 &x, const Mat4 &y)
@@ -39,7 +44,7 @@ Eigen::Matrix<double, 16, 1> vec(const Mat4 &m)
 
 // A Riccati residual and the size of the terms that cancel in it.
 struct ResidualTerms {
-    Mat4 residual;
+    Eigen::MatrixXd residual;
     double scale;
 };
 
@@ -105,40 +110,42 @@ Mat4 care_newton_step(const ContinuousModel &c, const LqrWeights &w, const Mat4 
     return symmetric_part(unvec(lyap.fullPivLu().solve(vec(rhs))));
 }
 
-// ---- DARE -----------------------------------------------------------------------------------
+// ---- DARE ----------------------------------------------------------------------------------
 
-ResidualTerms dare_terms(const DiscreteModel &d, const LqrWeights &w, const Mat4 &p)
+using Eigen::MatrixXd;
+
+ResidualTerms dare_terms(const DiscreteLqr &d, const MatrixXd &p)
 {
-    const Mat4 q = w.q.asDiagonal();
-    const Mat4 atpa = d.ad.transpose() * p * d.ad;
-    const Eigen::RowVector4d btpa = d.bd.transpose() * p * d.ad;
-    const double s = w.r + d.bd.dot(p * d.bd);
-    const Mat4 corr = btpa.transpose() * btpa / s;
-    return {atpa - p - corr + q, atpa.norm() + p.norm() + corr.norm() + q.norm()};
+    const MatrixXd ftpf = d.f.transpose() * p * d.f;
+    const Eigen::RowVectorXd gtpf = d.g.transpose() * p * d.f;
+    const double s = d.r + d.g.dot(p * d.g);
+    const MatrixXd corr = gtpf.transpose() * gtpf / s;
+    return {ftpf - p - corr + d.q, ftpf.norm() + p.norm() + corr.norm() + d.q.norm()};
 }
 
-double dare_relative_residual(const DiscreteModel &d, const LqrWeights &w, const Mat4 &p)
+double dare_relative_residual(const DiscreteLqr &d, const MatrixXd &p)
 {
-    const ResidualTerms t = dare_terms(d, w, p);
+    const ResidualTerms t = dare_terms(d, p);
     return t.residual.norm() / t.scale;
 }
 
-Eigen::RowVector4d dare_gain(const DiscreteModel &d, const LqrWeights &w, const Mat4 &p)
+Eigen::RowVectorXd dare_gain(const DiscreteLqr &d, const MatrixXd &p)
 {
-    return (d.bd.transpose() * p * d.ad) / (w.r + d.bd.dot(p * d.bd));
+    return (d.g.transpose() * p * d.f) / (d.r + d.g.dot(p * d.g));
 }
 
 // Structure-preserving doubling: H_k → P quadratically when the closed loop is stable.
-bool dare_by_doubling(const DiscreteModel &d, const LqrWeights &w, Mat4 *p)
+bool dare_by_doubling(const DiscreteLqr &d, MatrixXd *p)
 {
-    Mat4 a = d.ad;
-    Mat4 g = d.bd * d.bd.transpose() / w.r;
-    Mat4 h = w.q.asDiagonal();
+    const Eigen::Index n = d.f.rows();
+    MatrixXd a = d.f;
+    MatrixXd g = d.g * d.g.transpose() / d.r;
+    MatrixXd h = d.q;
     for (int it = 0; it < kMaxDoublingIterations; it++) {
-        Eigen::PartialPivLU<Mat4> lu(Mat4::Identity() + g * h);
-        const Mat4 wa = lu.solve(a);                  // (I + GH)⁻¹ A
-        const Mat4 wg = lu.solve(g);                  // (I + GH)⁻¹ G
-        const Mat4 h_next = symmetric_part(h + a.transpose() * h * wa);
+        Eigen::PartialPivLU<MatrixXd> lu(MatrixXd::Identity(n, n) + g * h);
+        const MatrixXd wa = lu.solve(a);                  // (I + GH)⁻¹ A
+        const MatrixXd wg = lu.solve(g);                  // (I + GH)⁻¹ G
+        const MatrixXd h_next = symmetric_part(h + a.transpose() * h * wa);
         g = symmetric_part(g + a * wg * a.transpose());
         a = a * wa;
         const bool converged = (h_next - h).norm() <= 1e-14 * h_next.norm();
@@ -154,25 +161,38 @@ bool dare_by_doubling(const DiscreteModel &d, const LqrWeights &w, Mat4 *p)
     return false;
 }
 
-// One Newton (Hewer) step: solve Acᵀ X Ac − X = −(Q + KᵀRK) with Ac = Ad − Bd K.
-Mat4 dare_newton_step(const DiscreteModel &d, const LqrWeights &w, const Mat4 &p)
+// Stein equation AᵀXA − X = −M for a stable A: X = Σ (Aᵀ)^k M A^k by squaring.
+MatrixXd stein_by_squaring(MatrixXd a, const MatrixXd &m)
 {
-    const Eigen::RowVector4d k = dare_gain(d, w, p);
-    const Mat4 ac = d.ad - d.bd * k;
-    const Mat4 rhs = -(Mat4(w.q.asDiagonal()) + k.transpose() * w.r * k);
-    const Mat16 stein = kron(ac.transpose(), ac.transpose()) - Mat16::Identity();
-    return symmetric_part(unvec(stein.fullPivLu().solve(vec(rhs))));
+    MatrixXd x = m;
+    for (int it = 0; it < kMaxDoublingIterations; it++) {
+        const MatrixXd dx = a.transpose() * x * a;
+        x += dx;
+        a = a * a;
+        if (!x.allFinite() || dx.norm() <= 1e-17 * x.norm()) {
+            break;
+        }
+    }
+    return symmetric_part(x);
+}
+
+// One Newton (Hewer) step: solve Acᵀ X Ac − X = −(Q + KᵀrK) with Ac = F − G K.
+MatrixXd dare_newton_step(const DiscreteLqr &d, const MatrixXd &p)
+{
+    const Eigen::RowVectorXd k = dare_gain(d, p);
+    const MatrixXd ac = d.f - d.g * k;
+    return stein_by_squaring(ac, d.q + k.transpose() * d.r * k);
 }
 
 // ---- shared ---------------------------------------------------------------------------------
 
 // Newton steps while they lower the residual; returns the best P seen.
-template <typename Step, typename Residual>
-Mat4 refine(Mat4 p, Step step, Residual residual)
+template <typename Mat, typename Step, typename Residual>
+Mat refine(Mat p, Step step, Residual residual)
 {
     double best = residual(p);
     for (int i = 0; i < kMaxNewtonSteps && best > 0.0; i++) {
-        const Mat4 next = step(p);
+        const Mat next = step(p);
         const double r = next.allFinite() ? residual(next) : INFINITY;
         if (!(r < best)) {
             break;
@@ -183,9 +203,9 @@ Mat4 refine(Mat4 p, Step step, Residual residual)
     return p;
 }
 
-void finish(RiccatiSolution *s, const Eigen::Vector4cd &closed_loop_eigs, bool discrete)
+void finish(RiccatiSolution *s, const Eigen::VectorXcd &closed_loop_eigs, bool discrete)
 {
-    for (int i = 0; i < 4; i++) {
+    for (Eigen::Index i = 0; i < closed_loop_eigs.size(); i++) {
         const bool stable = discrete ? std::abs(closed_loop_eigs[i]) < 1.0
                                      : closed_loop_eigs[i].real() < 0.0;
         if (!stable) {
@@ -205,8 +225,8 @@ void finish(RiccatiSolution *s, const Eigen::Vector4cd &closed_loop_eigs, bool d
 }
 
 // From a first solution p0 (when `started`): Newton-refine, take K, check the closed loop.
-template <typename Step, typename Residual, typename Gain, typename ClosedLoop>
-RiccatiSolution refined_solution(bool started, const Mat4 &p0, const char *no_start,
+template <typename Mat, typename Step, typename Residual, typename Gain, typename ClosedLoop>
+RiccatiSolution refined_solution(bool started, const Mat &p0, const char *no_start,
                                  bool discrete, Step step, Residual residual, Gain gain,
                                  ClosedLoop closed_loop)
 {
@@ -215,10 +235,12 @@ RiccatiSolution refined_solution(bool started, const Mat4 &p0, const char *no_st
         s.error = no_start;
         return s;
     }
-    s.p = refine(p0, step, residual);
-    s.k = gain(s.p);
-    s.relative_residual = residual(s.p);
-    finish(&s, closed_loop(s.k).eigenvalues(), discrete);
+    const Mat p = refine(p0, step, residual);
+    s.p = p;
+    s.k = gain(p);
+    s.relative_residual = residual(p);
+    const Eigen::MatrixXd ac = closed_loop(s.k);
+    finish(&s, ac.eigenvalues(), discrete);
     return s;
 }
 
@@ -232,20 +254,20 @@ RiccatiSolution solve_care(const ContinuousModel &c, const LqrWeights &w)
         started, p0, "no stabilising solution (Hamiltonian sign iteration failed)", false,
         [&](const Mat4 &p) { return care_newton_step(c, w, p); },
         [&](const Mat4 &p) { return care_relative_residual(c, w, p); },
-        [&](const Mat4 &p) -> Eigen::RowVector4d { return c.b.transpose() * p / w.r; },
-        [&](const Eigen::RowVector4d &k) -> Mat4 { return c.a - c.b * k; });
+        [&](const Mat4 &p) -> Eigen::RowVectorXd { return c.b.transpose() * p / w.r; },
+        [&](const Eigen::RowVectorXd &k) -> Eigen::MatrixXd { return c.a - c.b * k; });
 }
 
-RiccatiSolution solve_dare(const DiscreteModel &d, const LqrWeights &w)
+RiccatiSolution solve_dare(const DiscreteLqr &d)
 {
-    Mat4 p0;
-    const bool started = dare_by_doubling(d, w, &p0);
+    Eigen::MatrixXd p0;
+    const bool started = dare_by_doubling(d, &p0);
     return refined_solution(
         started, p0, "no stabilising solution (doubling iteration did not converge)", true,
-        [&](const Mat4 &p) { return dare_newton_step(d, w, p); },
-        [&](const Mat4 &p) { return dare_relative_residual(d, w, p); },
-        [&](const Mat4 &p) { return dare_gain(d, w, p); },
-        [&](const Eigen::RowVector4d &k) -> Mat4 { return d.ad - d.bd * k; });
+        [&](const Eigen::MatrixXd &p) { return dare_newton_step(d, p); },
+        [&](const Eigen::MatrixXd &p) { return dare_relative_residual(d, p); },
+        [&](const Eigen::MatrixXd &p) { return dare_gain(d, p); },
+        [&](const Eigen::RowVectorXd &k) -> Eigen::MatrixXd { return d.f - d.g * k; });
 }
 
 }  // namespace latctl
