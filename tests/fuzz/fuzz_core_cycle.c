@@ -4,7 +4,11 @@
  * Setup (once): the sedan vehicle and its builtin gain table, and a 200 m path with a lane
  * change and a curve. The input is a sequence of 28-byte records: x_mm, y_mm (int32, near the
  * path or anywhere), φ, vx, vy, φ̇, dt (float32 bit patterns, so NaN, ±Inf, denormals and huge
- * values all occur), run as consecutive cycles on one context. Invariants every cycle: δ is
+ * values all occur), run as consecutive cycles on one context. The caller's per-cycle inputs
+ * come from the same record: bit 0 of y_mm gives a measured road-wheel angle (vy's bit pattern,
+ * any float), bit 1 holds the core first (lat_cycle_hold) at φ̇ when that is an angle the wheel
+ * can be at (finite, within ±max_steer, as an app's measured angle is), and the blend is φ's
+ * bit pattern (any float, NaN included). Invariants every cycle: δ is
  * finite and within ±max_steer; it moved at most max_steer_rate·dt from the last δ when dt is
  * a sane positive time; a cycle that flags BAD_INPUT, REVERSE or BELOW_ENGAGE held the last δ;
  * the matched index lies on the path.
@@ -26,6 +30,7 @@ static const lat_vehicle_t vehicle = {
     .a_m = 1.015f, .b_m = 1.895f, .cf_n_rad = -110000.0f, .cr_n_rad = -110000.0f,
     .m_kg = 1412.0f, .iz_kg_m2 = 1536.7f, .max_steer_rad = 0.6f, .max_steer_rate_rad_s = 0.4f,
     .preview_time_s = 0.05f, .engage_speed_m_s = 0.3f, .theta_ref = LAT_THETA_REF_SEED,
+    .max_feedback_lat_error_m = 0.3f,
 };
 
 static void setup(void)
@@ -86,6 +91,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             .yaw_rate_rad_s = f32_at(r + 20),
         };
         const float dt = f32_at(r + 24);
+        if ((dy & 2) != 0 && isfinite(st.yaw_rate_rad_s) &&
+            fabsf(st.yaw_rate_rad_s) <= vehicle.max_steer_rad) {
+            lat_cycle_hold(&ctx, st.yaw_rate_rad_s);
+        }
+        ctx.measured_valid = (dy & 1) != 0;
+        ctx.measured_delta_rad = st.vy_m_s;
+        ctx.blend = st.phi_rad;
         const float last = ctx.last_delta_rad;
         lat_result_t res;
         const uint32_t flags = lat_cycle_run(&ctx, &vehicle, &table, &traj, &st, dt, &res);

@@ -2,12 +2,22 @@
 behind the same CAN quantisation, for fast offline runs and tuning without a bus.
 
 It is not a second daemon: it has no fault handling, only latctld's engagement rule (inputs
-good for `hold_s`, then ACTIVE while vx ≥ engage speed). Signals pass through the DBC codec
-(pack with counter and CRC, unpack), so the controller sees exactly the resolution latctld sees.
+good for `hold_s`, then ACTIVE while vx ≥ engage speed) and its bumpless engage: while not
+ACTIVE the controller is held (reference.hold) at the measured road-wheel angle when the EPS
+reports one (STEERING_STATUS), else at the angle last commanded; from the first ACTIVE cycle
+the error feedback is blended in, α = 0 on that cycle and then rising linearly to 1 over the
+vehicle file's engage_blend_time; the measured angle feeds the actuator estimate every cycle.
+Signals pass through the DBC codec (pack with counter and CRC, unpack), so the controller sees
+exactly the resolution latctld sees.
+
+Gains: a table (latctl.table_file.Table, the interpolated rows latctld itself uses) when one is
+given, which a dare-actuator vehicle file needs; otherwise the exact CARE/DARE gains of
+latctl.lqr at the received speed.
 """
 from __future__ import annotations
 
 from functools import lru_cache
+from typing import Callable
 
 import numpy as np
 
@@ -20,7 +30,8 @@ from .sensors import Measurement
 
 class ReferenceController:
     def __init__(self, vf: VehicleFile, map_points: np.ndarray, dt_s: float = 0.01,
-                 hold_s: float = 0.5, codec: FrameCodec | None = None) -> None:
+                 hold_s: float = 0.5, codec: FrameCodec | None = None,
+                 table=None) -> None:
         self.vf = vf
         self.traj = reference.Trajectory.from_map(map_points)
         self.dt_s = dt_s
@@ -28,23 +39,34 @@ class ReferenceController:
         self.codec = codec or FrameCodec()
         self.ctx = reference.Context()
         self.cycles = 0
+        self.active_cycles = 0
+        self.blend_s = float(getattr(vf, "engage_blend_time", 0.0))
         self.delta_ff: list[float] = []  # per cycle, like latctld's --trace column
+        self._gain: Callable[[float], np.ndarray]
+        if table is not None:
+            self._gain = table.gain_at
+        elif vf.method == "dare-actuator":
+            raise ValueError("a dare-actuator vehicle file needs its gain table (table=...)")
+        else:
+            @lru_cache(maxsize=4096)
+            def exact_gain(vx_cm_s: int) -> tuple[float, ...]:
+                v = max(vx_cm_s / 100.0, vf.v_min)
+                return tuple(lqr.gain(vf.chassis, vf.q, vf.r, v, vf.method, vf.ts))
 
-        @lru_cache(maxsize=4096)
-        def exact_gain(vx_cm_s: int) -> tuple[float, ...]:
-            v = max(vx_cm_s / 100.0, vf.v_min)
-            return tuple(lqr.gain(vf.chassis, vf.q, vf.r, v, vf.method, vf.ts))
-
-        # VX arrives in 0.01 m/s steps, so caching on the raw value loses nothing
-        self._gain = lambda vx: np.array(exact_gain(int(round(vx * 100.0))))
+            # VX arrives in 0.01 m/s steps, so caching on the raw value loses nothing
+            self._gain = lambda vx: np.array(exact_gain(int(round(vx * 100.0))))
 
     def _through_can(self, m: Measurement) -> dict[str, float]:
         values = {"VX": m.vx_m_s, "VY": m.vy_m_s, "YAW_RATE": m.yaw_rate_rad_s,
                   "X": m.x_m, "Y": m.y_m, "HEADING": m.heading_rad}
+        for name, attr in (("ROAD_WHEEL_ANGLE", "road_wheel_angle_rad"),
+                           ("DRIVER_TORQUE", "driver_torque_nm"), ("EPS_STATE", "eps_state"),
+                           ("ENGAGE", "engage")):
+            if hasattr(m, attr):
+                values[name] = float(getattr(m, attr))
         out: dict[str, float] = {}
         for name in INPUTS:
-            sig = {k: values[k] for k in self.codec.by_name[name].signal_tree
-                   if k in values}
+            sig = {k: values[k] for k in self.codec.by_name[name].signal_tree if k in values}
             decoded = self.codec.unpack(self.codec.pack(name, sig, 0))
             assert decoded is not None
             out.update({k: v for k, v in decoded[1].items() if k in values})
@@ -54,11 +76,22 @@ class ReferenceController:
         s = self._through_can(meas)
         st = reference.quantise_state(s["X"], s["Y"], s["HEADING"], s["VX"], s["VY"],
                                       s["YAW_RATE"])
+        measured = s.get("ROAD_WHEEL_ANGLE")
+        self.cycles += 1
+        holding = self.cycles <= self.hold_cycles
+        if holding:
+            # latctld before its first ACTIVE: the wheel where the EPS says it is (else where
+            # it was last sent), no error feedback
+            reference.hold(self.ctx, self.ctx.last_delta if measured is None else measured)
+            self.ctx.blend = 0.0
+        else:
+            self.ctx.blend = (1.0 if self.blend_s <= 0.0 else
+                              min(self.active_cycles * self.dt_s / self.blend_s, 1.0))
+            self.active_cycles += 1
+        self.ctx.measured = measured
         res = reference.cycle(self.ctx, self.vf, self._gain, self.traj, st, self.dt_s)
         self.delta_ff.append(res.delta_ff)
-        self.cycles += 1
-        engaged = self.cycles > self.hold_cycles and not res.flags & reference.HOLD_FLAGS
-        if self.cycles <= self.hold_cycles:
-            self.ctx.last_delta = res.delta = 0.0  # latctld holds 0 before its first ACTIVE
-        return Answer(steer_rad=res.delta, active=engaged, state=2 if engaged else 1,
+        engaged = not holding and not res.flags & reference.HOLD_FLAGS
+        steer = self.ctx.hist[1] if holding else res.delta  # held: the angle it was held at
+        return Answer(steer_rad=steer, active=engaged, state=2 if engaged else 1,
                       lat_error_m=float(res.e[0]), heading_error_rad=float(res.e[2]))
