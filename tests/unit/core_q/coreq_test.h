@@ -13,6 +13,7 @@ int run_trig_tests(void);
 int run_table_q_tests(void);
 int run_nearest_q_tests(void);
 int run_cycle_q_tests(void);
+int run_predict_q_tests(void);
 
 /** A Q value as a double (for comparisons with a double oracle). */
 static inline double q_to_double(int64_t v, unsigned frac) { return ldexp((double)v, -(int)frac); }
