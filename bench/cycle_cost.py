@@ -2,8 +2,11 @@
 online (Apollo-style, 150 iterations / 0.01) vs solving it to convergence, at 1, 5, 10, 30 m/s.
 Runs build/bin/bench-dare natively (ns, best of 25 short interleaved rounds) and under
 valgrind --tool=callgrind (instructions, repeatable), and writes build/bench/1-cycle-cost.md.
+With a second vehicle file and table (the lecture's CARE table) their cycle's instructions are
+shown beside the default's (the dare-actuator law), so the cost of the actuator-aware cycle is
+read against the lecture's δ = −K·e + δ_f.
 
-usage: cycle_cost.py BENCH_DARE_BINARY VEHICLE.toml TABLE.bin
+usage: cycle_cost.py BENCH_DARE_BINARY VEHICLE.toml TABLE.bin [LECTURE.toml LECTURE.bin]
 """
 
 from __future__ import annotations
@@ -38,6 +41,7 @@ def callgrind_counts(binary: str, vehicle: str, table_path: str) -> dict[tuple[s
 
 def main() -> int:
     binary, vehicle, table_path = sys.argv[1:4]
+    lecture = callgrind_counts(binary, *sys.argv[4:6]) if len(sys.argv) >= 6 else {}
     timing = json.loads(subprocess.run([binary, "time", "--vehicle", vehicle, "--table",
                                         table_path], check=True, capture_output=True,
                                        text=True).stdout)
@@ -50,8 +54,8 @@ def main() -> int:
                        f"{r['converged_ns'] / r['table_ns']:,.0f}×"])
         t, q, c, k = (ir.get((name, v), float("nan")) for name in
                       ("table", "fixed", "capped", "converged"))
-        rows_i.append([f"{v:g}", fmt(t), fmt(q), fmt(c), fmt(k), f"{c / t:,.0f}×",
-                       f"{k / t:,.0f}×"])
+        rows_i.append([f"{v:g}", fmt(t), fmt(lecture.get(("table", v), float("nan"))),
+                       fmt(q), fmt(c), fmt(k), f"{c / t:,.0f}×", f"{k / t:,.0f}×"])
         rows_k.append([f"{v:g}", f"{r['capped_iter']}" + ("" if r["capped_converged"] else
                                                            " (cap hit)"),
                        f"{r['converged_iter']}", f"{100 * r['capped_rel']:.2f} %",
@@ -68,15 +72,19 @@ def main() -> int:
         "Time per cycle, ns (best of 25 short interleaved rounds):",
         table(["v (m/s)", "table", "fixed (Q)", "online capped", "online converged",
                "speed-up vs capped", "speed-up vs converged"], rows_t),
-        "Instructions per cycle (valgrind --tool=callgrind, repeatable):",
-        table(["v (m/s)", "table", "fixed (Q)", "online capped", "online converged",
-               "ratio capped", "ratio converged"], rows_i),
+        "Instructions per cycle (valgrind --tool=callgrind, repeatable); `table` is the "
+        "default table's law (tables/sedan.toml: dare-actuator, the augmented increment with "
+        "its steady state, latency preview and actuator estimate), `lecture table` the same "
+        "cycle with tables/sedan-lecture.toml's CARE table (δ = −K·e + δ_f):",
+        table(["v (m/s)", "table", "lecture table", "fixed (Q)", "online capped",
+               "online converged", "ratio capped", "ratio converged"], rows_i),
         "How far the capped online gains are from converged ones (max|ΔK| / max|K|; steering "
         "difference |ΔK·e| for e = [0.5 m, 0.1 m/s, 0.05 rad, 0.01 rad/s]). The last column "
-        "compares the table (solved offline as a CARE, sedan.toml's method) with the converged "
-        "Tustin DARE: a different discretisation, so it is context, not an error of either.",
+        "compares the table's first four gains with the converged Tustin DARE: with the default "
+        "dare-actuator table a different problem (those gains act on the command increment per "
+        "cycle, beside the actuator states), so it is context, not an error of either.",
         table(["v (m/s)", "capped iterations", "iterations to converge", "capped vs converged",
-               "steering difference (rad)", "table (CARE) vs converged DARE"], rows_k),
+               "steering difference (rad)", "table vs converged DARE"], rows_k),
     ])
     write_fragment("1-cycle-cost", text)
     return 0

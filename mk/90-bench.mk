@@ -31,8 +31,9 @@ $(BENCH_CAN_PROBE): bench/can_probe.c
 	$(CC) $(CFLAGS) $< -o $@
 
 .PHONY: bench-cycle-cost bench-nearest bench-table bench-e2e bench-results
-bench-cycle-cost: $(BENCH_DARE) $(BENCH_TABLE) $(DEPS_STAMP)
-	$(PY) bench/cycle_cost.py $(BENCH_DARE) $(BENCH_VEHICLE) $(BENCH_TABLE)
+bench-cycle-cost: $(BENCH_DARE) $(BENCH_TABLE) $(BUILD)/tables/sedan-lecture.bin $(DEPS_STAMP)
+	$(PY) bench/cycle_cost.py $(BENCH_DARE) $(BENCH_VEHICLE) $(BENCH_TABLE) \
+	    tables/sedan-lecture.toml $(BUILD)/tables/sedan-lecture.bin
 
 bench-nearest: $(BENCH_NEAREST) $(BENCH_TABLE) $(DEPS_STAMP)
 	$(PY) bench/nearest.py $(BENCH_NEAREST) $(BENCH_VEHICLE) $(BENCH_TABLE)
