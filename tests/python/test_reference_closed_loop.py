@@ -133,3 +133,82 @@ def test_error_model_is_the_plants_linearisation():
             expected = A @ errors(st) + B[:, 0] * delta
             scale = np.abs(A) @ np.abs(errors(st)) + np.abs(B[:, 0]) * delta + 1e-12
             assert np.all(np.abs(de - expected) <= 1e-3 * scale + 1e-6), (e0, delta, de, expected)
+
+
+# ---------------------------------------------------------------- the dare-actuator law
+#
+# The reference's dare-actuator cycle (gains solved here by tests/python/augmented_tables.py
+# with scipy, from the spec's augmented model) steering the same bicycle through an EPS that
+# really has the modelled transport delay and first-order lag (integrated here at the plant's
+# 2 ms steps): on a circle the steady-state targets and the latency preview leave no standing
+# offset, and engaging in the curve 0.7 m off converges without a growing oscillation.
+
+import augmented_tables as at  # noqa: E402
+
+SEDAN_EPS = at.Vehicle(1.015, 1.895, -110000.0, -110000.0, 1412.0, 1536.7, 0.03, 0.1)
+
+
+def drive_aug(radius: float, speed: float, offset: float, seconds: float,
+              steady_start: bool) -> np.ndarray:
+    """A left circle driven by the reference's dare-actuator cycle through a delayed, lagging
+    EPS; the car starts `offset` m inside (left of) the path, cornering in its steady turn
+    with the wheel at the circle's angle when `steady_start`. Returns (cycles, 4) errors."""
+    v = SEDAN_EPS
+    vf = at.controller_view(v, DT, preview_time=0.0, theta_ref="seed", engage_speed=0.3,
+                            max_steer=0.6, max_steer_rate=0.4, max_feedback_lat_error=0.3)
+    gains: dict[float, np.ndarray] = {}
+
+    def gain(vx: float) -> np.ndarray:
+        key = round(vx, 2)
+        if key not in gains:
+            gains[key] = at.design(v, key, DT, [1.0, 0.0, 1.0, 0.0], 0.1)
+        return gains[key]
+
+    traj = ref.Trajectory.from_map(paths.circle(radius, ds=0.5, turns=0.95).as_array())
+    delta_ss, _ = ref.steady_state(vf, speed, 1.0 / radius)
+    params = BicycleParams(a_m=v.a, b_m=v.b, cf_n_rad=v.cf, cr_n_rad=v.cr, m_kg=v.m,
+                           iz_kg_m2=v.iz)
+    # the linear model's steady turn at this speed (slip vy = −e_φ_ss·vx, yaw rate vx/R)
+    _, e_phi_ss = ref.steady_state(vf, speed, 1.0 / radius)
+    start = BicycleState(0.0, offset, 0.0, speed, -e_phi_ss * speed if steady_start else 0.0,
+                         speed / radius if steady_start else 0.0)
+    plant = BicycleModel(params, start)
+    wheel = delta_ss if steady_start else 0.0
+    ctx = ref.Context()
+    ref.hold(ctx, wheel)
+    h = DT / SUBSTEPS
+    sent: list[tuple[float, float]] = [(-1.0, wheel)]  # (time sent, command)
+    out = []
+    for k in range(int(seconds / DT)):
+        s = plant.state
+        st = ref.quantise_state(s.x_m, s.y_m, s.phi_rad, speed, s.vy_m_s, s.yaw_rate_rad_s)
+        r = ref.cycle(ctx, vf, gain, traj, st, DT)
+        assert not r.flags & ref.HOLD_FLAGS
+        out.append(r.e)
+        sent.append((k * DT, r.delta))
+        for j in range(SUBSTEPS):
+            t = k * DT + j * h
+            w = [u for (ts_, u) in sent if ts_ + v.delay <= t + 1e-12][-1]
+            wheel += (w - wheel) * (1.0 - math.exp(-h / v.lag))
+            plant.step(h, wheel, speed)
+    return np.array(out)
+
+
+@pytest.mark.parametrize("radius,speed", [(50.0, 15.0), (120.0, 25.0), (400.0, 33.0)])
+def test_dare_actuator_circle_has_no_steady_offset(radius, speed):
+    e = drive_aug(radius, speed, 0.0, 12.0, steady_start=True)
+    tail = e[len(e) // 2:, 0]
+    print(f"R {radius} m at {speed} m/s: steady max|e_d| {np.max(np.abs(tail)):.2e} m")
+    assert np.max(np.abs(tail)) <= 3e-3
+
+
+def test_dare_actuator_engages_on_the_curve_and_converges():
+    """R = 50 m at 15 m/s, engaged 0.7 m inside the curve while cornering (the issue's case
+    that grew into a fault with the lecture's law): the e_d-clamped, rate-limited increment
+    law brings it in without a growing oscillation."""
+    e = drive_aug(50.0, 15.0, 0.7, 10.0, steady_start=True)[:, 0]
+    assert np.max(np.abs(e)) <= 0.75  # no overshoot beyond the start
+    peaks = [np.max(np.abs(e[int(i / DT):int((i + 1) / DT)])) for i in range(10)]
+    print("per-second max|e_d|:", " ".join(f"{p:.3f}" for p in peaks))
+    assert all(b <= a + 1e-3 for a, b in zip(peaks[1:], peaks[2:]))  # shrinking, not growing
+    assert peaks[-1] <= 0.01
