@@ -1,4 +1,4 @@
-"""An independent Python reader of the gain-table format (firmware/core/lat_table.h, v1).
+"""An independent Python reader of the gain-table format (firmware/core/lat_table.h, v2).
 
 It shares no code with the C reader: the layout is read with `struct` from the header's offset
 table, the CRC is zlib.crc32, and `gain_at` interpolates in float64 over the stored float32
@@ -15,22 +15,28 @@ from pathlib import Path
 import numpy as np
 
 from .lqr import Chassis
+from .vehicle import interpolate_weights
 
 MAGIC = b"LQRK"
-VERSION = 1
-HEADER_BYTES = 204
+VERSION = 2
+HEADER_BYTES = 404
 MAX_SEGMENTS = 8
-METHOD_NAMES = {0: "care", 1: "dare"}
+MAX_WEIGHTS = 8
+MAX_DELAY_STATES = 16
+CERT_FIELDS = ("spectral_radius", "delay_margin_s", "stiffness_factor_low",
+               "stiffness_factor_high")
+METHOD_NAMES = {0: "care", 1: "dare", 2: "dare-actuator"}
 
-# offset 0: magic, version, header_bytes, total_bytes, n_rows, method, n_segments, reserved,
-# then 14 float32 (a b cf cr m iz, q[4], r, ts, v_min, v_max) — 76 bytes in all
-_FIXED = struct.Struct("<4sHHIIBBH14f")
+# offset 0: magic, version, header_bytes, total_bytes, n_rows, method, n_segments, n_gains,
+# n_delay; 14 float32 (a b cf cr m iz, ts, v_min, v_max, delay, lag, act_phi, act_g0, act_g1);
+# act_m, n_weights (uint32); weight_speeds[8], q[8][4], r[8] (float32) — 276 bytes in all
+_FIXED = struct.Struct("<4sHHIIBBBB14fII8f32f8f")
 _SEGMENT = struct.Struct("<ffII")
 assert _FIXED.size + MAX_SEGMENTS * _SEGMENT.size == HEADER_BYTES
 
 
 class TableFormatError(ValueError):
-    """The bytes are not a valid v1 gain table; the message says which check failed."""
+    """The bytes are not a valid v2 gain table; the message says which check failed."""
 
 
 @dataclass(frozen=True)
@@ -48,19 +54,36 @@ class Segment:
 @dataclass(frozen=True)
 class Table:
     chassis: Chassis
-    q: tuple[float, ...]
-    r: float
     method: str
     ts: float
     v_min: float
     v_max: float
+    actuator_delay: float
+    actuator_lag: float
+    act_phi: float
+    act_g0: float
+    act_g1: float
+    act_m: int
+    n_delay: int
+    weight_speeds: tuple[float, ...]
+    q_rows: tuple[tuple[float, float, float, float], ...]
+    r_rows: tuple[float, ...]
     segments: tuple[Segment, ...]
-    rows: np.ndarray  # (n_rows, 4) float64 copies of the stored float32 gains
+    rows: np.ndarray         # (n_rows, n_gains) float64 copies of the stored float32 gains
+    certificate: np.ndarray  # (n_rows, 4): CERT_FIELDS per row
     total_bytes: int
+
+    @property
+    def n_gains(self) -> int:
+        return self.rows.shape[1]
 
     def grid(self) -> np.ndarray:
         """(n_rows,) grid speed of every row, in row order."""
         return np.concatenate([s.speeds() for s in self.segments])
+
+    def weights_at(self, v: float) -> tuple[np.ndarray, float]:
+        """(q, r) the generator solved with at v: the stored schedule, linear, clamped."""
+        return interpolate_weights(self.weight_speeds, self.q_rows, self.r_rows, v)
 
     def gain_at(self, vx: float) -> np.ndarray:
         """K at vx, float64: clamp to [v_min, v_max], pick the last segment starting at or
@@ -79,11 +102,16 @@ class Table:
 
 
 def parse(data: bytes) -> Table:
-    """Validate and decode a table image (size, magic, version, CRC, segment layout)."""
+    """Validate and decode a table image (size, magic, version, CRC, layout, gain count)."""
     if len(data) < HEADER_BYTES + 4:
         raise TableFormatError(f"size: {len(data)} bytes is shorter than a header")
-    (magic, version, header_bytes, total, n_rows, method, n_seg, reserved,
-     *floats) = _FIXED.unpack_from(data, 0)
+    fields = _FIXED.unpack_from(data, 0)
+    magic, version, header_bytes, total, n_rows, method, n_seg, n_gains, n_delay = fields[:9]
+    (a, b, cf, cr, m, iz, ts, v_min, v_max, delay, lag, phi, g0, g1) = (float(f) for f in fields[9:23])
+    act_m, n_weights = fields[23:25]
+    w_speeds = fields[25:33]
+    q_flat = fields[33:65]
+    r_all = fields[65:73]
     if magic != MAGIC:
         raise TableFormatError(f"magic: {magic!r}")
     if version != VERSION:
@@ -94,11 +122,19 @@ def parse(data: bytes) -> Table:
     crc = zlib.crc32(data[:-4]) & 0xFFFFFFFF
     if crc != crc_stored:
         raise TableFormatError(f"crc: stored {crc_stored:#010x}, computed {crc:#010x}")
-    if header_bytes != HEADER_BYTES or total != HEADER_BYTES + 16 * n_rows + 4:
-        raise TableFormatError("layout: header_bytes/total_bytes/n_rows disagree")
-    if method not in METHOD_NAMES or reserved != 0 or not 1 <= n_seg <= MAX_SEGMENTS:
-        raise TableFormatError(f"layout: method {method}, reserved {reserved}, n_seg {n_seg}")
-    a, b, cf, cr, m, iz, q0, q1, q2, q3, r, ts, v_min, v_max = (float(f) for f in floats)
+    if header_bytes != HEADER_BYTES or total != HEADER_BYTES + (4 * n_gains + 16) * n_rows + 4:
+        raise TableFormatError("layout: header_bytes/total_bytes/n_rows/n_gains disagree")
+    if method not in METHOD_NAMES or not 1 <= n_seg <= MAX_SEGMENTS:
+        raise TableFormatError(f"layout: method {method}, n_seg {n_seg}")
+    aware = METHOD_NAMES[method] == "dare-actuator"
+    if (aware and not (1 <= n_delay <= MAX_DELAY_STATES and n_gains == 5 + n_delay)) or \
+            (not aware and (n_gains, n_delay) != (4, 0)):
+        raise TableFormatError(f"layout: {METHOD_NAMES[method]} with n_gains {n_gains}, "
+                               f"n_delay {n_delay}")
+    if not 1 <= n_weights <= MAX_WEIGHTS:
+        raise TableFormatError(f"layout: n_weights {n_weights}")
+    if abs(phi + g0 + g1 - 1.0) > 1e-5:
+        raise TableFormatError(f"layout: actuator DC gain {phi + g0 + g1}")
     segments = []
     next_row = 0
     for i in range(MAX_SEGMENTS):
@@ -114,12 +150,20 @@ def parse(data: bytes) -> Table:
         segments.append(s)
     if next_row != n_rows:
         raise TableFormatError(f"layout: segments cover {next_row} rows of {n_rows}")
-    rows = np.frombuffer(data, dtype="<f4", count=4 * n_rows, offset=HEADER_BYTES)
+    rows = np.frombuffer(data, dtype="<f4", count=n_gains * n_rows, offset=HEADER_BYTES)
+    cert = np.frombuffer(data, dtype="<f4", count=4 * n_rows,
+                         offset=HEADER_BYTES + 4 * n_gains * n_rows)
+    q = np.asarray(q_flat, dtype=float).reshape(MAX_WEIGHTS, 4)
     return Table(
-        chassis=Chassis(a, b, cf, cr, m, iz),
-        q=(q0, q1, q2, q3), r=r, method=METHOD_NAMES[method], ts=ts,
-        v_min=v_min, v_max=v_max, segments=tuple(segments),
-        rows=rows.reshape(n_rows, 4).astype(float), total_bytes=total,
+        chassis=Chassis(a, b, cf, cr, m, iz), method=METHOD_NAMES[method], ts=ts,
+        v_min=v_min, v_max=v_max, actuator_delay=delay, actuator_lag=lag,
+        act_phi=phi, act_g0=g0, act_g1=g1, act_m=int(act_m), n_delay=int(n_delay),
+        weight_speeds=tuple(float(x) for x in w_speeds[:n_weights]),
+        q_rows=tuple(tuple(float(x) for x in row) for row in q[:n_weights]),  # type: ignore[misc]
+        r_rows=tuple(float(x) for x in r_all[:n_weights]),
+        segments=tuple(segments),
+        rows=rows.reshape(n_rows, n_gains).astype(float),
+        certificate=cert.reshape(n_rows, 4).astype(float), total_bytes=total,
     )
 
 
