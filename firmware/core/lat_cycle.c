@@ -63,6 +63,22 @@ static bool all_finite(const float *v, size_t n)
     return true;
 }
 
+void lat_cycle_take_sent(lat_ctx_t *ctx, const lat_table_t *table, float sent_rad)
+{
+    ctx->last_delta_rad = sent_rad;
+    ctx->cmd_hist_rad[0] = sent_rad;
+    if (table->params.method != LAT_METHOD_DARE_ACTUATOR) {
+        ctx->act_pred_rad = sent_rad;
+    } else if (table->act_m == 0u) {
+        /* δ[k+1] = φ·δ̂ + g0·u[k] + g1·u[k−1], with the history as it was before the push
+         * (only its first entry, u[k−1], is read at m = 0) */
+        const lat_actuator_model_t model = { table->act_phi, table->act_g0, table->act_g1, 0u };
+        float before[LAT_MAX_DELAY_STATES] = { 0.0f };
+        memcpy(before, &ctx->cmd_hist_rad[1], sizeof before - sizeof before[0]);
+        ctx->act_pred_rad = lat_actuator_next_rad(&model, ctx->act_delta_rad, sent_rad, before);
+    }
+}
+
 /* What the table and vehicle must give besides lat_vehicle_valid: the augmented law needs
  * its history length and delay within the ctx's arrays and a positive feedback clamp. */
 static bool table_usable(const lat_table_t *t, const lat_vehicle_t *veh)

@@ -26,6 +26,16 @@ void lat_cycle_reset(lat_ctx_t *ctx);
 void lat_cycle_hold(lat_ctx_t *ctx, float angle_rad);
 
 /**
+ * After a lat_cycle_run whose output a later stage changed (a safety envelope sent less than
+ * the core asked for): make `sent_rad` the last output and the newest command of the history,
+ * and redo the actuator prediction where it read this cycle's command (a delay below one period,
+ * act_m = 0; CARE/DARE tables: the prediction is the command itself). `table` is the one the
+ * cycle ran with. So the next increment starts from what went on the bus and the estimate
+ * follows it. O(1).
+ */
+void lat_cycle_take_sent(lat_ctx_t *ctx, const lat_table_t *table, float sent_rad);
+
+/**
  * Run one cycle. dt_s is the time since the previous cycle (the rate limit allows
  * max_steer_rate·dt_s of change). Below engage speed, in reverse, or with a non-finite input
  * the output is held at ctx->last_delta_rad and the matching flag is set; the errors are still

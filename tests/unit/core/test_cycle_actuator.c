@@ -245,6 +245,36 @@ static void bad_blend_measured_or_clamp_hold(void **state)
     assert_near(o1.delta_rad, o2.delta_rad, 1e-7);
 }
 
+/* A later stage sent less than the core asked: lat_cycle_take_sent makes that the history's
+ * newest command and, with a delay under one period (the model reads this cycle's command),
+ * the prediction what the model gives for it. */
+static void take_sent_rewrites_history_and_prediction(void **state)
+{
+    fixture_t *f = *state;
+    uint32_t words[4096];
+    const test_segment_t seg[] = { { 1.0, 1.0, 50 } };
+    const size_t len = test_table_build_method(words, sizeof words, seg, 1,
+                                               LAT_METHOD_DARE_ACTUATOR, 0.004, gain);
+    lat_table_t t;
+    assert_int_equal(lat_table_open(&t, words, len), LAT_TABLE_OK);
+    assert_int_equal(t.act_m, 0);
+    lat_cycle_hold(&f->ctx, 0.02f);
+    const lat_state_t st = on_circle(60.0, 1.5, 0.0, 15.0f);
+    lat_result_t out;
+    const lat_ctx_t before = f->ctx;
+    lat_cycle_run(&f->ctx, &f->veh, &t, &f->traj, &st, 0.01f, &out);
+    const float sent = 0.5f * out.delta_rad;
+    lat_cycle_take_sent(&f->ctx, &t, sent);
+    assert_near(f->ctx.last_delta_rad, sent, 0.0);
+    assert_near(f->ctx.cmd_hist_rad[0], sent, 0.0);
+    assert_near(f->ctx.cmd_hist_rad[1], before.cmd_hist_rad[0], 0.0);
+    /* θ = 4 ms: φ·δ̂ + g0·u[k] + g1·u[k−1] */
+    const double ts = 0.01, th = 0.004;
+    const double phi = exp(-ts / LAG_S), g0 = 1 - exp(-(ts - th) / LAG_S),
+                 g1 = exp(-(ts - th) / LAG_S) * (1 - exp(-th / LAG_S));
+    assert_near(f->ctx.act_pred_rad, phi * 0.02 + g0 * sent + g1 * 0.02, 1e-7);
+}
+
 int run_cycle_actuator_tests(void)
 {
     const struct CMUnitTest tests[] = {
@@ -252,6 +282,7 @@ int run_cycle_actuator_tests(void)
         cmocka_unit_test_setup(large_offset_is_clamped_without_windup, setup),
         cmocka_unit_test_setup(hold_is_bumpless, setup),
         cmocka_unit_test_setup(bad_blend_measured_or_clamp_hold, setup),
+        cmocka_unit_test_setup(take_sent_rewrites_history_and_prediction, setup),
     };
     return cmocka_run_group_tests_name("cycle (dare-actuator)", tests, NULL, NULL);
 }
