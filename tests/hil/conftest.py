@@ -89,7 +89,7 @@ def vcan_draws() -> Path:
         for old in out.glob("*.json"):
             old.unlink()
         vf = vehicles.write_variant(sweep.BASE_VEHICLE, out / "vehicle.toml", d.vehicle_values())
-        ok, msg = vehicles.make_table(vf, out / "table.bin")
+        ok, msg = vehicles.make_table(vf, out / "table.bin", sweep.TABLE_MAX_BYTES)
         assert ok, f"draw {d.index}: latctl-table gen refused: {msg}"
         runs.append(f"{SCENARIO_CLI} run {VCAN_DRAW_SCENARIO} --vehicle {vf} "
                     f"--table {out / 'table.bin'} --plant-m {m.m!r} --plant-iz {m.iz!r} "

@@ -54,6 +54,9 @@ BASE_VEHICLE = repo_root() / "tables" / "sedan.toml"
 # allows (tables/sedan.toml: 3.6 m/s², 5 m/s³): it runs with a track profile of the same file
 TRACK_PROFILE: dict[str, float | str] = {"max_lat_accel": 8.0, "max_lat_jerk": 100.0}
 TRACK_SCENARIOS = frozenset({"iso-dlc-60"})
+# 8 KiB is the default vehicle's flash budget; a drawn car with up to ⌈80 ms / ts⌉ delay states
+# has up to 13 gains a row and may need more rows: its table is a file, so the sweep allows 32 KiB
+TABLE_MAX_BYTES = 32768
 
 
 @dataclass(frozen=True)
@@ -104,7 +107,7 @@ def run_draw(draw: Draw, cfg: SweepConfig) -> dict[str, object]:
     vf = vehicles.write_variant(cfg.base_vehicle, d / "vehicle.toml", draw.vehicle_values())
     table = d / "table.bin"
     t0 = time.monotonic()
-    ok, msg = vehicles.make_table(vf, table)
+    ok, msg = vehicles.make_table(vf, table, TABLE_MAX_BYTES)
     out: dict[str, object] = {"draw": draw.index, "params": draw.params, "table_ok": ok,
                               "table_message": msg, "gen_s": round(time.monotonic() - t0, 3),
                               "runs": {}}

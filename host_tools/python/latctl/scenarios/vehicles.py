@@ -33,9 +33,12 @@ def write_variant(src: Path, dst: Path, values: dict[str, float | str]) -> Path:
     return dst
 
 
-def make_table(vehicle_path: Path, out: Path, tool: Path = TABLE_TOOL) -> tuple[bool, str]:
-    """Run `latctl-table gen VEHICLE -o OUT`: (True, its warnings) or (False, why it refused)."""
-    proc = subprocess.run([str(tool), "gen", str(vehicle_path), "-o", str(out)],
+def make_table(vehicle_path: Path, out: Path, max_bytes: int | None = None,
+               tool: Path = TABLE_TOOL) -> tuple[bool, str]:
+    """Run `latctl-table gen VEHICLE -o OUT [--max-bytes N]`: (True, its warnings) or (False,
+    why it refused)."""
+    extra = [] if max_bytes is None else ["--max-bytes", str(max_bytes)]
+    proc = subprocess.run([str(tool), "gen", str(vehicle_path), "-o", str(out), *extra],
                           capture_output=True, text=True)
     msg = (proc.stderr.strip() or proc.stdout.strip()).replace(f"{vehicle_path}", "VEHICLE")
     if proc.returncode != 0:
