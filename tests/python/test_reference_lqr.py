@@ -17,8 +17,8 @@ SEDAN = vehicle.load(ROOT / "tables" / "sedan.toml")
 SPEEDS = [0.01, 0.1, 0.5, 1.0, 3.0, 7.3, 15.0, 30.0, 50.0]
 
 
-@pytest.mark.parametrize("method", lqr.METHODS)
-@pytest.mark.parametrize("vx", SPEEDS)
+@pytest.mark.parametrize("method", ("care", "dare"))  # the 4-state ones (dare-actuator:
+@pytest.mark.parametrize("vx", SPEEDS)                  # tests/python/test_actuator_design.py)
 def test_riccati_residual_and_stability(method, vx):
     ch = SEDAN.chassis
     assert lqr.riccati_residual(ch, SEDAN.q, SEDAN.r, vx, method, SEDAN.ts) < 1e-9

@@ -65,47 +65,94 @@ def test_auto_grid_tables_meet_size_and_report_bounds(name, tmp_path):
     assert float(report["max_interp_error"].split()[0]) <= 1e-4
     t = table_file.load(out)
     assert 1 <= len(t.segments) <= 8
-    assert t.total_bytes == 204 + 16 * len(t.rows) + 4
+    assert t.total_bytes == 404 + (4 * t.n_gains + 16) * len(t.rows) + 4
+    # the certificate's worst figures are reported and are the stored rows' worst
+    assert float(report["max_spectral_radius"].split()[0]) == pytest.approx(
+        t.certificate[:, 0].max(), abs=1e-6)
+    assert float(report["min_delay_margin"].split()[0]) == pytest.approx(
+        1e3 * t.certificate[:, 1].min(), abs=0.06)
 
 
 def test_auto_grid_bounds_trade_rows_for_error(tmp_path):
     loose = gen(TABLES / "sedan.toml", tmp_path / "loose.bin", "--tolerance", "1e-3")
     assert float(loose["max_interp_error"].split()[0]) <= 1e-3
-    strict = gen(TABLES / "sedan.toml", tmp_path / "strict.bin", "--tolerance", "1e-5")
+    strict = gen(TABLES / "sedan.toml", tmp_path / "strict.bin", "--tolerance", "1e-5",
+                 "--max-bytes", "65536")  # 1e-5 needs ≈ 466 rows: more than 8 KiB
     assert float(strict["max_interp_error"].split()[0]) <= 1e-5
     assert int(loose["rows"]) < int(strict["rows"])
     p = run(TABLE_TOOL, "gen", TABLES / "sedan.toml", "-o", tmp_path / "o.bin", "--max-bytes",
             "1024")
-    assert p.returncode == 2 and "more than the 51 the size limit allows" in p.stderr
+    # 1024 bytes hold (1024 - 408) / (8·4 + 16) = 12 rows of the dare-actuator table
+    assert p.returncode == 2 and "more than the 12 the size limit allows" in p.stderr
+
+
+def table_for(name: str, tmp_path: Path) -> Path:
+    """A fresh table for the auto-grid files; the 5000-row uniform one (a minute to certify)
+    as `make` built it (this test's make target depends on every build/tables/NAME.bin)."""
+    if name == "sedan-lecture-uniform":
+        return ROOT / "build" / "tables" / f"{name}.bin"
+    out = tmp_path / f"{name}.bin"
+    gen(TABLES / f"{name}.toml", out)
+    return out
 
 
 @pytest.mark.parametrize("name", ["sedan", "sedan-lecture", "sedan-lecture-uniform"])
 def test_header_holds_the_vehicle_file_values(name, tmp_path):
-    out = tmp_path / f"{name}.bin"
-    gen(TABLES / f"{name}.toml", out)
-    t = table_file.load(out)
+    t = table_file.load(table_for(name, tmp_path))
     vf = vehicle.load(TABLES / f"{name}.toml")  # tomllib, rounded to float32 like the C parser
     assert t.chassis == vf.chassis
-    assert t.q == vf.q and t.r == vf.r and t.ts == vf.ts and t.method == vf.method
+    assert t.ts == vf.ts and t.method == vf.method
+    assert t.weight_speeds == vf.weight_speeds
+    assert t.q_rows == vf.q_rows and t.r_rows == vf.r_rows
+    assert (t.actuator_delay, t.actuator_lag) == (vf.actuator_delay, vf.actuator_lag)
     assert t.v_min == vf.v_min and t.v_max == vf.v_max
     assert t.segments[0].v0 == vf.v_min
     last = t.segments[-1]
     assert last.v0 + last.dv * (last.n_points - 1) == pytest.approx(vf.v_max, rel=1e-6)
+    # the road-wheel angle model, from its closed forms (D = m·ts + θ; float32 as stored)
+    periods = vf.actuator_delay / vf.ts
+    m = round(periods) if abs(periods - round(periods)) <= 1e-6 else int(np.floor(periods))
+    theta = max(vf.actuator_delay - m * vf.ts, 0.0) if abs(periods - m) > 1e-6 else 0.0
+    tau = vf.actuator_lag
+    assert t.act_m == m
+    assert t.act_phi == pytest.approx(np.exp(-vf.ts / tau), rel=1e-6)
+    assert t.act_g0 == pytest.approx(1 - np.exp(-(vf.ts - theta) / tau), rel=1e-6)
+    assert t.act_g1 == pytest.approx(np.exp(-(vf.ts - theta) / tau) * (1 - np.exp(-theta / tau)),
+                                     abs=1e-7)
+    if vf.method == "dare-actuator":
+        assert t.n_delay == max(m + (theta > 0), 1)
+        assert t.n_gains == 5 + t.n_delay
+    else:
+        assert (t.n_gains, t.n_delay) == (4, 0)
 
 
 def test_uniform_lecture_table_is_the_5000_point_grid(tmp_path):
-    out = tmp_path / "u.bin"
-    gen(TABLES / "sedan-lecture-uniform.toml", out)
+    out = table_for("sedan-lecture-uniform", tmp_path)
     t = table_file.load(out)
     assert len(t.segments) == 1 and len(t.rows) == 5000
     assert t.segments[0].dv == pytest.approx(0.01, rel=1e-6)
     assert t.grid()[-1] == pytest.approx(50.0, rel=1e-6)
-    assert out.stat().st_size == 204 + 16 * 5000 + 4
+    assert out.stat().st_size == 404 + (16 + 16) * 5000 + 4
 
 
-def parse_csv(text: str) -> np.ndarray:
+def test_default_table_is_dare_actuator_with_the_weight_schedule(fresh_sedan):
+    out, report = fresh_sedan
+    t = table_file.load(out)
+    assert t.method == "dare-actuator" and report["method"] == "dare-actuator"
+    assert t.weight_speeds == (0.0, 20.0, 50.0)
+    assert t.r_rows == tuple(float(np.float32(x)) for x in (0.1, 0.1, 0.2))
+    # the auto grid puts a segment boundary on the schedule's kink at 20 m/s
+    starts = [s.v0 for s in t.segments]
+    assert any(abs(v - 20.0) < 1e-5 for v in starts), starts
+    # issue 11: delay margin >= 50 ms at every speed 1 ... 50 m/s
+    grid = t.grid()
+    assert np.all(t.certificate[grid >= 1.0, 1] >= 0.050)
+    assert np.all(t.certificate[:, 0] < 1.0)
+
+
+def parse_csv(text: str, n_gains: int = 8) -> np.ndarray:
     lines = text.splitlines()
-    assert lines[0] == "v,k1,k2,k3,k4"
+    assert lines[0] == "v," + ",".join(f"k{i + 1}" for i in range(n_gains))
     return np.array([[float(x) for x in line.split(",")] for line in lines[1:]])
 
 
@@ -135,15 +182,27 @@ def test_dump_at_is_the_interpolated_gain(fresh_sedan):
         assert np.all(np.abs(row[1:] - t.gain_at(row[0])) <= 1e-6 * scale), row
 
 
-def test_info_prints_the_header(fresh_sedan):
+def test_info_prints_the_header_weights_and_certificate(fresh_sedan):
     out, _ = fresh_sedan
     p = run(TABLE_TOOL, "info", out)
     assert p.returncode == 0, p.stderr
     t = table_file.load(out)
     assert f"rows: {len(t.rows)}" in p.stdout
     assert f"segments: {len(t.segments)}" in p.stdout
-    assert "method: care" in p.stdout
+    assert "method: dare-actuator" in p.stdout and "gains: 8" in p.stdout
     assert f"bytes: {t.total_bytes}" in p.stdout
+    assert "actuator_delay: 0.0299999993" in p.stdout and "actuator_lag: 0.100000001" in p.stdout
+    assert (f"actuator_model: delta[k+1] = {t.act_phi:.9g} delta[k] + {t.act_g0:.9g} u[k-3]"
+            in p.stdout)
+    assert "weight 2: v 50 q [1, 0, 1, 0] r 0.200000003" in p.stdout
+    rows = [line for line in p.stdout.splitlines() if line.startswith("certificate ")]
+    assert len(rows) == len(t.rows)
+    cert = np.array([[float(x) for x in line.split(": ")[1].split(",")] for line in rows])
+    np.testing.assert_allclose(cert[:, 0], t.grid(), rtol=1e-5)
+    np.testing.assert_allclose(cert[:, 1], t.certificate[:, 0], atol=1e-6)
+    np.testing.assert_allclose(cert[:, 2], 1e3 * t.certificate[:, 1], atol=0.06)
+    worst = 1e3 * t.certificate[:, 1].min()
+    assert re.search(rf"min_delay_margin: {worst:.1f} ms", p.stdout), p.stdout[-400:]
 
 
 # ---- errors: exit 1 for bad use, 2 for bad input, one line naming the problem ---------------
@@ -196,6 +255,38 @@ def test_unsolvable_problem_exits_2_naming_the_speed(tmp_path, method):
     assert not (tmp_path / "o.bin").exists()
 
 
+def test_unstable_design_is_refused_naming_the_speed(tmp_path):
+    # a CARE design knows nothing of the EPS: with a light r and the longest delay the file
+    # allows, the certificate's loop (the plant with its 160 ms delay and lag) is unstable
+    p = run(TABLE_TOOL, "gen", write_vehicle(tmp_path, method='"care"', r="0.01",
+                                             actuator_delay="0.16"), "-o", tmp_path / "o.bin")
+    assert p.returncode == 2, p.stdout
+    assert re.search(r"v = [0-9.]+ m/s: the closed loop is unstable \(spectral radius "
+                     r"1\.[0-9]+ >= 1 with the actuator's 160 ms delay and 100 ms lag\)", p.stderr)
+    assert p.stderr.count("\n") == 1
+    assert not (tmp_path / "o.bin").exists()
+
+
+def test_thin_margins_warn_once_per_speed(tmp_path):
+    out = tmp_path / "o.bin"
+    p = run(TABLE_TOOL, "gen", write_vehicle(tmp_path, min_delay_margin="0.2",
+                                             min_stiffness_factor_range="[0.7, 5]"), "-o", out)
+    assert p.returncode == 0, p.stderr
+    t = table_file.load(out)
+    grid, cert = t.grid(), t.certificate
+    delay_lines = re.findall(r"latctl-table: warning: v = ([0-9.e+-]+) m/s: delay margin "
+                             r"([0-9.]+) ms < min_delay_margin 200.0 ms", p.stderr)
+    thin = cert[:, 1] < 0.2
+    assert 0 < len(delay_lines) == int(thin.sum())
+    np.testing.assert_allclose([float(v) for v, _ in delay_lines], grid[thin], rtol=1e-5)
+    stiff_lines = re.findall(r"warning: v = ([0-9.e+-]+) m/s: stable for stiffness factors "
+                             r"\[[0-9.]+, ([0-9.]+)\], not all of min_stiffness_factor_range "
+                             r"\[0.7, 5\]", p.stderr)
+    narrow = (cert[:, 2] > np.float32(0.7)) | (cert[:, 3] < 5.0)
+    assert 0 < len(stiff_lines) == int(narrow.sum())
+    assert p.stderr.count("\n") == len(delay_lines) + len(stiff_lines)
+
+
 def test_missing_files_exit_2(tmp_path):
     p = run(TABLE_TOOL, "gen", tmp_path / "none.toml", "-o", tmp_path / "o.bin")
     assert p.returncode == 2 and "none.toml: cannot open" in p.stderr
@@ -231,12 +322,12 @@ def straight_path(tmp_path: Path) -> Path:
 
 def test_step_refuses_a_table_for_another_vehicle(tmp_path, straight_path):
     r = vehicle.load(TABLES / "sedan.toml").r
-    other = write_vehicle(tmp_path, r=f"{2 * r:.9g}")
+    other = write_vehicle(tmp_path, r=f"{2 * r:.9g}")  # one r for every weight speed
     p = run(STEP_TOOL, "--vehicle", other, "--table", TABLES / "sedan.bin", "--traj",
             straight_path, stdin="x,y,phi,vx,vy,yaw_rate\n")
     assert p.returncode == 2
     assert "was not solved for" in p.stderr
-    assert f"r: table {r:.9g}, vehicle file {2 * r:.9g}" in p.stderr
+    assert f"r[1]: table {r:.9g}, vehicle file {2 * r:.9g}" in p.stderr
 
 
 def test_step_one_output_row_per_state_with_the_tables_gains(fresh_sedan, straight_path):
@@ -254,7 +345,7 @@ def test_step_one_output_row_per_state_with_the_tables_gains(fresh_sedan, straig
     t = table_file.load(out)
     scale = np.max(np.abs(t.rows), axis=0)
     for v, row in zip(speeds, rows):
-        assert np.all(np.abs(row[7:11] - t.gain_at(v)) <= 1e-6 * scale), row
+        assert np.all(np.abs(row[7:11] - t.gain_at(v)[:4]) <= 1e-6 * scale[:4]), row
         # e_d: 0.25 m left of a straight path, heading along it (so preview keeps it)
         assert row[2] == pytest.approx(0.25, abs=1e-6)
 
