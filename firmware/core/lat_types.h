@@ -106,8 +106,9 @@ typedef struct {
     bool have_match;
     float last_delta_rad;  /**< last output δ (after limits) = cmd_hist_rad[0] */
     float blend;           /**< caller, per cycle: weight α ∈ [0, 1] of the error feedback
-                                (dare-actuator; the engage blend); outside [0, 1] is clamped,
-                                NaN holds the output (LAT_FLAG_BAD_INPUT) */
+                                (the engage blend; dare-actuator tables only, the lecture law
+                                has none); outside [0, 1] is clamped, NaN holds the output
+                                (LAT_FLAG_BAD_INPUT) */
     bool measured_valid;   /**< caller, per cycle: measured_delta_rad is fresh */
     float measured_delta_rad; /**< caller: measured road-wheel angle, rad (non-finite while
                                    measured_valid holds the output, LAT_FLAG_BAD_INPUT) */
