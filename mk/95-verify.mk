@@ -81,7 +81,7 @@ coverage-tree:
 	@rm -rf $(COVERAGE_TREE) && mkdir -p $(COVERAGE_TREE)/$(BUILD)
 	@git ls-files -co --exclude-standard -z | tar --null --ignore-failed-read -T - -cf - 2>/dev/null \
 	    | tar -x -C $(COVERAGE_TREE)
-	@ln -s $(CURDIR)/$(VENV) $(COVERAGE_TREE)/$(VENV)
+	@ln -sfn $(CURDIR)/$(VENV) $(COVERAGE_TREE)/$(VENV)
 	@touch $(COVERAGE_TREE)/$(DEPS_STAMP)
 
 coverage-run: $(DEPS_STAMP) coverage-tree

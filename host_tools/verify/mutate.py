@@ -224,7 +224,9 @@ class ObjectCache:
         self.locks: dict[str, threading.Lock] = {}
 
     def object_for(self, src: str, flags: list[str]) -> str:
-        key = hashlib.sha1(("\0".join(flags) + "\0" + src).encode()).hexdigest()[:16]
+        # The key holds the file's content too: a source edited between two runs is rebuilt.
+        content = hashlib.sha1(Path(src).read_bytes()).hexdigest()
+        key = hashlib.sha1(("\0".join(flags) + "\0" + src + "\0" + content).encode()).hexdigest()[:16]
         obj = self.root / f"{Path(src).stem}-{key}.o"
         with self.lock:
             lk = self.locks.setdefault(key, threading.Lock())
@@ -395,6 +397,7 @@ def main() -> int:
     plans = {f: build_plan(f, binaries) for f in {m.path for m in chosen}}
 
     args.out.mkdir(parents=True, exist_ok=True)
+    shutil.rmtree(args.out / "objects", ignore_errors=True)
     cache = ObjectCache(args.out / "objects")
     results: list[tuple[Mutant, str, str]] = []
     t_start = time.monotonic()

@@ -23,8 +23,11 @@ static bool in_range(const nor_sim_t *s, uint32_t offset, uint32_t len)
 static bool sim_read(void *ctx, uint32_t offset, void *buf, uint32_t len)
 {
     nor_sim_t *const s = ctx;
-    if (s->dead || s->fail_reads || !in_range(s, offset, len)) {
+    if (s->dead || s->fail_reads || s->reads_left == 0 || !in_range(s, offset, len)) {
         return false;
+    }
+    if (s->reads_left > 0) {
+        s->reads_left--;
     }
     memcpy(buf, s->mem + offset, len);
     return true;
@@ -78,5 +81,6 @@ void nor_sim_init(nor_sim_t *s, uint8_t *mem, uint32_t size_bytes, uint32_t eras
         .mem = mem,
         .budget = NOR_SIM_UNLIMITED,
         .stuck_offset = -1,
+        .reads_left = NOR_SIM_UNLIMITED,
     };
 }

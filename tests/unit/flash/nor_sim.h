@@ -22,6 +22,7 @@ typedef struct {
     long budget;          /**< bytes erased or programmed before power fails; -1 unlimited */
     bool dead;            /**< power failed */
     bool fail_reads;      /**< make every read fail */
+    long reads_left;      /**< reads that succeed before every later one fails; -1 unlimited */
     long stuck_offset;    /**< a byte whose programming is silently lost; -1 none */
 } nor_sim_t;
 

@@ -99,6 +99,7 @@ static void assert_active(uint32_t index, uint32_t sequence, const uint8_t *payl
 static void write_ok(const uint8_t *payload, uint32_t n, uint32_t expect_index)
 {
     flash_slots_t after;
+    memset(&after, 0xA5, sizeof after); /* what the write reports must all be written by it */
     assert_int_equal(flash_slots_write(&sim.dev, payload, n, &after), FLASH_OK);
     assert_int_equal(after.active, expect_index);
     assert_int_equal(after.slot[expect_index].payload_bytes, n);
@@ -375,6 +376,177 @@ static void test_read_errors_are_reported(void **state)
                      FLASH_ERR_BUFFER);
 }
 
+/* Every geometry rule at its boundary: a zero or non-power-of-two program unit, an erase block
+ * that is no multiple of it, a program unit as large as the header (allowed), a slot exactly
+ * the header's size (refused: no room for a payload). */
+static void test_geometry_boundaries(void **state)
+{
+    (void)state;
+    nor_sim_t g;
+    nor_sim_init(&g, mem, DEV_BYTES, ERASE_BYTES, HDR); /* program unit == header: allowed */
+    assert_int_equal(flash_slots_slot_bytes(&g.dev), SLOT_BYTES);
+    nor_sim_init(&g, mem, DEV_BYTES, ERASE_BYTES, 0);
+    assert_int_equal(flash_slots_slot_bytes(&g.dev), 0);
+    nor_sim_init(&g, mem, DEV_BYTES, 0, 1);
+    assert_int_equal(flash_slots_slot_bytes(&g.dev), 0);
+    assert_int_equal(flash_slots_capacity(&g.dev), 0);
+    nor_sim_init(&g, mem, 16000, 1000, 16); /* 1000 is no multiple of 16 */
+    assert_int_equal(flash_slots_slot_bytes(&g.dev), 0);
+    nor_sim_init(&g, mem, 2 * HDR, HDR, 1); /* a slot of exactly one header */
+    assert_int_equal(flash_slots_slot_bytes(&g.dev), 0);
+    nor_sim_init(&g, mem, 4 * HDR, 1, 1); /* one-byte erase blocks: slots of 2 headers */
+    assert_int_equal(flash_slots_slot_bytes(&g.dev), 2 * HDR);
+    assert_int_equal(flash_slots_capacity(&g.dev), HDR);
+}
+
+/* Rewrite one little-endian field of slot 0's header and reseal the header CRC. */
+static void poke_header(uint32_t off, uint32_t bytes, uint32_t value)
+{
+    for (uint32_t i = 0; i < bytes; i++) {
+        mem[off + i] = (uint8_t)(value >> (8u * i));
+    }
+    put_le32(mem + 28, crc32_bitwise(mem, 28));
+}
+
+static flash_slot_state_t slot0_state(void)
+{
+    flash_slots_t scan;
+    (void)flash_slots_scan(&sim.dev, &scan);
+    return scan.slot[0].state;
+}
+
+/* Each header field is checked on its own, with a header CRC that matches. */
+static void test_each_header_field_is_checked(void **state)
+{
+    (void)state;
+    static const struct {
+        uint32_t off, bytes, value;
+    } bad[] = {
+        {0, 4, 0x4C53544Du},            /* magic "MTSL" */
+        {4, 2, 0x0101u},                /* version 257 (the high byte counts) */
+        {6, 2, HDR + 0x100u},           /* header bytes */
+        {20, 4, SLOT_BYTES + 1u},       /* slot bytes */
+        {24, 4, 1u},                    /* reserved */
+        {12, 4, 0u},                    /* empty payload */
+        {12, 4, SLOT_BYTES - HDR + 1u}, /* a payload one byte larger than the slot holds */
+    };
+    static uint8_t pristine[HDR];
+    write_ok(table1, PAYLOAD_BYTES, 0);
+    memcpy(pristine, mem, HDR);
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        memcpy(mem, pristine, HDR);
+        poke_header(bad[i].off, bad[i].bytes, bad[i].value);
+        assert_int_equal(slot0_state(), FLASH_SLOT_BAD_HEADER);
+    }
+    /* a payload filling the slot exactly is a valid header (its CRC then fails) */
+    memcpy(mem, pristine, HDR);
+    poke_header(12, 4, SLOT_BYTES - HDR);
+    assert_int_equal(slot0_state(), FLASH_SLOT_BAD_PAYLOAD);
+    /* one programmed byte at the very start is a written header, not an erased one */
+    memset(mem, 0xFF, HDR);
+    mem[0] = 0x00;
+    assert_int_equal(slot0_state(), FLASH_SLOT_BAD_HEADER);
+}
+
+static void test_read_payload_bounds(void **state)
+{
+    (void)state;
+    write_ok(table1, PAYLOAD_BYTES, 0);
+    flash_slots_t scan;
+    assert_int_equal(flash_slots_scan(&sim.dev, &scan), FLASH_OK);
+    static uint8_t buf[PAYLOAD_BYTES];
+    assert_int_equal(flash_slots_read_payload(&sim.dev, &scan, FLASH_SLOT_COUNT, buf, sizeof buf),
+                     FLASH_ERR_NO_VALID_SLOT);
+    assert_int_equal(flash_slots_read_payload(&sim.dev, &scan, 0, buf, PAYLOAD_BYTES), FLASH_OK);
+    assert_int_equal(flash_slots_read_payload(&sim.dev, &scan, 0, buf, PAYLOAD_BYTES - 1),
+                     FLASH_ERR_BUFFER);
+    mem[HDR] ^= 0x40u; /* changed after the scan: the read-back CRC catches it */
+    assert_int_equal(flash_slots_read_payload(&sim.dev, &scan, 0, buf, sizeof buf),
+                     FLASH_ERR_VERIFY);
+}
+
+/* A read that fails after the header, inside the payload CRC, is a read error, not a bad slot. */
+static void test_read_error_inside_the_payload(void **state)
+{
+    (void)state;
+    write_ok(table1, PAYLOAD_BYTES, 0);
+    flash_slots_t scan;
+    sim.reads_left = 2; /* the header and the first payload chunk */
+    assert_int_equal(flash_slots_scan(&sim.dev, &scan), FLASH_ERR_READ);
+    sim.reads_left = 0;
+    assert_int_equal(flash_slots_write(&sim.dev, table2, PAYLOAD_BYTES, NULL), FLASH_ERR_READ);
+    sim.reads_left = NOR_SIM_UNLIMITED;
+    assert_active(0, 1, table1, PAYLOAD_BYTES);
+    /* in the last slot's payload: slot A's header and 12 chunks, B's header and one chunk */
+    write_ok(table2, PAYLOAD_BYTES, 1);
+    sim.reads_left = 1 + 12 + 1 + 1;
+    assert_int_equal(flash_slots_scan(&sim.dev, &scan), FLASH_ERR_READ);
+}
+
+/* Power lost while programming the payload is a write error, and nothing is committed. */
+static void test_power_loss_in_the_payload_is_a_write_error(void **state)
+{
+    (void)state;
+    sim.budget = 4 * ERASE_BYTES + 100; /* the 3072-byte erase, then 1124 of 3000 payload bytes */
+    assert_int_equal(flash_slots_write(&sim.dev, table1, PAYLOAD_BYTES, NULL), FLASH_ERR_WRITE);
+    nor_sim_t fresh;
+    nor_sim_init(&fresh, mem, DEV_BYTES, ERASE_BYTES, 1);
+    flash_slots_t scan;
+    assert_int_equal(flash_slots_scan(&fresh.dev, &scan), FLASH_ERR_NO_VALID_SLOT);
+}
+
+/* Payloads shorter than one program unit, and a first byte that does not program. */
+static void test_short_payloads_and_a_stuck_first_byte(void **state)
+{
+    (void)state;
+    write_ok(table1, 1, 0);
+    assert_active(0, 1, table1, 1);
+    nor_sim_init(&sim, mem, DEV_BYTES, ERASE_BYTES, 8);
+    write_ok(table2, 5, 1); /* only a padded tail */
+    assert_active(1, 2, table2, 5);
+    sim.stuck_offset = HDR; /* slot A's first payload byte */
+    table3[0] = 0x00;
+    assert_int_equal(flash_slots_write(&sim.dev, table3, PAYLOAD_BYTES, NULL), FLASH_ERR_VERIFY);
+    assert_int_equal(mem[0] & mem[1], 0xFF); /* refused before the header: nothing committed */
+    sim.stuck_offset = -1;
+    assert_active(1, 2, table2, 5);
+}
+
+/* A header byte that does not program: only the rescan after the commit can see it. */
+static void test_a_header_that_does_not_commit_is_a_verify_error(void **state)
+{
+    (void)state;
+    sim.stuck_offset = 0; /* the 'L' of the magic */
+    assert_int_equal(flash_slots_write(&sim.dev, table1, PAYLOAD_BYTES, NULL), FLASH_ERR_VERIFY);
+    sim.stuck_offset = -1;
+    flash_slots_t scan;
+    assert_int_equal(flash_slots_scan(&sim.dev, &scan), FLASH_ERR_NO_VALID_SLOT);
+}
+
+static void test_every_status_and_state_has_a_name(void **state)
+{
+    (void)state;
+    const flash_status_t statuses[] = {FLASH_OK, FLASH_ERR_GEOMETRY, FLASH_ERR_TOO_LARGE,
+                                       FLASH_ERR_READ, FLASH_ERR_ERASE, FLASH_ERR_WRITE,
+                                       FLASH_ERR_VERIFY, FLASH_ERR_NO_VALID_SLOT,
+                                       FLASH_ERR_BUFFER};
+    const char *seen[sizeof statuses / sizeof statuses[0]];
+    for (size_t i = 0; i < sizeof statuses / sizeof statuses[0]; i++) {
+        seen[i] = flash_status_name(statuses[i]);
+        assert_null(strstr(seen[i], "unknown"));
+        for (size_t j = 0; j < i; j++) {
+            assert_string_not_equal(seen[i], seen[j]);
+        }
+    }
+    assert_non_null(strstr(flash_status_name((flash_status_t)99), "unknown"));
+    const flash_slot_state_t states[] = {FLASH_SLOT_ERASED, FLASH_SLOT_VALID,
+                                         FLASH_SLOT_BAD_HEADER, FLASH_SLOT_BAD_PAYLOAD};
+    for (size_t i = 0; i < sizeof states / sizeof states[0]; i++) {
+        assert_null(strstr(flash_slot_state_name(states[i]), "unknown"));
+    }
+    assert_non_null(strstr(flash_slot_state_name((flash_slot_state_t)99), "unknown"));
+}
+
 int main(void)
 {
     const char *const seed_env = getenv("LATCTL_TEST_SEED");
@@ -401,6 +573,14 @@ int main(void)
         cmocka_unit_test_setup(test_program_granularity_pads_the_tail, setup_erased),
         cmocka_unit_test_setup(test_failed_readback_keeps_the_previous_table, setup_erased),
         cmocka_unit_test_setup(test_read_errors_are_reported, setup_erased),
+        cmocka_unit_test_setup(test_geometry_boundaries, setup_erased),
+        cmocka_unit_test_setup(test_each_header_field_is_checked, setup_erased),
+        cmocka_unit_test_setup(test_read_payload_bounds, setup_erased),
+        cmocka_unit_test_setup(test_read_error_inside_the_payload, setup_erased),
+        cmocka_unit_test_setup(test_power_loss_in_the_payload_is_a_write_error, setup_erased),
+        cmocka_unit_test_setup(test_short_payloads_and_a_stuck_first_byte, setup_erased),
+        cmocka_unit_test_setup(test_every_status_and_state_has_a_name, setup_erased),
+        cmocka_unit_test_setup(test_a_header_that_does_not_commit_is_a_verify_error, setup_erased),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
