@@ -12,7 +12,8 @@ FUZZ_FLAGS := -std=c11 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-
 FUZZ_SECONDS ?= 300
 FUZZ_TEST_SECONDS ?= 20
 FUZZ_DIR := $(BUILD)/fuzz
-FUZZ_TARGETS := fuzz_can_rx fuzz_traj_shm fuzz_table fuzz_vehicle_file fuzz_core_cycle
+FUZZ_TARGETS := fuzz_can_rx fuzz_traj_shm fuzz_table fuzz_vehicle_file fuzz_core_cycle \
+                fuzz_app_cycle
 
 FUZZ_APP_SRC := firmware/app/frame_rx.c firmware/app/inputs.c firmware/app/fault_bits.c
 fuzz_can_rx_SRC := $(CAN_SRC) $(CAN_GEN_SRC) $(FUZZ_APP_SRC)
@@ -25,6 +26,10 @@ fuzz_vehicle_file_SRC := firmware/config/vehicle_file.c $(CORE_SRC)
 fuzz_vehicle_file_INC := $(CORE_INC) -Ifirmware/config
 fuzz_core_cycle_SRC := $(CORE_SRC) $(FLASH_BUILTIN_OBJ)
 fuzz_core_cycle_INC := $(CORE_INC) -Ifirmware/flash
+# the whole app cycle (engage, override, EPS, actuator monitor, envelope) on a hostile bus; it
+# reads tables/sedan.toml and build/tables/sedan.bin at start
+fuzz_app_cycle_SRC := $(APP_SRC) $(CAN_SRC) $(CAN_GEN_SRC) $(CORE_SRC) firmware/config/vehicle_file.c
+fuzz_app_cycle_INC := $(APP_INC) $(CAN_INC) $(CORE_INC)
 
 .SECONDEXPANSION:
 $(FUZZ_DIR)/bin/%: tests/fuzz/%.c tests/fuzz/fuzz_check.h $$(%_SRC) $(CAN_GEN_HDRS)
@@ -48,9 +53,9 @@ endef
 
 .PHONY: fuzz test-fuzz fuzz-bins
 fuzz-bins: $(FUZZ_BINS)
-fuzz: $(FUZZ_BINS)
+fuzz: $(FUZZ_BINS) $(BUILD)/tables/sedan.bin
 	$(call fuzz_run,$(FUZZ_SECONDS))
-test-fuzz: $(FUZZ_BINS)
+test-fuzz: $(FUZZ_BINS) $(BUILD)/tables/sedan.bin
 	$(call fuzz_run,$(FUZZ_TEST_SECONDS))
 
 TESTS += test-fuzz

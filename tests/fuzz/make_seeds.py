@@ -30,10 +30,14 @@ def frame_record(name: str, signals: dict, counter: int, dlc: int = 8) -> bytes:
     return struct.pack("<BBB", msg.frame_id & 0xFF, msg.frame_id >> 8, dlc) + payload
 
 
-def sample_records(k: int, x: float, y: float, heading: float, vx: float) -> bytes:
+def sample_records(k: int, x: float, y: float, heading: float, vx: float, engage: int = 1,
+                   torque: float = 0.0, eps_state: int = 2, wheel: float = 0.0) -> bytes:
     c = k % 16
     return (frame_record("VEHICLE_SPEED", {"VX": vx, "VY": 0.1}, c)
             + frame_record("YAW_RATE", {"YAW_RATE": 0.05}, c)
+            + frame_record("STEERING_STATUS", {"ROAD_WHEEL_ANGLE": wheel, "DRIVER_TORQUE": torque,
+                                               "EPS_STATE": eps_state}, c)
+            + frame_record("ADAS_REQUEST", {"ENGAGE": engage}, c)
             + frame_record("POSE_XY", {"X": x, "Y": y}, c)
             + frame_record("POSE_HEADING", {"HEADING": heading}, c))
 
@@ -52,6 +56,21 @@ def can_seeds() -> None:
     write("fuzz_can_rx", "bad_checksum", bytes(bad))
     write("fuzz_can_rx", "repeat_counter", sample_records(3, 1.0, 2.0, 0.5, 3.0) * 3)
     write("fuzz_can_rx", "range_ends", sample_records(0, -33554.432, 33554.431, -3.1416, 70.0))
+
+
+def app_seeds() -> None:
+    """fuzz_app_cycle: a drive along its straight trajectory (x along +x, 0.5 m left, 10 m/s)
+    long enough to engage (100 ms hold there), with ENGAGE toggles, a driver grab, EPS faults."""
+    def drive(n: int, **kw) -> bytes:
+        return b"".join(sample_records(k, 0.1 * k, 0.5, 0.0, 10.0, **kw) for k in range(n))
+    write("fuzz_app_cycle", "engage", drive(40))
+    write("fuzz_app_cycle", "engage_off", drive(20) + drive(10, engage=0) + drive(10))
+    write("fuzz_app_cycle", "grab", drive(20) + drive(20, torque=4.0) + drive(20))
+    write("fuzz_app_cycle", "eps_temp", drive(20) + drive(5, eps_state=3) + drive(20))
+    write("fuzz_app_cycle", "eps_perm", drive(20) + drive(1, eps_state=4) + drive(10))
+    write("fuzz_app_cycle", "stuck_wheel", drive(20) + drive(40, wheel=0.3))
+    write("fuzz_app_cycle", "fast", b"".join(sample_records(k, 0.3 * k, 2.5, 0.0, 30.0)
+                                             for k in range(60)))
 
 
 def shm_seeds() -> None:
@@ -87,6 +106,7 @@ def core_seeds() -> None:
 
 if __name__ == "__main__":
     can_seeds()
+    app_seeds()
     shm_seeds()
     table_and_vehicle_seeds()
     core_seeds()

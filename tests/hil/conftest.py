@@ -21,7 +21,7 @@ REPO = Path(__file__).resolve().parents[2]
 VCAN_RUN = REPO / "build" / "bin" / "vcan-run"
 SCENARIO_CLI = REPO / ".venv" / "bin" / "latctl-scenario"
 OUT = REPO / "build" / "hil"
-VM_TIMEOUT_S = 1500
+VM_TIMEOUT_S = 2400
 
 # lock-step unless the scenario itself needs the timer (fault-pose-stop, at its own 20 Hz);
 # plus one driving scenario in real time, so the timer trigger and a wall-clock vehicle are
@@ -32,6 +32,11 @@ REALTIME_DRIVING = ["s-curve"]
 REALTIME_HZ = 20  # what the Python emulator keeps in the TCG VM (a slipped run is repeated)
 FAULTS = ["fault-pose-stop", "fault-bad-checksum", "fault-frozen-counter", "fault-speed-range",
           "fault-traj-killed", "fault-traj-stale", "fault-table-invalid"]
+# vehicle integration (issue 12; tests/hil/test_integration.py): ENGAGE, the driver, the EPS,
+# the actuator monitor, the two new timeouts, the envelope in a 2 m pose jump at 30 m/s
+INTEGRATION = ["engage-toggle", "driver-override", "driver-fight", "eps-temp-fault",
+               "eps-perm-fault", "actuator-stuck", "actuator-slowed", "steering-status-timeout",
+               "adas-request-timeout", "pose-jump-30"]
 
 
 def result_name(name: str, realtime: bool = False) -> str:
@@ -43,7 +48,7 @@ def hil_results() -> Path:
     OUT.mkdir(parents=True, exist_ok=True)
     for old in OUT.glob("*.json"):
         old.unlink()
-    names = DRIVING + [f"{n}:realtime" for n in REALTIME_DRIVING] + FAULTS
+    names = DRIVING + [f"{n}:realtime" for n in REALTIME_DRIVING] + FAULTS + INTEGRATION
     proc = subprocess.run([str(VCAN_RUN), "--timeout", str(VM_TIMEOUT_S), "--",
                            str(SCENARIO_CLI), "run", *names, "--realtime-hz", str(REALTIME_HZ),
                            "--no-plot", "--out", str(OUT)],

@@ -184,3 +184,16 @@ def test_refuses_bad_limits(lsb):
                           "max_lat_accel", "max_lat_jerk", "max_steer", "max_steer_rate",
                           "cycle")] + [repr(lsb)], input="", capture_output=True, text=True)
     assert proc.returncode == 2 and "refused" in proc.stdout
+
+
+def test_track_profile_is_the_sedan_with_a_wider_envelope():
+    """tables/sedan-track.toml (the scenarios beyond ISO 11270) is tables/sedan.toml but for the
+    envelope and the engage bound, so it runs with sedan.toml's table."""
+    import tomllib
+    sedan = tomllib.loads((REPO / "tables" / "sedan.toml").read_text())
+    track = tomllib.loads((REPO / "tables" / "sedan-track.toml").read_text())
+    differ = {k for k in sedan.keys() | track.keys() if sedan.get(k) != track.get(k)}
+    assert differ == {"max_lat_accel", "max_lat_jerk", "engage_max_lat_error"}
+    assert track["max_lat_accel"] > 6.7 and track["max_lat_jerk"] > sedan["max_lat_jerk"]
+    assert sedan["max_lat_accel"] == pytest.approx(3.0 + 9.81 * 0.06, abs=1e-4)
+    assert sedan["max_lat_jerk"] == 5.0

@@ -1,10 +1,11 @@
 """The emulator's CAN side: python-can on SocketCAN, frames packed and checked with cantools
 from dbc/latctl.dbc, counters and CRC-8/SAE-J1850 as the DBC describes them.
 
-Sent (VEHICLE → LATCTL), once per cycle in this order: VEHICLE_SPEED, YAW_RATE, POSE_XY,
-POSE_HEADING (the last closes the sample; both pose halves carry the same COUNTER).
-Received: STEERING_CMD and LATCTL_STATUS, each checked for its CRC and counter sequence so the
-harness also verifies what latctld sends.
+Sent (VEHICLE → LATCTL), once per cycle in this order: VEHICLE_SPEED, YAW_RATE,
+STEERING_STATUS (the EPS's road-wheel angle, the driver's torque, EPS_STATE), ADAS_REQUEST
+(ENGAGE), POSE_XY, POSE_HEADING (the last closes the sample; both pose halves carry the same
+COUNTER). Received: STEERING_CMD, LATCTL_STATUS and LATCTL_ENGAGE_STATUS, each checked for its
+CRC and counter sequence so the harness also verifies what latctld sends.
 
 Faults are injected per cycle with an `Injection`: frames left out, a wrong checksum, a counter
 that does not advance, a signal value replaced (possibly outside its DBC range).
@@ -21,8 +22,10 @@ import cantools
 from ..can_checksum import frame_checksum
 from .sensors import Measurement
 
-INPUTS = ("VEHICLE_SPEED", "YAW_RATE", "POSE_XY", "POSE_HEADING")
-OUTPUTS = ("STEERING_CMD", "LATCTL_STATUS")
+INPUTS = ("VEHICLE_SPEED", "YAW_RATE", "STEERING_STATUS", "ADAS_REQUEST", "POSE_XY",
+          "POSE_HEADING")
+OUTPUTS = ("STEERING_CMD", "LATCTL_STATUS", "LATCTL_ENGAGE_STATUS")
+ROAD_WHEEL_ANGLE_MAX_RAD = 0.8  # the DBC range of STEERING_STATUS.ROAD_WHEEL_ANGLE
 
 
 def repo_root() -> Path:
@@ -128,9 +131,14 @@ class VehicleBus:
         self.close()
 
     def send_sample(self, m: Measurement, inj: Injection = NO_INJECTION) -> None:
-        """One cycle's four input frames, in the DBC's order."""
+        """One cycle's six input frames, in the DBC's order."""
+        angle = min(max(m.road_wheel_angle_rad, -ROAD_WHEEL_ANGLE_MAX_RAD), ROAD_WHEEL_ANGLE_MAX_RAD)
         values = {"VEHICLE_SPEED": {"VX": m.vx_m_s, "VY": m.vy_m_s},
                   "YAW_RATE": {"YAW_RATE": m.yaw_rate_rad_s},
+                  "STEERING_STATUS": {"ROAD_WHEEL_ANGLE": angle,
+                                      "DRIVER_TORQUE": m.driver_torque_nm,
+                                      "EPS_STATE": m.eps_state},
+                  "ADAS_REQUEST": {"ENGAGE": int(m.engage)},
                   "POSE_XY": {"X": m.x_m, "Y": m.y_m},
                   "POSE_HEADING": {"HEADING": m.heading_rad}}
         for name in INPUTS:

@@ -19,7 +19,7 @@ from typing import Protocol
 
 import numpy as np
 
-from .canio import NO_INJECTION, Injection, Reply, VehicleBus
+from .canio import NO_INJECTION, OUTPUTS, Injection, Reply, VehicleBus
 from .plant import Plant
 from .sensors import Measurement
 
@@ -34,7 +34,8 @@ None lets it go on."""
 
 @dataclass(frozen=True)
 class Answer:
-    """What the controller said in one cycle (STEERING_CMD and LATCTL_STATUS)."""
+    """What the controller said in one cycle (STEERING_CMD, LATCTL_STATUS and
+    LATCTL_ENGAGE_STATUS)."""
 
     steer_rad: float
     active: bool
@@ -43,6 +44,9 @@ class Answer:
     lat_error_m: float = float("nan")
     heading_error_rad: float = float("nan")
     frames_ok: bool = True  # every output frame had a good CRC and counter
+    reason: int = -1        # INACTIVE_REASON (−1: no LATCTL_ENGAGE_STATUS came)
+    clamp: bool = False     # ENVELOPE_CLAMP
+    clamp_count: int = 0    # ENVELOPE_CLAMP_COUNT
 
 
 class Controller(Protocol):
@@ -51,7 +55,7 @@ class Controller(Protocol):
 
 COLUMNS = ("t", "x", "y", "phi", "vx", "vy", "yaw_rate", "delta_cmd", "active", "delta",
            "state", "faults", "lat_error", "heading_error", "answered", "frames_ok",
-           "injected", "late_s")
+           "injected", "late_s", "reason", "clamp", "clamp_count", "torque")
 
 
 @dataclass
@@ -73,26 +77,33 @@ class Recording:
         self.rows.append((t, s.x_m, s.y_m, s.phi_rad, s.vx_m_s, s.vy_m_s, s.yaw_rate_rad_s,
                           a.steer_rad, float(a.active), plant.delta_rad, float(a.state),
                           float(a.faults), a.lat_error_m, a.heading_error_rad,
-                          float(ans is not None), float(a.frames_ok), float(inj.any), late_s))
+                          float(ans is not None), float(a.frames_ok), float(inj.any), late_s,
+                          float(a.reason), float(a.clamp), float(a.clamp_count),
+                          float(getattr(plant, "driver_torque_nm", 0.0))))
 
     def array(self) -> dict[str, np.ndarray]:
         data = np.array(self.rows, dtype=float).reshape(-1, len(COLUMNS))
         return {c: data[:, i] for i, c in enumerate(COLUMNS)}
 
 
-def _answer(cmd: Reply, status: Reply | None) -> Answer:
+def _answer(cmd: Reply, status: Reply | None, engage: Reply | None = None) -> Answer:
     st = status.signals if status is not None else {}
-    ok = cmd.crc_ok and cmd.counter_ok and (status is None or (status.crc_ok and status.counter_ok))
+    en = engage.signals if engage is not None else {}
+    ok = cmd.crc_ok and cmd.counter_ok and all(r.crc_ok and r.counter_ok
+                                               for r in (status, engage) if r is not None)
     return Answer(steer_rad=float(cmd.signals["STEER_ANGLE"]),
                   active=int(cmd.signals["ACTIVE"]) == 1,
                   state=int(st.get("STATE", -1)), faults=int(st.get("FAULTS", 0)),
                   lat_error_m=float(st.get("LAT_ERROR", float("nan"))),
                   heading_error_rad=float(st.get("HEADING_ERROR", float("nan"))),
-                  frames_ok=ok)
+                  frames_ok=ok, reason=int(en.get("INACTIVE_REASON", -1)),
+                  clamp=int(en.get("ENVELOPE_CLAMP", 0)) == 1,
+                  clamp_count=int(en.get("ENVELOPE_CLAMP_COUNT", 0)))
 
 
 class CanController:
-    """latctld over the bus, lock-step: one sample out, its STEERING_CMD + LATCTL_STATUS back."""
+    """latctld over the bus, lock-step: one sample out, its STEERING_CMD, LATCTL_STATUS and
+    LATCTL_ENGAGE_STATUS back."""
 
     def __init__(self, bus: VehicleBus, reply_timeout_s: float = 5.0,
                  no_reply_wait_s: float = 0.1) -> None:
@@ -107,7 +118,7 @@ class CanController:
         wait = self.reply_timeout_s if closes else self.no_reply_wait_s
         got: dict[str, Reply] = {}
         deadline = time.monotonic() + wait
-        while len(got) < 2:
+        while len(got) < len(OUTPUTS):
             r = self.bus.receive(max(0.0, deadline - time.monotonic()))
             if r is None:
                 break
@@ -115,7 +126,8 @@ class CanController:
             if r.name == "STEERING_CMD":
                 deadline = min(deadline, time.monotonic() + 0.5)  # its status follows at once
         cmd = got.get("STEERING_CMD")
-        return _answer(cmd, got.get("LATCTL_STATUS")) if cmd is not None else None
+        return (_answer(cmd, got.get("LATCTL_STATUS"), got.get("LATCTL_ENGAGE_STATUS"))
+                if cmd is not None else None)
 
 
 def _stop(rec: Recording, watch: Watch | None, plant: Plant, meas: Measurement, t: float) -> bool:
@@ -176,6 +188,7 @@ def run_realtime(plant: Plant, bus: VehicleBus, duration_s: float, dt_s: float =
         bus.send_sample(meas, inj)
         cmd: Reply | None = None
         status: Reply | None = None
+        engage: Reply | None = None
         while True:
             left = t0 + tick + dt_s - time.monotonic()
             if left <= 0:
@@ -192,9 +205,11 @@ def run_realtime(plant: Plant, bus: VehicleBus, duration_s: float, dt_s: float =
                 rec.commands.append((k, float(r.signals["STEER_ANGLE"]), on))
                 if on:
                     plant.command(float(r.signals["STEER_ANGLE"]))
-            else:
+            elif r.name == "LATCTL_STATUS":
                 status = r
-        ans = _answer(cmd, status) if cmd is not None else None
+            else:
+                engage = r
+        ans = _answer(cmd, status, engage) if cmd is not None else None
         if ans is not None:
             last = ans
         rec.add(tick, plant, ans, inj, last, late_s)

@@ -61,7 +61,9 @@ class Plant:
         return self.act.delta_rad
 
     def measure(self) -> Measurement:
-        return self.sensors.measure(self.bike.state)
+        """The sensors' sample plus the EPS's road-wheel angle (STEERING_STATUS)."""
+        return replace(self.sensors.measure(self.bike.state),
+                       road_wheel_angle_rad=self.act.delta_rad)
 
     def command(self, angle_rad: float) -> None:
         """A steering command received now."""

@@ -32,6 +32,11 @@ class Measurement:
     vx_m_s: float
     vy_m_s: float
     yaw_rate_rad_s: float
+    # STEERING_STATUS and ADAS_REQUEST (the plant fills the angle; eps.EpsPlant the rest)
+    road_wheel_angle_rad: float = 0.0
+    driver_torque_nm: float = 0.0
+    eps_state: int = 2              # EPS_STATE ACTIVE
+    engage: bool = True             # ADAS_REQUEST.ENGAGE
 
 
 def wrap_angle(a: float) -> float:

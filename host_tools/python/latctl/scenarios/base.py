@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..emulator.canio import Injection
+from ..emulator.eps import EpsScript
 from ..paths import Path2D
 
 SpeedProfile = Callable[[float], float]
@@ -90,6 +91,10 @@ class Scenario:
     realtime_hz: float | None = None     # its own real-time rate (None: the runner's)
     offline_ok: bool = True              # meaningful with the in-process reference controller
     origin: tuple[float, float] = (1200.0, -800.0)  # map position of the path's start, m
+    eps: EpsScript | None = None         # the EPS, driver, ENGAGE and pose as reported
+                                         # (emulator/eps.py); None: ideal EPS, hands off, ENGAGE=1
+    vehicle: str | None = None           # the controller's vehicle file in tables/ (e.g.
+                                         # "sedan-track.toml"), with its table; None: the run's
 
     def injector(self) -> Callable[[int, float], Injection] | None:
         if not self.faults:
@@ -122,18 +127,40 @@ TABLE_INVALID, SPEED_TIMEOUT, YAW_RATE_TIMEOUT, POSE_TIMEOUT = 1 << 0, 1 << 1, 1
 CHECKSUM_ERROR, COUNTER_ERROR, RANGE_ERROR, TRAJ_INVALID = 1 << 4, 1 << 5, 1 << 6, 1 << 7
 TRAJ_STALE, NO_TRAJ = 1 << 8, 1 << 9
 
+# The track profile: the default sedan with a wider safety envelope (and engaging from further
+# off), for the scenarios beyond ISO 11270's 3.59 m/s² / 5 m/s³ (tables/sedan-track.toml)
+TRACK_PROFILE = "sedan-track.toml"
+
 FAULT_SPEED_M_S = 15.0
 ENGAGE_HOLD_S = 0.5       # latctld's default --engage-hold-ms 500
 TRAJ_STALE_S = 1.0        # latctld's default --traj-stale-ms 1000
 RECOVER_S = ENGAGE_HOLD_S + 0.15  # the hold plus a counter/timeout resync
 
 
+def clothoid(length: float, kappa1: float, ds: float = 0.5) -> Path2D:
+    """A transition from the origin heading +x: κ rises linearly from 0 to kappa1 over
+    `length` (the way roads enter a bend; its lateral jerk at speed v is v³·kappa1/length)."""
+    s = np.linspace(0.0, length, int(round(length / ds)) + 1)
+    kappa = kappa1 * s / length
+    theta = 0.5 * kappa1 * s * s / length
+    # the position by the trapezoid rule on a fine grid (exact enough at 0.05 m)
+    fine = np.linspace(0.0, length, 20 * (len(s) - 1) + 1)
+    th = 0.5 * kappa1 * fine * fine / length
+    dx, dy = np.cos(th), np.sin(th)
+    h = fine[1] - fine[0]
+    x = np.concatenate([[0.0], np.cumsum(0.5 * h * (dx[1:] + dx[:-1]))])[::20]
+    y = np.concatenate([[0.0], np.cumsum(0.5 * h * (dy[1:] + dy[:-1]))])[::20]
+    return Path2D(x, y, theta, kappa)
+
+
 def fault_course() -> Path2D:
     """Where the fault scenarios drive: a short straight, then a gentle left bend (R = 150 m,
-    1.5 m/s² at 15 m/s) from 0.7 s on, so a held or wild steering angle shows in the lateral
-    error (94 m of bend: 6 s at 15 m/s)."""
+    1.5 m/s² at 15 m/s) entered over a 15 m clothoid (1.5 m/s³, within ISO 11270's jerk, as a
+    road would) from 0.7 s on, so a held or wild steering angle shows in the lateral error
+    (94 m of bend: 6 s at 15 m/s)."""
     from .. import paths
-    return join(paths.straight(10.0), paths.circle(150.0, turns=0.1))
+    return join(paths.straight(10.0), clothoid(15.0, 1.0 / 150.0),
+                paths.circle(150.0, turns=0.1))
 
 
 def highway_dlc(kmh: float, duration_s: float) -> Scenario:
@@ -149,6 +176,7 @@ def highway_dlc(kmh: float, duration_s: float) -> Scenario:
         speed=constant(v),
         duration_s=duration_s,
         criteria=Criteria(max_abs_e_d_m=0.10),
+        vehicle=TRACK_PROFILE,  # its 3 m/s² transitions need 7 m/s³ of lateral jerk
     )
 
 

@@ -1,7 +1,8 @@
 """The documented fault reaction, checked on a recorded run:
 - never ACTIVE=1 in a cycle whose FAULTS has a (non-advisory) bit;
 - no wild steering frame: consecutive STEERING_CMD angles differ by at most the rate limit
-  (plus one LSB), and while ACTIVE=0 the angle is held;
+  (plus one LSB), and while ACTIVE=0 the angle is either held or the road-wheel angle the
+  vehicle reported (STEERING_STATUS) in that cycle;
 - each injected window is seen: ACTIVE=0 with one of its fault bits within its detection
   budget, and ACTIVE=1 again within its recovery budget after the inputs are good;
 - a scenario that must never engage (an invalid table) is never ACTIVE and shows its bit.
@@ -36,14 +37,24 @@ def check(sc: Scenario, rec: dict[str, np.ndarray], commands: list[tuple[int, fl
         # frames of consecutive daemon cycles; in lock-step a cycle without an answer is one
         # the daemon never ran, so the allowance grows with the gap
         gap = np.maximum(np.diff(k), 1)
-        wild = np.flatnonzero(step > max_rate_rad_s * dt_s * gap + 1.5 * STEER_LSB_RAD)
+        # an inactive frame may jump to the road-wheel angle the vehicle reported (the EPS stuck,
+        # or held by the driver, where the last command was not): it must not be applied
+        wheel_now = rec["delta"][np.clip(k[1:], 0, len(rec["delta"]) - 1)]
+        echo_jump = ~on[1:] & (np.abs(angle[1:] - wheel_now) <= 1.5 * STEER_LSB_RAD)
+        wild = np.flatnonzero((step > max_rate_rad_s * dt_s * gap + 1.5 * STEER_LSB_RAD)
+                              & ~echo_jump)
         if len(wild):
             fails.append(f"wild steering frame at cycle {k[wild[0] + 1]}: jump "
                          f"{step[wild[0]]:.4f} rad")
         idle = ~on[1:] & ~on[:-1]
-        moved = np.flatnonzero(idle & (step > 1.5 * STEER_LSB_RAD))
+        # the road-wheel angle of each command's cycle (the recording's row k); within the
+        # wheel's own motion over one cycle of it (real time: the reply comes a little later)
+        wheel = rec["delta"][np.clip(k[1:], 0, len(rec["delta"]) - 1)]
+        echo = np.abs(angle[1:] - wheel) <= max_rate_rad_s * dt_s + 1.5 * STEER_LSB_RAD
+        moved = np.flatnonzero(idle & (step > 1.5 * STEER_LSB_RAD) & ~echo)
         if len(moved):
-            fails.append(f"STEER_ANGLE moved while ACTIVE=0 at cycle {k[moved[0] + 1]}")
+            fails.append(f"STEER_ANGLE moved while ACTIVE=0 (neither held nor the measured "
+                         f"angle) at cycle {k[moved[0] + 1]}")
     t = rec["t"]
     for w in sc.faults:
         first = int(np.searchsorted(t, w.first_s - 1e-9))

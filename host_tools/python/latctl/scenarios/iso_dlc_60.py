@@ -2,7 +2,7 @@
 issue specifies; the standard's 25 m return section would need 9.5 m/s² and 0.55 rad/s of
 steering at this speed, beyond the 0.4 rad/s actuator), 25 m in the passing lane."""
 from .. import paths
-from .base import Criteria, Scenario, constant
+from .base import Criteria, Scenario, constant, TRACK_PROFILE
 
 SCENARIO = Scenario(
     name="iso-dlc-60",
@@ -11,4 +11,5 @@ SCENARIO = Scenario(
     speed=constant(60.0 / 3.6),
     duration_s=9.5,
     criteria=Criteria(max_abs_e_d_m=0.25),
+    vehicle=TRACK_PROFILE,  # it peaks at 6.7 m/s² and 24 m/s³
 )

@@ -23,6 +23,7 @@ from .. import traj_shm, vehicle
 from ..emulator.actuator import ActuatorParams
 from ..emulator.bicycle import BicycleParams, BicycleState, steady_turn
 from ..emulator.canio import NO_INJECTION, Injection, Reply, VehicleBus, repo_root
+from ..emulator.eps import EpsPlant
 from ..emulator.drive import COLUMNS, CanController, Recording, run_lockstep, run_realtime
 from ..emulator.plant import Mismatch, Plant, PlantConfig
 from ..emulator.sensors import SensorNoise
@@ -89,6 +90,16 @@ def plant_config(opts: RunOptions) -> PlantConfig:
     return PlantConfig(vehicle=params, actuator=act, noise=noise)
 
 
+def scenario_options(sc: Scenario, opts: RunOptions) -> RunOptions:
+    """A scenario with a vehicle profile of its own (Scenario.vehicle, e.g. the track profile
+    sedan-track.toml: the same car and table, a wider safety envelope) gives the controller that
+    file; the emulated car stays the run's."""
+    if sc.vehicle is None:
+        return opts
+    return replace(opts, vehicle=repo_root() / "tables" / sc.vehicle,
+                   plant_vehicle=opts.plant_vehicle or opts.vehicle)
+
+
 def make_plant(sc: Scenario, opts: RunOptions, initial: BicycleState) -> Plant:
     cfg = plant_config(opts)
     delta0 = 0.0
@@ -98,7 +109,8 @@ def make_plant(sc: Scenario, opts: RunOptions, initial: BicycleState) -> Plant:
         initial.vy_m_s, initial.yaw_rate_rad_s, delta0 = steady_turn(cfg.vehicle, v0, kappa0)
         initial.phi_rad -= math.atan2(initial.vy_m_s, v0)  # the velocity, not the body, is
                                                            # tangent to the path
-    return Plant(cfg, initial, sc.speed, delta0)
+    plant = Plant(cfg, initial, sc.speed, delta0)
+    return EpsPlant(plant, sc.eps) if sc.eps is not None else plant  # type: ignore[return-value]
 
 
 def finish(sc: Scenario, mode: str, path: Path2D, rec: dict[str, np.ndarray],
@@ -116,6 +128,7 @@ def finish(sc: Scenario, mode: str, path: Path2D, rec: dict[str, np.ndarray],
 def run_offline(sc: Scenario, opts: RunOptions) -> RunResult:
     """No bus, no daemon: opts.mode "offline" drives latctld's own C cycle in-process (the
     same frames as over vcan, lock-step), "reference" the float64 reference controller."""
+    opts = scenario_options(sc, opts)
     path, init = prepare(sc)
     plant = make_plant(sc, opts, init)
     if opts.mode == "reference":
@@ -256,6 +269,7 @@ def run_can(sc: Scenario, opts: RunOptions, work_dir: Path,
             progress: Callable[[int, int], None] | None = None) -> RunResult:
     """Publish the path, start latctld on opts.can, drive the emulator against it, stop it."""
     realtime = opts.mode == "realtime"
+    opts = scenario_options(sc, opts)
     path, init = prepare(sc)
     work_dir.mkdir(parents=True, exist_ok=True)
     traj_name = f"/latctl_hil_{os.getpid()}"

@@ -1,0 +1,18 @@
+"""ADAS_REQUEST not sent for 0.1 s at 2 s: INTEGRATION_TIMEOUT at the 4th missing cycle, ACTIVE
+again after the hold."""
+from ..emulator.canio import Injection
+from .base import RECOVER_S, Criteria, FaultWindow, Scenario, constant, fault_course
+from .integration import INTEGRATION_TIMEOUT, SPEED_M_S
+
+SCENARIO = Scenario(
+    name="adas-request-timeout",
+    description="ADAS_REQUEST missing for 10 cycles at 2 s",
+    path=fault_course,
+    speed=constant(SPEED_M_S),
+    duration_s=4.0,
+    faults=(FaultWindow(2.0, 2.09, Injection(drop=frozenset({"ADAS_REQUEST"})),
+                        INTEGRATION_TIMEOUT, 3, RECOVER_S),),
+    criteria=Criteria(max_abs_e_d_m=0.5, settle_max_abs_e_d_m=None,
+                      allowed_faults=INTEGRATION_TIMEOUT),
+    offline_ok=False,
+)
