@@ -1,12 +1,16 @@
 """The gain tables made by `make` (build/tables/NAME.bin from tables/NAME.toml) against scipy.
 
-- every grid row of `latctl-table dump T --csv` is scipy's LQR gain at that speed, to 1e-6 of
-  each gain's largest magnitude (float32 storage alone costs 6e-8);
+- every grid row of `latctl-table dump T --csv` is scipy's LQR gain at that speed (the weight
+  schedule interpolated there; for dare-actuator the augmented DARE built here from the
+  equations), to 1e-6 of each gain's largest magnitude (float32 storage alone costs 6e-8);
 - `latctl-table dump T --at` (the C core's lookup) at 200 random speeds in 0.01 … 50 m/s is
   within 1e-4 of scipy's exact gain (the issue's size/accuracy bound), and within float32
   rounding of this package's own float64 interpolation of the same rows;
 - the header, read by latctl.table_file (zlib CRC), holds exactly the vehicle file's values;
-- the default table fits in 8 KiB.
+- the default table fits in 8 KiB;
+- the stored stability certificate equals latctl.lqr's independent numpy computation of the
+  same loop (spectral radius 1e-6, delay margin 0.5 ms, stiffness range 1 %) at a spread of
+  rows and at the worst ones.
 The binaries are built by `make`; if they are missing these tests fail (never skip).
 """
 
@@ -40,7 +44,7 @@ def dump(table: Path, *args: str) -> np.ndarray:
     out = subprocess.run([str(require(TABLE_TOOL)), "dump", str(table), *args],
                          check=True, capture_output=True, text=True).stdout
     header, *_ = out.splitlines()
-    assert header == "v,k1,k2,k3,k4"
+    assert header.startswith("v,k1,k2,k3,k4")
     return np.loadtxt(io.StringIO(out), delimiter=",", skiprows=1, ndmin=2)
 
 
@@ -51,7 +55,8 @@ def load(name: str):
 
 def exact(t: table_file.Table, v: float) -> np.ndarray:
     """scipy's gain for the problem in the table's header (the generator's float32 inputs)."""
-    return lqr.gain(t.chassis, t.q, t.r, v, t.method, t.ts)
+    q, r = t.weights_at(v)
+    return lqr.gain(t.chassis, q, r, v, t.method, t.ts, t.actuator_delay, t.actuator_lag)
 
 
 @functools.lru_cache(maxsize=None)
@@ -65,7 +70,9 @@ def gain_scale(name: str) -> np.ndarray:
 def test_header_matches_vehicle_file(name):
     t, vf = load(name)
     assert t.chassis == vf.chassis
-    assert t.q == vf.q and t.r == vf.r and t.method == vf.method and t.ts == vf.ts
+    assert t.q_rows == vf.q_rows and t.r_rows == vf.r_rows and t.weight_speeds == vf.weight_speeds
+    assert t.method == vf.method and t.ts == vf.ts
+    assert (t.actuator_delay, t.actuator_lag) == (vf.actuator_delay, vf.actuator_lag)
     assert (t.v_min, t.v_max) == (vf.v_min, vf.v_max)
     grid = t.grid()
     assert grid[0] == pytest.approx(vf.v_min, rel=1e-6)
@@ -116,3 +123,39 @@ def test_default_table_size_bound():
     t, vf = load("sedan")
     assert vf.grid == "auto"
     assert t.total_bytes <= 8 * 1024
+
+
+def certificate_rows(t: table_file.Table, n_spread: int) -> list[int]:
+    """n_spread rows spread over the grid, plus the rows holding the worst figures."""
+    n = len(t.rows)
+    rows = set(np.linspace(0, n - 1, n_spread).round().astype(int).tolist())
+    c = t.certificate
+    rows |= {int(np.argmax(c[:, 0])), int(np.argmin(c[:, 1])), int(np.argmax(c[:, 2])),
+             int(np.argmin(c[:, 3]))}
+    return sorted(rows)
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_certificate_matches_the_numpy_loop(name):
+    t, _ = load(name)
+    grid = t.grid()
+    for i in certificate_rows(t, 6 if len(t.rows) > 1000 else 14):
+        v = float(grid[i])
+        loop = lqr.Loop(t.chassis, t.method, t.ts, t.actuator_delay, t.actuator_lag, t.rows[i])
+        rho = lqr.spectral_radius(loop, v)
+        margin = lqr.delay_margin(loop, v)
+        low, high = lqr.stiffness_range(loop, v)
+        stored = t.certificate[i]
+        print(f"{name} v = {v:.4g}: rho {rho:.6f}/{stored[0]:.6f}, margin {1e3 * margin:.1f}/"
+              f"{1e3 * stored[1]:.1f} ms, stiffness [{low:.4f}, {high:.4f}]/[{stored[2]:.4f}, "
+              f"{stored[3]:.4f}]")
+        assert abs(rho - stored[0]) <= 1e-6
+        assert abs(margin - stored[1]) <= 0.5e-3
+        assert stored[2] == pytest.approx(low, rel=0.01)
+        assert stored[3] == pytest.approx(high, rel=0.01)
+
+
+def test_default_table_delay_margin_bound():
+    t, _ = load("sedan")
+    assert t.method == "dare-actuator"
+    assert np.all(t.certificate[t.grid() >= 1.0, 1] >= 0.050)
