@@ -165,7 +165,10 @@ def test_cycle_path_end_flag():
 
 def test_vehicle_file_values_and_errors(tmp_path):
     vf = vehicle.load(ROOT / "tables" / "sedan.toml")
-    assert vf.chassis.m == 1412 and vf.chassis.cf == -110000 and vf.q == (1, 1, 10, 0)
+    assert vf.chassis.m == 1412 and vf.chassis.cf == -110000 and vf.q == (1, 0, 1, 0)
+    assert vf.method == "dare-actuator" and vf.actuator_delay == float(np.float32(0.03))
+    assert vf.actuator_lag == float(np.float32(0.1))
+    assert vf.max_feedback_lat_error == float(np.float32(0.3))
     assert vf.chassis.iz == float(np.float32(1536.7))  # stored as float32, as the C does
     assert vehicle.load(ROOT / "tables" / "sedan.toml", as_float32=False).chassis.iz == 1536.7
     text = (ROOT / "tables" / "sedan.toml").read_text()
