@@ -11,8 +11,8 @@ Signals pass through the DBC codec (pack with counter and CRC, unpack), so the c
 exactly the resolution latctld sees.
 
 Gains: a table (latctl.table_file.Table, the interpolated rows latctld itself uses) when one is
-given, which a dare-actuator vehicle file needs; otherwise the exact CARE/DARE gains of
-latctl.lqr at the received speed.
+given; otherwise the exact gains of latctl.lqr for the vehicle file's method (CARE, DARE or the
+actuator-augmented DARE) and its weight schedule at the received speed.
 """
 from __future__ import annotations
 
@@ -23,7 +23,7 @@ import numpy as np
 
 from .. import lqr, reference
 from ..vehicle import VehicleFile
-from .canio import INPUTS, FrameCodec, Injection
+from .canio import INPUTS, ROAD_WHEEL_ANGLE_MAX_RAD, FrameCodec, Injection
 from .drive import Answer
 from .sensors import Measurement
 
@@ -40,18 +40,18 @@ class ReferenceController:
         self.ctx = reference.Context()
         self.cycles = 0
         self.active_cycles = 0
-        self.blend_s = float(getattr(vf, "engage_blend_time", 0.0))
+        self.blend_s = vf.engage_blend_time
         self.delta_ff: list[float] = []  # per cycle, like latctld's --trace column
         self._gain: Callable[[float], np.ndarray]
         if table is not None:
             self._gain = table.gain_at
-        elif vf.method == "dare-actuator":
-            raise ValueError("a dare-actuator vehicle file needs its gain table (table=...)")
         else:
             @lru_cache(maxsize=4096)
             def exact_gain(vx_cm_s: int) -> tuple[float, ...]:
                 v = max(vx_cm_s / 100.0, vf.v_min)
-                return tuple(lqr.gain(vf.chassis, vf.q, vf.r, v, vf.method, vf.ts))
+                q, r = vf.weights_at(v)
+                return tuple(lqr.gain(vf.chassis, q, r, v, vf.method, vf.ts,
+                                      vf.actuator_delay, vf.actuator_lag))
 
             # VX arrives in 0.01 m/s steps, so caching on the raw value loses nothing
             self._gain = lambda vx: np.array(exact_gain(int(round(vx * 100.0))))
@@ -59,11 +59,10 @@ class ReferenceController:
     def _through_can(self, m: Measurement) -> dict[str, float]:
         values = {"VX": m.vx_m_s, "VY": m.vy_m_s, "YAW_RATE": m.yaw_rate_rad_s,
                   "X": m.x_m, "Y": m.y_m, "HEADING": m.heading_rad}
-        for name, attr in (("ROAD_WHEEL_ANGLE", "road_wheel_angle_rad"),
-                           ("DRIVER_TORQUE", "driver_torque_nm"), ("EPS_STATE", "eps_state"),
-                           ("ENGAGE", "engage")):
-            if hasattr(m, attr):
-                values[name] = float(getattr(m, attr))
+        angle = min(max(m.road_wheel_angle_rad, -ROAD_WHEEL_ANGLE_MAX_RAD),
+                    ROAD_WHEEL_ANGLE_MAX_RAD)  # as VehicleBus.send_sample: the DBC's range
+        values.update({"ROAD_WHEEL_ANGLE": angle, "DRIVER_TORQUE": m.driver_torque_nm,
+                       "EPS_STATE": m.eps_state, "ENGAGE": int(m.engage)})
         out: dict[str, float] = {}
         for name in INPUTS:
             sig = {k: values[k] for k in self.codec.by_name[name].signal_tree if k in values}
