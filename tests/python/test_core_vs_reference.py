@@ -51,10 +51,10 @@ def require(path: Path) -> Path:
     return path
 
 
-def vehicle_variant(tmp_path: Path, **values) -> Path:
-    """sedan.toml with some controller keys replaced (the table still matches: none of these
-    enter the gains)."""
-    text = SEDAN.read_text()
+def vehicle_variant(tmp_path: Path, template: Path = SEDAN, **values) -> Path:
+    """A vehicle file (the lecture's unless `template` says) with some controller keys
+    replaced (the table still matches: none of these enter the gains)."""
+    text = template.read_text()
     for key, v in values.items():
         literal = f'"{v}"' if isinstance(v, str) else repr(v)
         text, n = re.subn(rf"(?m)^{key}\s*=\s*\S+", f"{key} = {literal}", text)

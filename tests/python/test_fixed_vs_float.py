@@ -149,7 +149,7 @@ def compare_on_path(tmp_path: Path, name: str, toml: Path, table_path: Path, see
                                                                       v.items()) or "default")
 @pytest.mark.parametrize("name", sorted(PATHS))
 def test_fixed_matches_float_and_reference(tmp_path: Path, name: str, variant: dict) -> None:
-    toml = vehicle_variant(tmp_path, **variant) if variant else SEDAN
+    toml = vehicle_variant(tmp_path, SEDAN, **variant) if variant else SEDAN
     compare_on_path(tmp_path, name, toml, TABLE, f"{name} {variant}")
 
 
