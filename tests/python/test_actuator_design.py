@@ -217,3 +217,13 @@ def test_variant_certificate_matches_numpy(variant):
         assert lqr.delay_margin(loop, v) == pytest.approx(t.certificate[i, 1], abs=0.5e-3)
         low, high = lqr.stiffness_range(loop, v)
         assert (low, high) == pytest.approx(tuple(t.certificate[i, 2:]), rel=0.01)
+
+
+def test_plot_table_draws_gains_and_certificate(tmp_path, capsys):
+    from latctl import table_plot
+
+    out = tmp_path / "sedan.png"
+    assert table_plot.main([str(ROOT / "tables" / "sedan.bin"), "--certificate", "--log-speed",
+                            "-o", str(out)]) == 0
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert f"wrote {out}" in capsys.readouterr().out
