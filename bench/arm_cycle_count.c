@@ -17,8 +17,6 @@
 #include "vectors.h"
 
 #define REPEAT 4u
-#define MAX_POINTS 320u
-#define MAX_GAINS 2048u
 
 /* SysTick: control/status, reload, current value (ARMv6-M and ARMv7-M alike) */
 #define SYST_CSR (*(volatile uint32_t *)0xE000E010u)
@@ -86,15 +84,15 @@ static uint32_t run_fixed(const latq_vehicle_t *veh, const latq_table_t *table,
 
 int main(void)
 {
-    static int32_t gains[MAX_GAINS];
-    static latq_traj_point_t pts[MAX_POINTS];
     lat_table_t table;
     latq_vehicle_t veh;
     latq_table_t qt;
     latq_traj_t traj;
     if (lat_table_open(&table, arm_table_words, arm_table_bytes) != LAT_TABLE_OK ||
-        !latq_vehicle_init(&arm_vehicle, &veh) || !latq_table_init(&table, gains, MAX_GAINS, &qt) ||
-        latq_traj_init(&arm_traj, pts, MAX_POINTS, &traj, NULL) != LATQ_TRAJ_OK) {
+        !latq_vehicle_init(&arm_vehicle, &veh) ||
+        !latq_table_init(&table, arm_gains_q24, arm_gains_capacity, &qt) ||
+        latq_traj_init(&arm_traj, arm_points_q, arm_points_capacity, &traj, NULL) !=
+            LATQ_TRAJ_OK) {
         report_text("arm-cycle-count: set-up failed\n");
         return 1;
     }
