@@ -31,7 +31,10 @@ typedef struct {
  * The point reached by walking `traj` forward from point `from` (< count) a path distance of
  * `distance_m` along the polyline's chords: the first point whose walked distance is
  * ≥ distance_m, or the last point if the path ends first. distance_m ≤ 0 or NaN gives `from`.
- * Pure; cost: one sqrtf per point walked (O(distance / point spacing), ≤ count).
+ * Pure; cost: one sqrtf and ~10 instructions per point walked, O(distance / point spacing),
+ * ≤ count: the default EPS (0.13 s) at 30 m/s over 0.25 m points walks 16 of them (the whole
+ * cycle then measures 2 560 instructions; bench 1). A latency of seconds over dense points
+ * walks hundreds: that is the price of reading κ where the wheels will actually act.
  */
 uint32_t lat_target_preview_index(const lat_traj_t *traj, uint32_t from, float distance_m);
 
