@@ -73,8 +73,10 @@ void lat_cycle_take_sent(lat_ctx_t *ctx, const lat_table_t *table, float sent_ra
         /* δ[k+1] = φ·δ̂ + g0·u[k] + g1·u[k−1], with the history as it was before the push
          * (only its first entry, u[k−1], is read at m = 0) */
         const lat_actuator_model_t model = { table->act_phi, table->act_g0, table->act_g1, 0u };
-        float before[LAT_MAX_DELAY_STATES] = { 0.0f };
-        memcpy(before, &ctx->cmd_hist_rad[1], sizeof before - sizeof before[0]);
+        float before[LAT_MAX_DELAY_STATES];
+        for (uint32_t i = 0; i < LAT_MAX_DELAY_STATES; i++) {
+            before[i] = i + 1u < LAT_MAX_DELAY_STATES ? ctx->cmd_hist_rad[i + 1u] : 0.0f;
+        }
         ctx->act_pred_rad = lat_actuator_next_rad(&model, ctx->act_delta_rad, sent_rad, before);
     }
 }

@@ -80,7 +80,7 @@ static void fill_errors(latq_result_t *out, const latq_errors_t *e)
     out->k_r_q28 = e->k_r_q28;
 }
 
-static bool table_usable(const latq_table_t *t, const latq_vehicle_t *veh)
+static bool q_table_usable(const latq_table_t *t, const latq_vehicle_t *veh)
 {
     return t->n_rows != 0u &&
            (t->method != LAT_METHOD_DARE_ACTUATOR || veh->max_fb_lat_error_q16 > 0);
@@ -94,7 +94,7 @@ static int32_t clamp_unit_q30(int32_t v)
 
 /* The dare-actuator law (as the float core's augmented_command): fills delta_ff (δ_ss),
  * preview_index, delta_unlimited; returns Δu in Q28. */
-static int32_t augmented_command(const latq_ctx_t *ctx, const latq_vehicle_t *veh,
+static int32_t q_augmented_command(const latq_ctx_t *ctx, const latq_vehicle_t *veh,
                                  const latq_table_t *table, const latq_traj_t *traj,
                                  const latq_errors_t *err, int32_t vx_q20, int32_t delta_hat_q28,
                                  latq_result_t *out, uint32_t *sat)
@@ -120,7 +120,7 @@ static int32_t augmented_command(const latq_ctx_t *ctx, const latq_vehicle_t *ve
 }
 
 /* History and estimate after the output u (Q28) is known; CARE/DARE: δ̂ follows u. */
-static void actuator_update(latq_ctx_t *ctx, const latq_table_t *table, int32_t delta_hat_q28,
+static void q_actuator_update(latq_ctx_t *ctx, const latq_table_t *table, int32_t delta_hat_q28,
                             int32_t u_q28, uint32_t *sat)
 {
     if (table->method == LAT_METHOD_DARE_ACTUATOR) {
@@ -153,7 +153,7 @@ uint32_t latq_cycle_run(latq_ctx_t *ctx, const latq_vehicle_t *veh, const latq_t
     out->act_delta_q28 = ctx->act_pred_q28;
     q_state_t s;
     if (veh == NULL || table == NULL || state == NULL || traj == NULL ||
-        !table_usable(table, veh) || veh->max_steer_q24 <= 0 || traj->points == NULL ||
+        !q_table_usable(table, veh) || veh->max_steer_q24 <= 0 || traj->points == NULL ||
         traj->count < 2u || !state_to_q(state, traj, &s)) {
         out->flags = LAT_FLAG_BAD_INPUT;
         return out->flags;
@@ -193,7 +193,7 @@ uint32_t latq_cycle_run(latq_ctx_t *ctx, const latq_vehicle_t *veh, const latq_t
 
     int32_t du_q28 = 0;
     if (augmented) {
-        du_q28 = augmented_command(ctx, veh, table, traj, &err, s.vx_q20, delta_hat, out, &sat);
+        du_q28 = q_augmented_command(ctx, veh, table, traj, &err, s.vx_q20, delta_hat, out, &sat);
     } else {
         out->delta_ff_q24 = latq_feedforward(veh, s.vx_q20, err.k_r_q28, out->k_q24[LAT_E_PHI],
                                              LATQ_DELTA_FRAC, &sat);
@@ -229,7 +229,7 @@ uint32_t latq_cycle_run(latq_ctx_t *ctx, const latq_vehicle_t *veh, const latq_t
         u_q28 = ctx->cmd_hist_q28[0]; /* held: the command stays what it was, to Q28 */
     }
     ctx->last_delta_q24 = out->delta_q24;
-    actuator_update(ctx, table, delta_hat, u_q28, &sat);
+    q_actuator_update(ctx, table, delta_hat, u_q28, &sat);
     out->flags = flags;
     out->saturations = sat;
     return flags;

@@ -73,7 +73,7 @@ void latq_table_gain_at(const latq_table_t *t, int32_t vx_q20, int32_t k_q24[LAT
     } else {
         frac_q30 = (int64_t)((((uint64_t)(above - cell * dv)) << 30) / dv);
     }
-    const int32_t *lo = &t->gains_q24[(s->first_row + cell) * t->n_gains];
+    const int32_t *lo = &t->gains_q24[(size_t)(s->first_row + cell) * t->n_gains];
     const int32_t *hi = lo + t->n_gains;
     for (uint32_t i = 0; i < t->n_gains; i++) {
         const int64_t span = (int64_t)hi[i] - lo[i];
