@@ -734,7 +734,7 @@ bool vehicle_file_matches_table(const vehicle_file_t *vf, const lat_table_t *t, 
     }
     enum { N_FIXED = 10, MAX_FIELDS = N_FIXED + LAT_TABLE_MAX_WEIGHTS * (2 + LAT_N_STATES) };
     struct {
-        char name[24];
+        char name[48];
         float table, file;
     } fields[MAX_FIELDS] = {
         {"a", p->a_m, vf->vehicle.a_m},          {"b", p->b_m, vf->vehicle.b_m},
