@@ -3,14 +3,17 @@
 #             (lock-step; fault-pose-stop and s-curve:realtime in real time); results,
 #             CSVs and plots in build/hil/
 #   demo      fresh machine to figures: deps, build, vcan (native or VM), the ISO 3888-1 lane
-#             change published to shm, latctld + emulator, the figures table and the plot path
+#             change published to shm, latctld + emulator, the figures table and the plot path;
+#             the lane change (6.7 m/s²) is beyond ISO 11270, so latctld runs with the track
+#             profile tables/sedan-track.toml (the scenario says so: Scenario.vehicle)
 
 DEMO_OUT := $(BUILD)/demo
 DEMO_SCENARIO := iso-dlc-60
 
 .PHONY: test-hil demo
 test-hil: $(DEPS_STAMP) $(VCAN_RUN) $(LATCTLD) $(BUILD)/tables/sedan.bin
-	$(VENV)/bin/pytest -q tests/hil/test_scenarios.py tests/hil/test_faults.py
+	$(VENV)/bin/pytest -q tests/hil/test_scenarios.py tests/hil/test_faults.py \
+	    tests/hil/test_integration.py
 
 demo: $(DEPS_STAMP)
 	@$(MAKE) --no-print-directory all
