@@ -223,7 +223,7 @@ static void print_table_summary(const table_source_t *t)
     const uint8_t *const crc = t->bytes + t->len - 4u; /* the table's own trailing CRC-32 */
     printf("table: %zu bytes, %u rows in %u segments, %.6g..%.6g m/s, %s, ts %.6g s, crc 0x%08x\n",
            t->len, tb->n_rows, tb->n_segments, (double)tb->v_min_m_s, (double)tb->v_max_m_s,
-           tb->params.method == LAT_METHOD_DARE ? "dare" : "care", (double)tb->params.ts_s,
+           lat_table_method_name(tb->params.method), (double)tb->params.ts_s,
            (uint32_t)crc[0] | (uint32_t)crc[1] << 8 | (uint32_t)crc[2] << 16 |
                (uint32_t)crc[3] << 24);
 }
