@@ -92,7 +92,7 @@ def test_refuses_a_table_larger_than_a_slot(tmp_path: Path):
     assert small.read_bytes() == b"\xff" * 2048
 
 
-@pytest.mark.parametrize("key", ["cf", "r", "m"])
+@pytest.mark.parametrize("key", ["cf", "actuator_lag", "m"])
 def test_vehicle_file_must_match_the_table(image: Path, tmp_path: Path, key: str):
     assert write(image, TABLE, "--vehicle", str(VEHICLE)).returncode == 0
     before = image.read_bytes()
