@@ -481,6 +481,25 @@ static void test_read_error_inside_the_payload(void **state)
     write_ok(table2, PAYLOAD_BYTES, 1);
     sim.reads_left = 1 + 12 + 1 + 1;
     assert_int_equal(flash_slots_scan(&sim.dev, &scan), FLASH_ERR_READ);
+    sim.reads_left = NOR_SIM_UNLIMITED;
+    assert_int_equal(flash_slots_scan(&sim.dev, &scan), FLASH_OK);
+    static uint8_t buf[PAYLOAD_BYTES];
+    sim.reads_left = 0;
+    assert_int_equal(flash_slots_read_payload(&sim.dev, &scan, 1, buf, sizeof buf), FLASH_ERR_READ);
+}
+
+/* Reads failing inside a write: in the read-back of the payload, and in the rescan after the
+ * commit (an empty device: the first scan reads two headers, the read-back 12 chunks). */
+static void test_read_errors_inside_a_write(void **state)
+{
+    (void)state;
+    sim.reads_left = 2;
+    assert_int_equal(flash_slots_write(&sim.dev, table1, PAYLOAD_BYTES, NULL), FLASH_ERR_READ);
+    setup_erased(NULL);
+    sim.reads_left = 2 + 12;
+    assert_int_equal(flash_slots_write(&sim.dev, table1, PAYLOAD_BYTES, NULL), FLASH_ERR_READ);
+    sim.reads_left = NOR_SIM_UNLIMITED;
+    assert_active(0, 1, table1, PAYLOAD_BYTES); /* committed: only its confirmation failed */
 }
 
 /* Power lost while programming the payload is a write error, and nothing is committed. */
@@ -581,6 +600,7 @@ int main(void)
         cmocka_unit_test_setup(test_short_payloads_and_a_stuck_first_byte, setup_erased),
         cmocka_unit_test_setup(test_every_status_and_state_has_a_name, setup_erased),
         cmocka_unit_test_setup(test_a_header_that_does_not_commit_is_a_verify_error, setup_erased),
+        cmocka_unit_test_setup(test_read_errors_inside_a_write, setup_erased),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
