@@ -279,6 +279,10 @@ def main() -> int:
         lines.append("NOT COVERED (fix the code, or add a deviation with its reason):")
         for f, func in uncovered:
             lines.append(f"  {f.where()}: {f.rule} [{func or '-'}] {f.message}: {source_line(root, f)}")
+        groups = collections.Counter((f.rule, folder(f.path)) for f, _ in uncovered)
+        lines.append("as list lines (write the reason, or fix the code):")
+        for (rule, fold), n in sorted(groups.items()):
+            lines.append(f"  {rule:<5} {fold + '/*':<22} PENDING ({n}): REASON")
     if stale:
         lines.append("STALE (matches no finding any more: delete the line):")
         for d in stale:
