@@ -364,3 +364,41 @@ def test_step_errors(straight_path, args, stdin, code):
     p = run(STEP_TOOL, *args, stdin=stdin)
     assert p.returncode == code, p.stderr
     assert p.stderr.startswith("latctl-step: ")
+
+
+# ---- latctl.vehicle reads the same keys as the C parser ---------------------------------------
+
+def f32(x: float) -> float:
+    return float(np.float32(x))
+
+
+def test_python_vehicle_reader_has_every_key():
+    vf = vehicle.load(TABLES / "sedan.toml")
+    assert (vf.actuator_delay, vf.actuator_lag) == (f32(0.03), f32(0.1))
+    assert vf.weight_speeds == (0.0, 20.0, 50.0)
+    assert vf.q_rows == ((1.0, 0.0, 1.0, 0.0),) * 3 and vf.r_rows == (f32(0.1), f32(0.1), f32(0.2))
+    assert vf.max_feedback_lat_error == f32(0.3) and vf.min_delay_margin == f32(0.05)
+    assert vf.min_stiffness_factor_range == (f32(0.7), f32(1.4))
+    assert (vf.engage_blend_time, vf.engage_max_lat_error, vf.engage_max_heading_error) == (
+        1.0, 1.0, f32(0.2))
+    assert (vf.driver_torque_threshold, vf.driver_override_time, vf.driver_release_time) == (
+        1.5, f32(0.1), 1.0)
+    assert (vf.actuator_mismatch_tolerance, vf.actuator_mismatch_time) == (f32(0.05), f32(0.3))
+    assert (vf.max_lat_accel, vf.max_lat_jerk) == (f32(3.5886), 5.0)
+    q, r = vf.weights_at(35.0)  # halfway from 20 to 50 m/s
+    assert list(q) == [1.0, 0.0, 1.0, 0.0] and r == pytest.approx(0.15, rel=1e-6)
+    assert vf.weights_at(80.0)[1] == f32(0.2) and vf.weights_at(-1.0)[1] == f32(0.1)
+
+
+def test_python_vehicle_reader_defaults_and_errors(tmp_path):
+    lecture = vehicle.load(TABLES / "sedan-lecture.toml")
+    assert lecture.weight_speeds == (0.0,) and lecture.q_rows == ((1.0, 1.0, 1.0, 1.0),)
+    assert lecture.max_lat_accel == pytest.approx(3.5886, rel=1e-6)
+    assert lecture.engage_blend_time == 1.0 and lecture.min_stiffness_factor_range[1] == f32(1.4)
+    for changes, needle in (({"r": "[0.1, 0.2]"}, "key 'r': expected 1 or 3"),
+                            ({"q": "[[1, 0, 1, 0], [1, 0, 1, 0]]"}, "key 'q': expected 1 or 3"),
+                            ({"weight_speeds": "[0, 20, 20]"}, "strictly increasing"),
+                            ({"actuator_lag": "0"}, "actuator_lag"),
+                            ({"min_stiffness_factor_range": "[1.1, 1.4]"}, "lo <= 1 <= hi")):
+        with pytest.raises(vehicle.VehicleFileError, match=re.escape(needle)):
+            vehicle.load(write_vehicle(tmp_path, **changes))
