@@ -125,7 +125,9 @@ HELP_LINES += test-coverage:gcov-build-of-the-tree,-unit+Python+VM-suites,-per-f
 # ---- mutation testing (host_tools/verify/mutate.py) ---------------------------------------------
 # Every safety-path C file is mutated; each mutant is rebuilt into build/mutation/ (a copy of the
 # file, never the tracked one) into the cmocka programs below that depend on it, which run until
-# one fails. MUTATION_TESTS: each entry is one program with its arguments (spaces as `+`).
+# one fails. MUTATION_TESTS: each entry is one program with its arguments (spaces as `+`), or
+# VAR=PROGRAM+COMMAND+ARGS: COMMAND (pytest, say) runs with VAR naming the mutant's PROGRAM, for
+# a Python test that takes its C program's path from VAR. MUTATION_EXTRA_TESTS adds entries.
 MUTATION_SRC = $(sort $(wildcard $(addsuffix /*.c,$(VERIFY_SAFETY_DIRS))) $(VERIFY_SAFETY_FILES))
 MUTATION_TESTS = $(CORE_TEST_BIN) $(COREQ_TEST_BIN) $(addprefix $(CAN_TEST_DIR)/,$(CAN_TEST_NAMES)) \
                  $(APP_TEST_BINS) $(FLASH_TEST_DIR)/test_flash_slots \

@@ -3,6 +3,7 @@
 
     mutate.py --files firmware/can/*.c --test build/tests/can/test_crc8 \
               --test 'build/tests/flash/test_table_source tables/sedan.bin ...' \
+              --test 'LATCTL_ENVELOPE_CLI=build/tests/envelope_cli .venv/bin/pytest -q tests/...' \
               --survivors tests/verify/mutation-survivors.txt --out build/mutation \
               [--sample 40 --seed 14] [--jobs 2] [--min-kill 95]
 
@@ -207,9 +208,25 @@ def output_of(words: list[str]) -> str | None:
 
 @dataclass
 class Test:
+    """A test program make builds (`binary`), run with `args`; or, with `env_var` set, a command
+    (`args`, e.g. pytest) that finds the built program through that environment variable."""
     binary: str
     args: list[str]
+    env_var: str | None = None
     base_seconds: float = 1.0
+
+    @staticmethod
+    def parse(spec: str) -> "Test":
+        w = shlex.split(spec)
+        m = re.fullmatch(r"([A-Z_][A-Z0-9_]*)=(.+)", w[0])
+        if m:
+            return Test(m.group(2), w[1:], m.group(1))
+        return Test(w[0], w[1:])
+
+    def command(self, binary: str) -> tuple[list[str], dict[str, str]]:
+        if self.env_var is None:
+            return [binary, *self.args], dict(os.environ)
+        return list(self.args), {**os.environ, self.env_var: os.path.abspath(binary)}
 
 
 class ObjectCache:
@@ -321,9 +338,9 @@ def run_mutant(m: Mutant, plan: list[list[str]], tests: list[Test], out: Path,
                 if r.returncode != 0:
                     return "compile-error", (r.stderr.strip().splitlines() or ["?"])[0][:160]
             limit = max(10.0, timeout_factor * t.base_seconds)
+            cmd, env = t.command(mapped[t.binary])
             try:
-                r = subprocess.run([mapped[t.binary], *t.args], capture_output=True, text=True,
-                                   timeout=limit)
+                r = subprocess.run(cmd, capture_output=True, text=True, timeout=limit, env=env)
             except subprocess.TimeoutExpired:
                 verdict, why = "timeout", f"{t.binary} ran past {limit:.0f} s"
                 break
@@ -355,7 +372,9 @@ def main() -> int:
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--files", nargs="+", required=True)
     ap.add_argument("--test", action="append", required=True,
-                    help="a test program and its arguments, as one shell word list")
+                    help="a test program and its arguments, as one shell word list; or "
+                         "'VAR=BUILT_PROGRAM COMMAND ARGS' to run COMMAND with VAR naming the "
+                         "mutant's build of BUILT_PROGRAM")
     ap.add_argument("--survivors", type=Path, required=True)
     ap.add_argument("--out", type=Path, default=Path("build/mutation"))
     ap.add_argument("--sample", type=int, default=0, help="run this many mutants (0: all)")
@@ -366,10 +385,7 @@ def main() -> int:
     ap.add_argument("--list", action="store_true", help="only list the mutants")
     args = ap.parse_args()
 
-    tests = []
-    for t in args.test:
-        w = shlex.split(t)
-        tests.append(Test(w[0], w[1:]))
+    tests = [Test.parse(t) for t in args.test]
     files = sorted({f for f in args.files if f.endswith(".c")})
     mutants = [m for f in files for m in mutants_of(f, Path(f).read_text())]
     chosen = mutants
@@ -389,7 +405,8 @@ def main() -> int:
         raise SystemExit("mutate: the unmutated tests do not build")
     for t in tests:
         t0 = time.monotonic()
-        r = subprocess.run([t.binary, *t.args], capture_output=True, text=True)
+        cmd, env = t.command(t.binary)
+        r = subprocess.run(cmd, capture_output=True, text=True, env=env)
         t.base_seconds = time.monotonic() - t0
         if r.returncode != 0:
             sys.stderr.write(r.stdout[-2000:] + r.stderr[-2000:])
