@@ -386,6 +386,8 @@ def main() -> int:
     args = ap.parse_args()
 
     tests = [Test.parse(t) for t in args.test]
+    # Tests that draw random inputs draw the same ones for every mutant (and every run).
+    os.environ.setdefault("LATCTL_TEST_SEED", str(args.seed))
     files = sorted({f for f in args.files if f.endswith(".c")})
     mutants = [m for f in files for m in mutants_of(f, Path(f).read_text())]
     chosen = mutants
