@@ -227,6 +227,22 @@ static void missing_object_and_bad_capacity(void **state)
     assert_string_equal(traj_shm_status_name(TRAJ_SHM_ZERO_SEGMENT), "ZERO_SEGMENT");
 }
 
+/* Every status prints as its enum name without the prefix (what logs and the Python mirror
+ * show); a value outside the enum prints as "?". */
+static void every_status_has_its_name(void **state)
+{
+    (void)state;
+    static const char *const names[] = {
+        "OK",           "EMPTY",      "BUSY",       "NO_OBJECT",        "SYS_ERROR",
+        "TOO_SMALL",    "BAD_MAGIC",  "BAD_VERSION", "BAD_HEADER_BYTES", "BAD_CAPACITY",
+        "BAD_COUNT",    "BUFFER_TOO_SMALL", "NONFINITE", "ZERO_SEGMENT", "BAD_KAPPA",
+    };
+    for (unsigned i = 0; i < sizeof names / sizeof names[0]; i++) {
+        assert_string_equal(traj_shm_status_name((traj_shm_status_t)i), names[i]);
+    }
+    assert_string_equal(traj_shm_status_name((traj_shm_status_t)99), "?");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -243,6 +259,7 @@ int main(void)
                                         teardown),
         cmocka_unit_test_setup_teardown(writer_reopen_grows_and_reader_remaps, setup, teardown),
         cmocka_unit_test(missing_object_and_bad_capacity),
+        cmocka_unit_test(every_status_has_its_name),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
