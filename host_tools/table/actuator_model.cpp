@@ -80,7 +80,6 @@ AugmentedModel augmented_model(const ActuatedModel &p, double ts_s, double delay
     const int nd = split_delay(delay_s, ts_s).n_delay;
     const int n = 5 + nd;
     AugmentedModel a;
-    a.n_delay = nd;
     a.f = Eigen::MatrixXd::Zero(n, n);
     a.g = Eigen::VectorXd::Zero(n);
     a.f.topLeftCorner<5, 5>() = z.phi;

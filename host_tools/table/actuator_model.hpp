@@ -48,7 +48,6 @@ DelayedZoh delayed_zoh(const ActuatedModel &p, double ts_s, double delay_s);
 struct AugmentedModel {
     Eigen::MatrixXd f;
     Eigen::VectorXd g;
-    int n_delay;
 };
 AugmentedModel augmented_model(const ActuatedModel &p, double ts_s, double delay_s);
 
