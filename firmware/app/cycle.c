@@ -58,10 +58,16 @@ bool cycle_init(cycle_t *c, const vehicle_file_t *vf, const lat_table_t *table, 
 void cycle_set_table(cycle_t *c, const lat_table_t *table)
 {
     c->table = table;
-    /* forget the search state, but hold at the angle actually commanded: the rate limit goes
-     * on from there, so a reload while steering moves the wheel no faster */
+    /* forget the search state (the match belongs to the old table's run), but keep the
+     * actuator state — the last output, the command history and the road-wheel estimate are
+     * facts about the wheel, not about the gains — so the rate limit and the augmented state go
+     * on from the angles actually commanded and a reload while steering moves nothing */
+    const lat_ctx_t kept = c->core;
     lat_cycle_reset(&c->core);
-    lat_cycle_hold(&c->core, output_last_angle_rad(&c->out));
+    c->core.last_delta_rad = kept.last_delta_rad;
+    c->core.act_delta_rad = kept.act_delta_rad;
+    c->core.act_pred_rad = kept.act_pred_rad;
+    memcpy(c->core.cmd_hist_rad, kept.cmd_hist_rad, sizeof c->core.cmd_hist_rad);
 }
 
 /* The envelope sent less than the core asked for: the core's history must hold what went on the

@@ -81,7 +81,8 @@ bool cycle_init(cycle_t *c, const vehicle_file_t *vf, const lat_table_t *table, 
 
 /**
  * Use another table from the next cycle on (NULL: TABLE_INVALID). The core's search state is
- * reset and it is held at the last angle sent, so the rate limit carries on across the swap.
+ * reset; its actuator state (last output, command history, road-wheel estimate) is kept, so
+ * the rate limit and the augmented state carry on across the swap.
  */
 void cycle_set_table(cycle_t *c, const lat_table_t *table);
 

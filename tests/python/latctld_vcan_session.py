@@ -4,7 +4,7 @@ Everything that needs cantools or numpy happens outside the VM (importing them t
 about a minute under emulation): the test packs every input frame beforehand and writes the
 trajectory shm object with the real writer into a file. This script only puts that object into
 the VM's /dev/shm, starts latctld (frame trigger: one cycle per POSE_HEADING), sends each
-sample's frames with python-can and records the two output frames of each cycle, then stops
+sample's frames with python-can and records the three output frames of each cycle, then stops
 latctld with SIGTERM and records the final frame and its exit status, as JSON.
 
 Before that, a timer-mode probe: `timer_cmd` runs for `timer_s` seconds with no inputs and no
@@ -13,8 +13,12 @@ trajectory; every output frame is recorded (with its kernel time) and it is stop
 usage: python latctld_vcan_session.py PLAN.json OUT.json LATCTLD [ARGS...]
   PLAN.json: {"shm_name": "/x", "shm_file": PATH, "samples": [[[id, hex], ...], ...],
               "timer_cmd": [...], "timer_s": S,
-              "table": PATH, "hup_at": [k, ...], "hup_files": [PATH, ...]}
+              "table": PATH, "hup_at": [k, ...], "hup_files": [PATH, ...],
+              "echo_steering": true}
   Before sample hup_at[i], hup_files[i] is copied over `table` and latctld gets SIGHUP.
+  echo_steering: an ideal EPS — each STEERING_STATUS (0x104) goes out with ROAD_WHEEL_ANGLE
+  (bytes 0..1, the same 16-bit 1e-4 rad layout as STEER_ANGLE) = the last STEER_ANGLE latctld
+  sent, its CHECKSUM made again (CRC-8/SAE-J1850 by crccheck).
 """
 
 from __future__ import annotations
@@ -28,8 +32,9 @@ import sys
 import time
 
 import can
+from crccheck.crc import Crc8SaeJ1850
 
-OUTPUT_IDS = (0x200, 0x201)
+OUTPUT_IDS = (0x200, 0x201, 0x202)
 
 
 def recv_outputs(bus: can.BusABC, want: int, timeout_s: float) -> list[list]:
@@ -43,6 +48,19 @@ def recv_outputs(bus: can.BusABC, want: int, timeout_s: float) -> list[list]:
         if m is not None and m.arbitration_id in OUTPUT_IDS:
             got.append([m.arbitration_id, bytes(m.data).hex()])
     return got
+
+
+STEERING_STATUS_ID = 0x104
+
+
+def echo_angle(fid: int, data: bytes, last_cmd_hex: str | None) -> bytes:
+    """STEERING_STATUS carrying the last commanded angle as the measured one (see usage)."""
+    if fid != STEERING_STATUS_ID or last_cmd_hex is None:
+        return data
+    out = bytearray(data)
+    out[0:2] = bytes.fromhex(last_cmd_hex)[0:2]
+    out[7] = Crc8SaeJ1850.calc(bytes([fid >> 8, fid & 0xFF]) + bytes(out[:7]))
+    return bytes(out)
 
 
 def stop(proc: subprocess.Popen, sig: int) -> tuple[int | None, str]:
@@ -90,10 +108,13 @@ def main() -> int:
             shutil.copyfile(hup[k], plan["table"])
             proc.send_signal(signal.SIGHUP)
             time.sleep(0.5)
+        last_cmd = replies[-1][0][1] if replies and replies[-1] and plan.get("echo_steering") \
+            else None
         for fid, data in frames:
-            bus.send(can.Message(arbitration_id=fid, data=bytes.fromhex(data),
+            bus.send(can.Message(arbitration_id=fid,
+                                 data=echo_angle(fid, bytes.fromhex(data), last_cmd),
                                  is_extended_id=False))
-        replies.append(recv_outputs(bus, 2, 5.0))
+        replies.append(recv_outputs(bus, 3, 5.0))
         if not replies[-1]:
             break  # latctld is not answering (it died at start?): the test will say so
     rc, err = stop(proc, signal.SIGTERM)

@@ -132,12 +132,16 @@ def vehicle_value(key: str) -> float:
 
 
 def test_table_for_other_weights_is_refused(tmp_path):
-    r_table = vehicle_value("r")
-    r = latctld("--vehicle", str(vehicle_variant(tmp_path, r=f"{2 * r_table:g}")))
+    # r is a schedule over weight_speeds: every entry doubled
+    m = re.search(r"^r\s*=\s*\[([^\]]*)\]", VEHICLE.read_text(), flags=re.M)
+    assert m, "r"
+    r_table = [float(v) for v in m.group(1).split(",")]
+    doubled = "[" + ", ".join(f"{2 * v:g}" for v in r_table) + "]"
+    r = latctld("--vehicle", str(vehicle_variant(tmp_path, r=doubled)))
     assert r.returncode == 2
     line = one_line(r.stderr)
     assert "solved for another vehicle or Q/R" in line
-    assert re.search(rf"\br: table {r_table:g}, vehicle file {2 * r_table:g}\b", line), line
+    assert re.search(r"\br\[\d\]: table [0-9.]+, vehicle file [0-9.]+", line), line
 
 
 def test_table_for_other_vehicle_is_refused(tmp_path):
@@ -154,6 +158,16 @@ def test_dare_gains_need_their_rate(tmp_path):
     assert r.returncode == 2
     line = one_line(r.stderr)
     assert "DARE" in line and f"ts = {ts:g} s" in line and f"--rate {rate} Hz" in line
+
+
+def test_dare_actuator_gains_need_their_rate(tmp_path):
+    """The default table (dare-actuator) runs only at its own period: one line, exit 2."""
+    ts = vehicle_value("ts")
+    rate = int(round(0.5 / ts))
+    r = latctld("--rate", str(rate))
+    assert r.returncode == 2
+    line = one_line(r.stderr)
+    assert "dare-actuator" in line and f"ts = {ts:g} s" in line and f"--rate {rate} Hz" in line
 
 
 def test_steer_limit_beyond_the_dbc_is_refused(tmp_path):
@@ -205,6 +219,10 @@ def sample_frames(k: int) -> list:
     c = k % 16
     return [pack("VEHICLE_SPEED", {"VX": SPEED_M_S, "VY": 0.0}, c),
             pack("YAW_RATE", {"YAW_RATE": 0.0}, c),
+            # an ideal EPS: the session script puts the last STEER_ANGLE into ROAD_WHEEL_ANGLE
+            pack("STEERING_STATUS", {"ROAD_WHEEL_ANGLE": 0.0, "DRIVER_TORQUE": 0.0,
+                                     "EPS_STATE": 2}, c),
+            pack("ADAS_REQUEST", {"ENGAGE": 1}, c),
             pack("POSE_XY", {"X": round(SPEED_M_S * DT * k, 3), "Y": OFFSET_Y_M}, c,
                  corrupt=k == BAD_CHECKSUM_AT),
             pack("POSE_HEADING", {"HEADING": 0.0}, c)]
@@ -243,7 +261,8 @@ def session(tmp_path_factory):
             "samples": [sample_frames(k) for k in range(SAMPLES)],
             "timer_cmd": [str(LATCTLD), "--no-rt", "--traj", "/latctl_absent"], "timer_s": 1.5,
             "table": str(table), "hup_at": list(HUP_AT),
-            "hup_files": [str(tmp / "corrupt.bin"), str(tmp / "good.bin")]}
+            "hup_files": [str(tmp / "corrupt.bin"), str(tmp / "good.bin")],
+            "echo_steering": True}
     (tmp / "plan.json").write_text(json.dumps(plan))
     cmd = [str(VCAN_RUN), "--timeout", "400", "--",
            str(ROOT / ".venv" / "bin" / "python"), str(SESSION), str(tmp / "plan.json"),
@@ -258,10 +277,10 @@ def session(tmp_path_factory):
     return out
 
 
-def test_session_every_sample_gets_both_frames_with_crc_and_counters(session):
+def test_session_every_sample_gets_its_three_frames_with_crc_and_counters(session):
     replies = session["replies"]
     assert len(replies) == SAMPLES, session["stderr"]
-    assert all([fid for fid, _ in r] == [0x200, 0x201] for r in replies)
+    assert all([fid for fid, _ in r] == [0x200, 0x201, 0x202] for r in replies)
     cmds = [decode(*r[0])[1] for r in replies] + [decode(*session["final"][0])[1]]
     stats = [decode(*r[1])[1] for r in replies]
     assert counters_step_by_one([int(m["COUNTER"]) for m in cmds])
@@ -281,9 +300,10 @@ def test_session_engages_after_the_hold_and_steers_towards_the_path(session):
     for k in range(BAD_CHECKSUM_AT):
         assert stats[k]["LAT_ERROR"] == pytest.approx(OFFSET_Y_M, abs=1.5e-3)
         assert stats[k]["HEADING_ERROR"] == pytest.approx(0.0, abs=2e-4)
-    # steering right (negative), bumpless from the held 0 rad, within the rate limit
+    # steering right (negative), bumpless from the held 0 rad (the first active cycle has no
+    # error feedback yet: the engage blend starts at 0), within the rate limit
     angles = [0.0] + [cmds[k]["STEER_ANGLE"] for k in active]
-    assert all(a < 0 for a in angles[1:])
+    assert all(a <= 0 for a in angles[1:]) and all(a < 0 for a in angles[3:])
     max_rate = vehicle_value("max_steer_rate")
     assert np.all(np.abs(np.diff(angles)) <= max_rate * DT + 1.5e-4)
 
@@ -295,7 +315,8 @@ def test_session_bad_checksum_disengages_in_that_cycle_and_reengages_after_the_h
     assert stats[f]["STATE"] == STATE["FAULT"]
     assert stats[f]["FAULTS"] == FAULT_BITS["CHECKSUM_ERROR"]
     assert cmds[f]["ACTIVE"] == 0
-    assert cmds[f]["STEER_ANGLE"] == cmds[f - 1]["STEER_ANGLE"]  # holds the last active angle
+    # echoes the measured angle, which the ideal EPS holds at the last active command
+    assert cmds[f]["STEER_ANGLE"] == cmds[f - 1]["STEER_ANGLE"]
     ready = range(f + 1, f + 1 + HOLD_CYCLES)
     assert all(stats[k]["STATE"] == STATE["READY"] and cmds[k]["ACTIVE"] == 0 for k in ready)
     assert all(stats[k]["FAULTS"] == 0 for k in ready)
@@ -330,9 +351,16 @@ def test_session_trace_matches_the_frames(session):
     assert list(tr["state"]) == [s["STATE"] for s in stats]
     assert list(tr["faults"]) == [s["FAULTS"] for s in stats]
     assert np.allclose(tr["vx"], SPEED_M_S)
+    engage = [decode(*r[2])[1] for r in session["replies"]]
+    clamped = 0
     for k, c in enumerate(cmds):
-        if c["ACTIVE"]:
+        if c["ACTIVE"] and not engage[k]["ENVELOPE_CLAMP"]:
             assert tr["delta"][k] == pytest.approx(c["STEER_ANGLE"], abs=0.6e-4)
+        elif c["ACTIVE"]:  # the envelope sent less change than the core asked for
+            clamped += 1
+            assert abs(c["STEER_ANGLE"] - cmds[k - 1]["STEER_ANGLE"]) < \
+                abs(tr["delta"][k] - cmds[k - 1]["STEER_ANGLE"])
+    assert clamped <= 20 and engage[-1]["ENVELOPE_CLAMP_COUNT"] == clamped
 
 
 def test_timer_mode_reports_why_it_waits(session):
@@ -343,7 +371,8 @@ def test_timer_mode_reports_why_it_waits(session):
     steering = [s for _, name, s in frames if name == "STEERING_CMD"]
     assert len(status) >= 5 and len(steering) == len(status) + 1  # + the final frame
     waiting = (FAULT_BITS["SPEED_TIMEOUT"] | FAULT_BITS["YAW_RATE_TIMEOUT"]
-               | FAULT_BITS["POSE_TIMEOUT"] | FAULT_BITS["NO_TRAJ"])
+               | FAULT_BITS["POSE_TIMEOUT"] | FAULT_BITS["NO_TRAJ"]
+               | FAULT_BITS["INTEGRATION_TIMEOUT"])
     # INIT while only waiting for first data; a missed tick (the emulated VM on a busy host
     # misses many) is a fault of its own, CYCLE_OVERRUN: FAULT from then on (never INIT again)
     faulted = False

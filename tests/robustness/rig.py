@@ -35,7 +35,8 @@ VEHICLE = vehicle.load(VEHICLE_FILE)
 
 IFACE = "vcan0"
 CYCLE_S = 0.01
-INPUTS = ("VEHICLE_SPEED", "YAW_RATE", "POSE_XY", "POSE_HEADING")
+INPUTS = ("VEHICLE_SPEED", "YAW_RATE", "STEERING_STATUS", "ADAS_REQUEST", "POSE_XY",
+          "POSE_HEADING")
 STEERING = DBC.get_message_by_name("STEERING_CMD")
 STATUS = DBC.get_message_by_name("LATCTL_STATUS")
 OUTPUT_IDS = (STEERING.frame_id, STATUS.frame_id)
@@ -64,10 +65,15 @@ class Pose:
     vx: float = 10.0
     vy: float = 0.0
     yaw_rate: float = 0.0
+    wheel: float = 0.0      # STEERING_STATUS.ROAD_WHEEL_ANGLE (an ideal EPS: the last command)
+    engage: int = 1         # ADAS_REQUEST.ENGAGE
 
     def signals(self) -> dict[str, dict[str, float]]:
         return {"VEHICLE_SPEED": {"VX": self.vx, "VY": self.vy},
                 "YAW_RATE": {"YAW_RATE": self.yaw_rate},
+                "STEERING_STATUS": {"ROAD_WHEEL_ANGLE": self.wheel, "DRIVER_TORQUE": 0.0,
+                                    "EPS_STATE": 2},
+                "ADAS_REQUEST": {"ENGAGE": self.engage},
                 "POSE_XY": {"X": self.x, "Y": self.y},
                 "POSE_HEADING": {"HEADING": self.heading}}
 
@@ -100,10 +106,11 @@ def encode(name: str, sig: dict[str, float], counter: int, bad_crc: bool = False
 
 
 class InputSender:
-    """Builds each sample's four frames with per-stream counters (the pose halves share one)."""
+    """Builds each sample's six frames with per-stream counters (the pose halves share one)."""
 
     def __init__(self) -> None:
-        self.counter = {"VEHICLE_SPEED": 0, "YAW_RATE": 0, "POSE": 0}
+        self.counter = {"VEHICLE_SPEED": 0, "YAW_RATE": 0, "STEERING_STATUS": 0,
+                        "ADAS_REQUEST": 0, "POSE": 0}
 
     @staticmethod
     def stream(name: str) -> str:
@@ -358,6 +365,8 @@ class LockStep:
         cy = Cycle(got[STEERING.frame_id], got[STATUS.frame_id], t)
         self.check.cycle(cy)
         self.cycles.append(cy)
+        if cy.active:  # the ideal EPS: the wheel is where it was told
+            self.pose.wheel = float(cy.steer["STEER_ANGLE"])
         return cy
 
     def run(self, n: int, inj: Inject = GOOD) -> list[Cycle]:
@@ -375,9 +384,12 @@ class LockStep:
 # ---- real-time driving -------------------------------------------------------------------------
 class RealtimeSender(threading.Thread):
     """A sample every CYCLE_S on the wall clock, from pre-encoded frames (the car sits still at
-    one pose, vx as given: the daemon only sees fresh, good frames). `pause` stops sending."""
+    one pose, vx as given: the daemon only sees fresh, good frames). `pause` stops sending.
+    With `eps_from` (an OutputRecorder) the STEERING_STATUS reports the last STEER_ANGLE that
+    recorder saw as the road-wheel angle (an ideal EPS), resealed every tick."""
 
-    def __init__(self, pose: Pose | None = None, realtime_priority: int = 0) -> None:
+    def __init__(self, pose: Pose | None = None, realtime_priority: int = 0,
+                 eps_from: "OutputRecorder | None" = None) -> None:
         super().__init__(daemon=True)
         self.pose = pose or Pose()
         self.priority = realtime_priority
@@ -385,6 +397,7 @@ class RealtimeSender(threading.Thread):
         sigs = self.pose.signals()
         self.frames = [[InputSender.message(n, encode(n, sigs[n], c)) for n in INPUTS]
                        for c in range(16)]
+        self.eps_from = eps_from
         self.running = threading.Event()
         self.running.set()
         self.quit = threading.Event()
@@ -406,11 +419,19 @@ class RealtimeSender(threading.Thread):
                 self.late_ticks += 1
             if self.running.is_set():
                 for m in self.frames[k % 16]:
+                    m = self._with_wheel(m)
                     try:
                         self.bus.send(m)
                         self.sent += 1
                     except can.CanError:
                         self.send_errors += 1  # e.g. the interface is down: a lost frame
+
+    def _with_wheel(self, m: can.Message) -> can.Message:
+        angle = self.eps_from.last_angle_bytes if self.eps_from is not None else None
+        if angle is None or m.arbitration_id != DBC.get_message_by_name("STEERING_STATUS").frame_id:
+            return m
+        data = can_checksum.seal(m.arbitration_id, angle + bytes(m.data)[2:])
+        return can.Message(arbitration_id=m.arbitration_id, data=data, is_extended_id=False)
 
     def stop(self) -> None:
         self.quit.set()
@@ -425,6 +446,7 @@ class OutputRecorder(threading.Thread):
         super().__init__(daemon=True)
         self.bus = open_bus(receive_outputs=True)
         self.raw: list[tuple[float, int, bytes]] = []
+        self.last_angle_bytes: bytes | None = None  # STEER_ANGLE of the last STEERING_CMD
         self.quit = threading.Event()
 
     def run(self) -> None:
@@ -436,6 +458,8 @@ class OutputRecorder(threading.Thread):
                 continue
             if m is not None:
                 self.raw.append((m.timestamp, m.arbitration_id, bytes(m.data)))
+                if m.arbitration_id == STEERING.frame_id:
+                    self.last_angle_bytes = bytes(m.data[0:2])
 
     def stop(self) -> "OutputRecorder":
         self.quit.set()

@@ -239,7 +239,7 @@ class Realtime:
         traj.publish()
         self.recorder = rig.OutputRecorder()
         self.recorder.start()
-        self.sender = rig.RealtimeSender()
+        self.sender = rig.RealtimeSender(eps_from=self.recorder)
         self.sender.start()
         self.daemon = rig.Daemon(tmp_path, traj.name, trigger="timer")
         self.check = rig.OutputChecker()
