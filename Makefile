@@ -21,7 +21,9 @@ CC      ?= cc
 CXX     ?= c++
 WARN    := -Wall -Wextra -Werror -pedantic -Wconversion -Wsign-conversion -Wdouble-promotion \
            -Wswitch-enum -Wfloat-equal -Wcast-align -Wshadow -Wstrict-prototypes
-CFLAGS  := -std=c11 -O2 -g $(WARN) -D_DEFAULT_SOURCE
+# -ffp-contract=off: no fused multiply-add anywhere (GCC's -std=c11 implies it, said here so no
+# target's build can lose it): the float core gives the same bits on x86-64 and Cortex-M4F.
+CFLAGS  := -std=c11 -O2 -g $(WARN) -ffp-contract=off -D_DEFAULT_SOURCE
 CXXFLAGS := -std=c++17 -O2 -g -Wall -Wextra -Werror -pedantic
 LDLIBS  := -lm
 

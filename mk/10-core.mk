@@ -69,12 +69,13 @@ HELP_LINES += test-unit-core:cmocka-tests-of-the-core test-unit-core-asan:the-sa
 # --- the same core sources for a Cortex-M4F: they must compile with the strict flags, and the
 # objects may call nothing but the single-precision libm and mem* functions listed here (no
 # double arithmetic helpers __aeabi_d*, no heap, no OS; __aeabi_l2f is the int64 → float
-# conversion of the mm → local-frame step) ---
+# conversion of the mm → local-frame step; no sinf/cosf: lat_trig.h; the listed ones are exact
+# in every libm), and contain no fused multiply-add (vfma/vfms/vfnma/vfnms) ---
 ARM_CC := arm-none-eabi-gcc
 ARM_NM := arm-none-eabi-nm
 CORE_ARM_FLAGS := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
 CORE_ARM_OBJ := $(patsubst firmware/core/%.c,$(OBJ)/arm/core/%.o,$(CORE_SRC))
-CORE_ARM_ALLOWED := memcpy memmove memset memcmp sinf cosf sqrtf fabsf roundf fmaxf fminf __aeabi_l2f
+CORE_ARM_ALLOWED := memcpy memmove memset memcmp sqrtf fabsf roundf fmaxf fminf __aeabi_l2f
 
 $(OBJ)/arm/core/%.o: firmware/core/%.c $(wildcard firmware/core/*.h)
 	@mkdir -p $(@D)
@@ -85,7 +86,17 @@ test-core-arm: $(CORE_ARM_OBJ)
 	@extra=$$($(ARM_NM) -u $^ | awk 'NF == 2 {print $$2}' | sort -u | grep -v '^lat_' \
 	         | grep -vxF $(addprefix -e ,$(CORE_ARM_ALLOWED)) || true); \
 	if [ -n "$$extra" ]; then echo "core objects need symbols outside the allowed set:" $$extra; exit 1; fi; \
+	if arm-none-eabi-objdump -d $^ | grep -qE '\svfn?m[as]\.'; then echo "core objects contain a fused multiply-add"; exit 1; fi; \
 	echo "core builds for Cortex-M4F; external symbols: $$($(ARM_NM) -u $^ | awk 'NF == 2 {print $$2}' | sort -u | grep -v '^lat_' | tr '\n' ' ')"
 
 TESTS += test-core-arm
 HELP_LINES += test-core-arm:core-compiles-for-Cortex-M4F-single-precision-only
+
+# --- lat_trig (the core's sin/cos) over many arguments, for tests/python/test_lat_trig.py ---
+LAT_TRIG_DUMP := $(BIN)/lat-trig-dump
+$(LAT_TRIG_DUMP): tests/trig/lat_trig_dump.c $(CORE_LIB) $(wildcard firmware/core/*.h)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(CORE_INC) $< $(CORE_LIB) -o $@ $(LDLIBS)
+
+BINS += $(LAT_TRIG_DUMP)
+HELP_LINES += lat-trig-dump:the-core's-sin/cos-over-a-file-of-float32-arguments

@@ -188,17 +188,20 @@ test-arm-int-only: $(M0_INT_OBJ)
 	echo "fixed core on Cortex-M0: integer only; external symbols:" \
 	     $$($(ARM_NM) -u $^ | awk 'NF == 2 {print $$2}' | sort -u | grep -v '^latq\?_' | tr '\n' ' ')
 
-# Each image must pass its vectors (qemu exit status), and the fixed core's results CRC must be
-# the host's on both targets.
+# Each image must pass its vectors (qemu exit status), the fixed core's results CRC must be
+# the host's on both targets, and the float core's the host's on the Cortex-M4F (lat_trig.h, no
+# contraction: the same IEEE single operations give the same bits).
 test-arm: $(M4F_ELF) $(M0_ELF) $(ARM_HOST_RUNNER) arm-size test-arm-int-only
 	@set -e; host=$$($(ARM_HOST_RUNNER)); echo "$$host" | sed 's/^/  host: /'; \
-	crc=$$(echo "$$host" | grep 'results crc32'); \
-	for run in "mps2-an386 $(M4F_ELF)" "microbit $(M0_ELF)"; do \
+	for run in "mps2-an386 $(M4F_ELF) fixed float" "microbit $(M0_ELF) fixed"; do \
 	    set -- $$run; \
 	    out=$$(timeout 120 $(QEMU_ARM) -M $$1 -kernel $$2) || { echo "$$out"; echo "$$2 failed under qemu -M $$1"; exit 1; }; \
 	    echo "$$out" | sed "s/^/  qemu -M $$1: /"; \
-	    [ "$$(echo "$$out" | grep 'results crc32')" = "$$crc" ] || { echo "fixed-core results differ from the host's on $$1"; exit 1; }; \
-	done; echo "test-arm: vectors pass on the host, Cortex-M4F and Cortex-M0; fixed-core results identical"
+	    for core in $${@:3}; do \
+	        [ "$$(echo "$$out" | grep "^$$core core.*results crc32")" = "$$(echo "$$host" | grep "^$$core core.*results crc32")" ] \
+	            || { echo "$$core-core results differ from the host's on $$1"; exit 1; }; \
+	    done; \
+	done; echo "test-arm: vectors pass on the host, Cortex-M4F and Cortex-M0; fixed-core results identical on all three, float-core results identical on the host and the Cortex-M4F"
 
 TESTS += test-arm
 HELP_LINES += arm-size:Cortex-M-size-report-of-the-cores \

@@ -78,7 +78,7 @@ void lat_cycle_take_sent(lat_ctx_t *ctx, const lat_table_t *table, float sent_ra
  * - Informational flags, never holding: FULL_SEARCH (the nearest point came from the O(N)
  *   search), PATH_END (matched index 0 or count − 1), CURV_GUARD (lat_errors.h).
  * Cost: O(LAT_NEAREST_HALF_WINDOW) in steady state plus the points within the preview
- * distance, O(count) after a new trajectory id or an untrusted window; about ten sinf/cosf, a
+ * distance, O(count) after a new trajectory id or an untrusted window; about ten lat_sincos, a
  * few divisions, 5 + n_delay multiply-adds and a history shift of LAT_MAX_DELAY_STATES.
  * Re-entrant for distinct ctx.
  */

@@ -1,15 +1,15 @@
 /* lat_errors.c — lateral/heading errors at the matched point (see lat_errors.h). */
 #include "lat_errors.h"
 
-#include <math.h>
-
 #include "lat_angle.h"
+#include "lat_trig.h"
 
 void lat_errors_compute(const lat_traj_point_t *ref, float x_m, float y_m, float phi_rad,
                         float vx_m_s, float vy_m_s, float yaw_rate_rad_s, lat_theta_ref_t mode,
                         lat_errors_t *out)
 {
-    const float ct = cosf(ref->theta_rad), st = sinf(ref->theta_rad);
+    const lat_sincos_t t = lat_sincos(ref->theta_rad);
+    const float ct = t.cos, st = t.sin;
     const float dx = x_m - ref->x_m, dy = y_m - ref->y_m;
     const float kappa = ref->kappa_1_m;
     const float e_d = -st * dx + ct * dy;
@@ -18,7 +18,8 @@ void lat_errors_compute(const lat_traj_point_t *ref, float x_m, float y_m, float
     /* φ − θ_r wrapped first: sin/cos of a small argument are more accurate than of φ near ±π
      * minus θ_r near ∓π */
     const float heading_err = lat_angle_wrap(phi_rad - theta_r);
-    const float ch = cosf(heading_err), sh = sinf(heading_err);
+    const lat_sincos_t h = lat_sincos(heading_err);
+    const float ch = h.cos, sh = h.sin;
 
     float denom = 1.0f - kappa * e_d;
     out->flags = 0;

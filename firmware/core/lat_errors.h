@@ -33,7 +33,7 @@ typedef struct {
  * Errors of the vehicle at local-frame pose (x_m, y_m, phi_rad) with body velocities vx, vy and
  * yaw rate, relative to trajectory point `ref`. Any φ is accepted (differences are wrapped).
  * Non-finite inputs give non-finite errors (the caller checks inputs first). Pure; cost: one
- * sincosf pair for θ and one for φ − θ_r, one division.
+ * lat_sincos for θ and one for φ − θ_r (lat_trig.h), one division.
  */
 void lat_errors_compute(const lat_traj_point_t *ref, float x_m, float y_m, float phi_rad,
                         float vx_m_s, float vy_m_s, float yaw_rate_rad_s, lat_theta_ref_t mode,

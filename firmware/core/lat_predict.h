@@ -32,7 +32,7 @@ typedef struct {
 /**
  * The pose predicted `t_s` seconds ahead on the arc above. t_s ≤ 0 (0 disables prediction) or
  * NaN returns `pose` unchanged, bit-exact. Non-finite velocities propagate as NaN. Pure; cost:
- * one sinf/cosf pair and one sinf (none for the series), one division.
+ * one lat_sincos and one lat_sin (none for the series), one division.
  */
 lat_pose_t lat_predict_pose(lat_pose_t pose, float vx_m_s, float vy_m_s, float yaw_rate_rad_s,
                             float t_s);

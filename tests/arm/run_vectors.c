@@ -7,8 +7,10 @@
  * the flags equal (but for the bits UNCOMPARED_BITS names), δ, δ before limits and the
  * actuator model's prediction within
  * DELTA_TOL_RAD (the bound tests/python/test_fixed_vs_float.py states), the errors within
- * E_TOL. Prints per core the vectors run, failures, worst |Δδ| in nrad and a CRC-32 of the
- * fixed core's raw results (integer arithmetic: identical on every target, which make checks).
+ * E_TOL. Prints per core the vectors run, failures, worst |Δδ| in nrad and a CRC-32 of its raw
+ * results: the fixed core's (integer arithmetic) and the float core's (IEEE single operations
+ * only, no contraction, its own sin/cos: lat_trig.h) are identical on every target, which make
+ * checks.
  * Returns 0 when every vector passed.
  */
 #include <math.h>
@@ -131,6 +133,7 @@ static bool run_float(const lat_table_t *table)
     lat_ctx_t ctx;
     lat_cycle_reset(&ctx);
     tally_t t = { 0, 0.0f };
+    uint32_t crc = 0;
     for (uint32_t n = 0; n < arm_vector_count; n++) {
         const arm_vector_t *v = &arm_vectors[n];
         if (v->fresh) {
@@ -143,7 +146,9 @@ static bool run_float(const lat_table_t *table)
         ctx.measured_valid = v->measured;
         ctx.measured_delta_rad = v->measured_rad;
         lat_result_t r;
+        memset(&r, 0, sizeof r); /* every byte defined: the CRC reads the whole struct */
         lat_cycle_run(&ctx, &arm_vehicle, table, &arm_traj, &v->state, arm_dt_s, &r);
+        crc = lat_crc32_update(crc, &r, sizeof r);
         outcome_t o = { r.delta_rad, r.delta_unlimited_rad, { 0 }, r.match_index, r.flags,
                         r.act_pred_rad };
         memcpy(o.e, r.e, sizeof o.e);
@@ -154,6 +159,9 @@ static bool run_float(const lat_table_t *table)
         }
     }
     summary("float core", &t);
+    report_text("float core: results crc32 ");
+    report_int(crc);
+    report_text("\n");
     return t.failures == 0u;
 }
 #endif
