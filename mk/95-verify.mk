@@ -132,6 +132,7 @@ MUTATION_SRC = $(sort $(wildcard $(addsuffix /*.c,$(VERIFY_SAFETY_DIRS))) $(VERI
 MUTATION_TESTS = $(CORE_TEST_BIN) $(COREQ_TEST_BIN) $(addprefix $(CAN_TEST_DIR)/,$(CAN_TEST_NAMES)) \
                  $(APP_TEST_BINS) $(FLASH_TEST_DIR)/test_flash_slots \
                  $(FLASH_TEST_DIR)/test_table_source+$(FLASH_BUILTIN_TABLE)+$(FLASH_VARIANT_TABLE)+$(FLASH_TEST_DIR) \
+                 LATCTL_CODEC_CLI=$(CAN_CODEC_CLI)+$(VENV)/bin/pytest+-q+-x+-p+no:cacheprovider+tests/python/test_dbc_codec.py+tests/python/test_crc.py \
                  $(MUTATION_EXTRA_TESTS)
 MUTATION_EXTRA_TESTS ?=
 MUTATION_SURVIVORS := $(VERIFY_DATA)/mutation-survivors.txt

@@ -5,11 +5,13 @@ Shared by test_dbc_codec.py and test_crc.py; `make` builds the program.
 
 from __future__ import annotations
 
+import os
 import subprocess
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-CLI = ROOT / "build" / "tests" / "codec_cli"
+# LATCTL_CODEC_CLI runs the same tests against another build of the program (make mutation).
+CLI = Path(os.environ.get("LATCTL_CODEC_CLI", ROOT / "build" / "tests" / "codec_cli"))
 DBC = ROOT / "dbc" / "latctl.dbc"
 
 
