@@ -30,9 +30,11 @@ constexpr int kExitUsage = 1;
 constexpr int kExitInput = 2;
 constexpr double kAutoTolerance = 1e-4;    // issue 2: within 1e-4 of the exact gains
 constexpr size_t kAutoMaxBytes = 8192;     // issue 2: in at most 8 KiB
-// The auto grid is designed to 90 % of its bound: the check speeds are a dense sample, not every
-// speed, and a margin keeps an independent check at other speeds inside the bound.
-constexpr double kDesignMargin = 0.9;
+// The auto grid is designed to 95 % of its bound: the check speeds are a dense sample (20 per
+// cell, where the error of linear interpolation is a smooth hump), not every speed, and the
+// margin keeps an independent check at other speeds inside the bound (measured: 3000 random
+// speeds with scipy stay below 0.94e-4 for the heaviest sweep car).
+constexpr double kDesignMargin = 0.95;
 
 /** The auto grid's bounds (the defaults are issue 2's; the options exist to measure trade-offs). */
 struct AutoBounds {

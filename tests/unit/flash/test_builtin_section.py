@@ -69,10 +69,9 @@ def test_a_swapped_in_table_is_used(tmp_path: Path):
 
 
 def test_a_swapped_in_table_for_another_vehicle_is_refused(tmp_path: Path):
-    # iz, not m: 1.5 m needs more rows than the default 8 KiB hold (latctl-table gen refuses)
-    other_toml = vehicle_variant(VEHICLE, "iz", tmp_path / "other.toml")
+    other_toml = vehicle_variant(VEHICLE, "m", tmp_path / "other.toml")
     other_bin = tmp_path / "other.bin"
     subprocess.run([str(LATCTL_TABLE), "gen", str(other_toml), "-o", str(other_bin)], check=True,
                    capture_output=True)
     r = run_builtin(swapped(other_bin.read_bytes(), tmp_path))
-    assert r.returncode == 2 and "another vehicle" in r.stderr and "iz:" in r.stderr, r.stderr
+    assert r.returncode == 2 and "another vehicle" in r.stderr and "m:" in r.stderr, r.stderr
