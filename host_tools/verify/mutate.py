@@ -28,8 +28,10 @@ Operator classes:
 A mutant's id does not change when lines move: file|function|hash of the line's text|the
 index among equal (function, line text, change) matches|what changed. The survivors list has one `ID  REASON` per line
 (why the mutant is equivalent, or why its survival is accepted). The run fails when the kill
-rate (killed + timeout over all mutants that compiled) is below --min-kill, or when a mutant
-survives that the list does not name. Reports: OUT/report.txt (every mutant) and
+rate (killed + timeout over the mutants that compiled, less those the list names: the usual
+mutation score, equivalent mutants left out) is below --min-kill, when a mutant survives that
+the list does not name, or when a list line names a mutant that no longer exists or was killed
+(stale). Reports: OUT/report.txt (every mutant) and
 OUT/survivors.txt (ready to paste, with a placeholder reason).
 """
 from __future__ import annotations
@@ -444,8 +446,19 @@ def main() -> int:
         by_file.setdefault(m.path, {k: 0 for k in counts})[v] += 1
         by_class.setdefault(m.klass, {k: 0 for k in counts})[v] += 1
     valid = counts["killed"] + counts["timeout"] + counts["survived"]
-    rate = 100.0 * (counts["killed"] + counts["timeout"]) / valid if valid else 100.0
     unlisted = [(m, v) for m, v, _ in results if v == "survived" and m.ident not in survivors]
+    listed = counts["survived"] - len(unlisted)
+    # The mutation score: mutants named in the list (equivalent, or accepted with a reason) leave
+    # the denominator; every other survivor counts against it.
+    scored = valid - listed
+    killed = counts["killed"] + counts["timeout"]
+    rate = 100.0 * killed / scored if scored else 100.0
+    raw_rate = 100.0 * killed / valid if valid else 100.0
+    # List lines that name a mutant which no longer exists, or which was run and killed.
+    all_ids = {m.ident for m in mutants}
+    run_ids = {m.ident: v for m, v, _ in results}
+    stale = sorted(i for i in survivors if i.split("|", 1)[0] in files
+                   and (i not in all_ids or run_ids.get(i, "survived") != "survived"))
 
     def row(name: str, c: dict[str, int]) -> str:
         val = c["killed"] + c["timeout"] + c["survived"]
@@ -459,10 +472,13 @@ def main() -> int:
              row("all", counts), "per file:"]
     lines += [row(f, c) for f, c in sorted(by_file.items())]
     lines += ["per operator class:"] + [row(k, c) for k, c in sorted(by_class.items())]
-    lines.append(f"kill rate {rate:.1f} % (gate {args.min_kill:.0f} %), "
+    lines.append(f"kill rate {rate:.1f} % of {scored} scored mutants (gate {args.min_kill:.0f} %; "
+                 f"{listed} listed survivors left out; {raw_rate:.1f} % of all {valid}), "
                  f"{len(unlisted)} survivors not in {args.survivors}")
     for m, _ in unlisted:
         lines.append(f"  SURVIVED {m.describe()}   {Path(m.path).read_text().splitlines()[m.line - 1].strip()}")
+    for i in stale:
+        lines.append(f"  STALE list line (no such mutant any more, or it is killed now): {i}")
     text = "\n".join(lines) + "\n"
     sys.stdout.write(text)
     (args.out / "report.txt").write_text(
@@ -470,7 +486,7 @@ def main() -> int:
                                            for m, v, why in results))
     (args.out / "survivors.txt").write_text(
         "".join(f"{m.ident}  REASON ({m.describe()})\n" for m, v, _ in results if v == "survived"))
-    return 1 if rate < args.min_kill or unlisted else 0
+    return 1 if rate < args.min_kill or unlisted or stale else 0
 
 
 if __name__ == "__main__":
