@@ -1,0 +1,73 @@
+# mk/86-mcu.mk — the MCU platform (platform/cortex-m/): latctld's app on a bare-metal main loop.
+#   $(BUILD)/mcu/mcu-m4f.elf   Cortex-M4F (qemu -M mps2-an386), float core: the app, CAN layer,
+#                              envelope, vehicle-file parser and A/B slot logic over the image's
+#                              flash region ($(MCU_FLASH_IMG), linked in), frames through
+#                              semihosting files mcu-in.bin / mcu-out.bin
+#   $(BIN)/mcu-app-host        the same main loop (mcu_app.c) on the host, stdio ports
+#   $(BIN)/latctl-mcu-stream   recorded session (candump log + path CSV + vehicle file) → stream
+#   test-mcu-replay            tests/mcu/test_mcu_replay.py: one VM boot records HIL sessions
+#                              through latctld, the M4F image replays them, STEERING_CMD,
+#                              LATCTL_STATUS and LATCTL_ENGAGE_STATUS equal bit for bit
+# Phase 1 of the physical boundary: the app still includes <linux/can.h>, which the ARM build
+# takes from platform/cortex-m/compat/ (struct can_frame only).
+
+MCU_DIR := platform/cortex-m
+MCU_FLASH_IMG := $(BUILD)/mcu/flash.img
+MCU_PORTABLE_SRC := $(APP_SRC) $(CAN_SRC) firmware/config/vehicle_file.c firmware/flash/flash_slots.c \
+                    $(CORE_SRC) $(MCU_DIR)/mcu_app.c $(MCU_DIR)/flash_mem_dev.c
+MCU_ARM_SRC := $(MCU_DIR)/mcu_main.c $(MCU_DIR)/semihost_file.c $(MCU_DIR)/mcu_sbrk.c \
+               $(sort $(wildcard firmware/arm/*.c))
+MCU_INC := -I$(MCU_DIR) $(APP_INC) $(CORE_INC) $(CAN_INC) $(CONFIG_INC) $(FLASH_INC) -Ifirmware/arm
+MCU_HDRS := $(wildcard $(MCU_DIR)/*.h $(MCU_DIR)/compat/linux/*.h firmware/app/*.h firmware/can/*.h \
+              firmware/core/*.h firmware/flash/*.h firmware/safety/*.h firmware/config/*.h) $(CAN_GEN_HDRS)
+
+# the slot image: the default table written twice, so slot B (sequence 2) is the active one
+$(MCU_FLASH_IMG): $(BUILD)/tables/sedan.bin tables/sedan.toml $(LATCTL_FLASH)
+	@mkdir -p $(@D)
+	rm -f $@
+	$(LATCTL_FLASH) write $@ $(BUILD)/tables/sedan.bin --vehicle tables/sedan.toml --image-kib 32 > /dev/null
+	$(LATCTL_FLASH) write $@ $(BUILD)/tables/sedan.bin --vehicle tables/sedan.toml > /dev/null
+
+$(OBJ)/mcu-m4f/%.o: %.c $(MCU_HDRS)
+	@mkdir -p $(@D)
+	$(ARM_CC) $(ARM_CFLAGS) $(M4F_FLAGS) -I$(MCU_DIR)/compat $(MCU_INC) -c $< -o $@
+
+$(OBJ)/mcu-m4f/gen/latctl.o: $(CAN_GEN_SRC) $(GEN)/latctl.h
+	@mkdir -p $(@D)
+	$(ARM_CC) $(ARM_CFLAGS) $(M4F_FLAGS) -I$(GEN) -c $< -o $@
+
+$(OBJ)/mcu-m4f/flash_region.o: $(MCU_DIR)/flash_region.S $(MCU_FLASH_IMG)
+	@mkdir -p $(@D)
+	$(ARM_CC) $(M4F_FLAGS) -DLATCTL_FLASH_IMAGE_PATH='"$(MCU_FLASH_IMG)"' -c $< -o $@
+
+MCU_M4F_ELF := $(BUILD)/mcu/mcu-m4f.elf
+MCU_M4F_OBJ := $(patsubst %.c,$(OBJ)/mcu-m4f/%.o,$(MCU_PORTABLE_SRC) $(MCU_ARM_SRC)) \
+               $(OBJ)/mcu-m4f/gen/latctl.o $(OBJ)/mcu-m4f/flash_region.o
+
+$(MCU_M4F_ELF): $(MCU_M4F_OBJ) firmware/arm/mps2-an386.ld firmware/arm/sections.ld
+	@mkdir -p $(@D)
+	$(ARM_CC) $(M4F_FLAGS) $(ARM_LDFLAGS) --specs=nosys.specs -T firmware/arm/mps2-an386.ld $(filter %.o,$^) -o $@ -lm
+
+MCU_APP_HOST := $(BIN)/mcu-app-host
+$(MCU_APP_HOST): $(MCU_DIR)/host_main.c $(MCU_DIR)/mcu_app.c $(MCU_DIR)/flash_mem_dev.c $(MCU_HDRS) \
+                 $(APP_LIB) $(CONFIG_LIB) $(CAN_LIB) $(FLASH_LIB) $(CORE_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(MCU_INC) $(filter %.c,$^) $(APP_LIB) $(CONFIG_LIB) $(FLASH_LIB) $(CAN_LIB) \
+	    $(CORE_LIB) $(LDLIBS) -o $@
+
+MCU_STREAM_TOOL := $(BIN)/latctl-mcu-stream
+$(MCU_STREAM_TOOL): host_tools/mcu/latctl_mcu_stream.c host_tools/replay/candump_log.c \
+                    host_tools/common/traj_csv.c $(MCU_HDRS) $(CAN_LIB) $(CORE_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -I$(MCU_DIR) -Ihost_tools/replay -Ihost_tools/common $(CORE_INC) $(CAN_INC) \
+	    $(filter %.c,$^) $(CAN_LIB) $(CORE_LIB) $(LDLIBS) -o $@
+
+.PHONY: mcu test-mcu-replay
+mcu: $(MCU_M4F_ELF) $(MCU_APP_HOST) $(MCU_STREAM_TOOL)
+
+test-mcu-replay: $(DEPS_STAMP) mcu $(VCAN_RUN) $(LATCTLD) $(BUILD)/tables/sedan.bin
+	$(VENV)/bin/pytest -q tests/mcu
+
+BINS += $(MCU_M4F_ELF) $(MCU_APP_HOST) $(MCU_STREAM_TOOL)
+HELP_LINES += mcu:the-Cortex-M4F-app-image,-its-host-build-and-the-stream-converter \
+              test-mcu-replay:recorded-HIL-sessions-replayed-on-the-Cortex-M4F-image,-bit-for-bit
