@@ -45,7 +45,7 @@ TIDY_SUPPRESSIONS := $(VERIFY_DATA)/tidy-suppressions.txt
 
 test-tidy: $(CAN_GEN_SRC) $(CAN_GEN_HDRS) $(LCM_GEN_C) .clang-tidy
 	nice -n 10 python3 $(VERIFY_TOOLS)/static_gate.py tidy --deviations $(TIDY_SUPPRESSIONS) \
-	    --report $(VERIFY_DIR)/tidy.txt --header-filter='^$(CURDIR)/$(VERIFY_FIRMWARE_ROOT)/' \
+	    --report $(VERIFY_DIR)/tidy.txt --header-filter='^($(CURDIR)/)?$(VERIFY_FIRMWARE_ROOT)/' \
 	    $(addprefix -I ,$(VERIFY_INC)) -D _DEFAULT_SOURCE --jobs 2 -- $(TIDY_SRC)
 
 TESTS += test-misra test-tidy
