@@ -1,11 +1,15 @@
 # mk/20-table.mk — the vehicle-file parser, the gain-table generator and the offline stepper.
 #   CONFIG_LIB + CONFIG_INC  firmware/config/ (vehicle_file.h); link $(CONFIG_LIB) $(CORE_LIB) -lm
-#   $(BIN)/latctl-table      gen / dump / info (host_tools/table/, C++17 + Eigen 3)
+#   $(BIN)/latctl-table      gen / dump / info (host_tools/table/, C++17 + Eigen 3): the gains and
+#                            each row's stability certificate (gen refuses an unstable table)
 #   $(BIN)/latctl-step       the core over CSV rows (host_tools/step/)
-#   $(BUILD)/tables/NAME.bin every tables/NAME.toml solved (`make tables`); tables-update copies
-#                            the regenerated tables/sedan.bin over the committed one
+#   $(BUILD)/tables/NAME.bin every tables/NAME.toml solved (`make tables`; the 5000-row uniform
+#                            lecture table takes ≈ 30 s of CPU); tables-update copies the
+#                            regenerated tables/sedan.bin over the committed one
 # Tests: test-unit-config (cmocka, the parser; -asan: under ASan+UBSan), test-table-files (committed table == regenerated,
-# size bound, CLI errors; tests/python/test_table_files.py).
+# size bound, certificate report and refusal, CLI errors; tests/python/test_table_files.py). The
+# gains and certificate against scipy/numpy: tests/python/test_table_vs_scipy.py and
+# test_actuator_design.py (in test-python).
 
 EIGEN_INC := -isystem /usr/include/eigen3
 CONFIG_INC := -Ifirmware/config
