@@ -1,6 +1,6 @@
 """The wheel moves at a twentieth of its speed from 0.6 s to 1.8 s (a failing EPS motor)
 entering the 40 m circle: ACTUATOR_MISMATCH as for the stuck wheel, latched until ENGAGE is
-switched off (2.2 to 2.3 s), then ERROR_TOO_LARGE (the car is too far off to engage)."""
+switched off (2.2 to 2.3 s), then engaging again after the hold."""
 from ..emulator.eps import EpsScript, Slowed, Window
 from .base import Criteria, Scenario, constant
 from .integration import ACTUATOR_SPEED_M_S, EPS_FAULT, actuator_course
@@ -12,8 +12,7 @@ SCENARIO = Scenario(
     speed=constant(ACTUATOR_SPEED_M_S),
     duration_s=6.0,
     eps=EpsScript(slowed=(Slowed(0.6, 1.8, factor=20.0),), engage_off=(Window(2.2, 2.3),)),
-    # the car leaves the circle while the wheel fails and latctl then refuses to engage so
-    # far off (ERROR_TOO_LARGE): no tracking bound
+    # the car leaves the circle while the wheel fails: no tracking bound
     criteria=Criteria(max_abs_e_d_m=None, settle_max_abs_e_d_m=None, allowed_faults=EPS_FAULT),
     offline_ok=False,
 )
