@@ -15,7 +15,7 @@ MCU_DIR := platform/cortex-m
 MCU_FLASH_IMG := $(BUILD)/mcu/flash.img
 MCU_PORTABLE_SRC := $(APP_SRC) $(CAN_SRC) firmware/config/vehicle_file.c firmware/flash/flash_slots.c \
                     $(CORE_SRC) $(MCU_DIR)/mcu_app.c $(MCU_DIR)/flash_mem_dev.c
-MCU_ARM_SRC := $(MCU_DIR)/mcu_main.c $(MCU_DIR)/semihost_file.c $(MCU_DIR)/mcu_sbrk.c \
+MCU_ARM_SRC := $(MCU_DIR)/mcu_main.c $(MCU_DIR)/semihost_file.c $(MCU_DIR)/mcu_sbrk.c $(MCU_DIR)/systick_meter.c \
                $(sort $(wildcard firmware/arm/*.c))
 MCU_INC := -I$(MCU_DIR) $(APP_INC) $(CORE_INC) $(CAN_INC) $(CONFIG_INC) $(FLASH_INC) -Ifirmware/arm
 MCU_HDRS := $(wildcard $(MCU_DIR)/*.h $(MCU_DIR)/compat/linux/*.h firmware/app/*.h firmware/can/*.h \
@@ -71,3 +71,19 @@ test-mcu-replay: $(DEPS_STAMP) mcu $(VCAN_RUN) $(LATCTLD) $(BUILD)/tables/sedan.
 BINS += $(MCU_M4F_ELF) $(MCU_APP_HOST) $(MCU_STREAM_TOOL)
 HELP_LINES += mcu:the-Cortex-M4F-app-image,-its-host-build-and-the-stream-converter \
               test-mcu-replay:recorded-HIL-sessions-replayed-on-the-Cortex-M4F-image,-bit-for-bit
+
+# Benchmark 6: image sizes and whole-app instructions per cycle on the Cortex-M4F, over the
+# sessions test-mcu-replay recorded (one VM boot records them when they are missing).
+MCU_REC := $(BUILD)/mcu-replay/rec
+$(MCU_REC)/manifest.json: | $(VCAN_RUN) $(LATCTLD)
+	@mkdir -p $(@D)
+	$(VCAN_RUN) --timeout 1500 -- $(PY) tests/mcu/record_session.py $(MCU_REC) iso-dlc-60 s-curve \
+	    fault-bad-checksum eps-perm-fault driver-override
+
+.PHONY: bench-mcu
+bench-mcu: $(MCU_M4F_ELF) $(MCU_STREAM_TOOL) $(MCU_REC)/manifest.json $(DEPS_STAMP)
+	$(PY) bench/mcu_app_cost.py "$(QEMU_ARM) -icount shift=0" $(MCU_M4F_ELF) $(MCU_STREAM_TOOL) $(MCU_REC)
+
+BENCHES := $(filter-out bench-results,$(BENCHES)) bench-mcu bench-results
+TESTS += test-mcu-replay
+HELP_LINES += bench-mcu:MCU-image-sizes-and-whole-app-instructions-per-cycle-on-Cortex-M4F

@@ -38,7 +38,8 @@ int main(int argc, char **argv)
     const frame_port_t rx = {in, file_read, NULL}, tx = {out, NULL, file_write};
     mcu_app_report_t rep;
     char err[128];
-    const mcu_app_status_t st = mcu_app_run(&rx, &tx, flash, (uint32_t)n, &rep, err, sizeof err);
+    const mcu_app_status_t st = mcu_app_run(&rx, &tx, flash, (uint32_t)n, NULL, &rep, err,
+                                            sizeof err);
     fclose(in);
     if (fclose(out) != 0 || st != MCU_APP_OK) {
         fprintf(stderr, "mcu-app-host: %s\n", st != MCU_APP_OK ? err : "write error");

@@ -69,7 +69,8 @@ static bool send(const frame_port_t *out, const struct can_frame *f)
 
 mcu_app_status_t mcu_app_run(const frame_port_t *in, const frame_port_t *out,
                              const uint8_t *flash, uint32_t flash_bytes,
-                             mcu_app_report_t *report, char *err, uint32_t err_len)
+                             const mcu_app_clock_t *clock, mcu_app_report_t *report, char *err,
+                             uint32_t err_len)
 {
     memset(report, 0, sizeof *report);
     mcu_stream_header_t h;
@@ -99,6 +100,7 @@ mcu_app_status_t mcu_app_run(const frame_port_t *in, const frame_port_t *out,
     /* the id latctld's first accepted shm snapshot gets does not matter: any id starts the
      * core's search afresh */
     const lat_traj_t traj = {points, h.n_points, h.origin_x_mm, h.origin_y_mm, 1u};
+    uint32_t sample_ticks = 0;
     for (uint32_t i = 0; i < h.n_frames; i++) {
         mcu_stream_frame_t f;
         if (!in->read(in->ctx, &f, sizeof f) || f.len > 8u) {
@@ -107,11 +109,23 @@ mcu_app_status_t mcu_app_run(const frame_port_t *in, const frame_port_t *out,
         }
         report->frames_in++;
         const int64_t t_ns = (int64_t)report->cycles * h.cycle_ns;
-        if (!frame_rx_handle(&cycle.rx, &cycle.inputs, f.id, f.data, f.len, t_ns)) {
+        const uint32_t t0 = clock != NULL ? clock->now() : 0u;
+        const bool closes = frame_rx_handle(&cycle.rx, &cycle.inputs, f.id, f.data, f.len, t_ns);
+        static cycle_output_t co;
+        if (closes) {
+            cycle_run(&cycle, t_ns, &traj, 0u, &co);
+        }
+        if (clock != NULL) {
+            sample_ticks += clock->since(t0);
+        }
+        if (!closes) {
             continue;
         }
-        static cycle_output_t co;
-        cycle_run(&cycle, t_ns, &traj, 0u, &co);
+        report->app_ticks += sample_ticks;
+        if (sample_ticks > report->max_cycle_ticks) {
+            report->max_cycle_ticks = sample_ticks;
+        }
+        sample_ticks = 0;
         report->cycles++;
         if (!send(out, &co.steering) || !send(out, &co.status) || !send(out, &co.engage_status)) {
             set_err(err, err_len, "output write");

@@ -24,20 +24,31 @@ typedef enum {
     MCU_APP_WRITE_FAILED,
 } mcu_app_status_t;
 
+/** A time source for the per-cycle cost (NULL in mcu_app_run: not measured). */
+typedef struct {
+    uint32_t (*now)(void);              /**< a counter value */
+    uint32_t (*since)(uint32_t start);  /**< ticks since `start` (one block) */
+} mcu_app_clock_t;
+
 /** What a run did (for the report). */
 typedef struct {
     uint32_t frames_in;
     uint32_t cycles;
     uint32_t table_slot;      /**< 0 = A, 1 = B */
     uint32_t table_sequence;
+    uint64_t app_ticks;       /**< clock ticks in the app (frame_rx_handle + cycle_run), the
+                                   ports' I/O excluded */
+    uint32_t max_cycle_ticks; /**< the costliest sample: its frames + its cycle */
 } mcu_app_report_t;
 
 /**
  * Run the stream from `in` to its end, frames to `out`. `flash`/`flash_bytes`: the slot
- * image. `err` gets a short reason on failure.
+ * image. `clock` (may be NULL) measures the app's part of each sample. `err` gets a short
+ * reason on failure.
  */
 mcu_app_status_t mcu_app_run(const frame_port_t *in, const frame_port_t *out,
                              const uint8_t *flash, uint32_t flash_bytes,
-                             mcu_app_report_t *report, char *err, uint32_t err_len);
+                             const mcu_app_clock_t *clock, mcu_app_report_t *report, char *err,
+                             uint32_t err_len);
 
 #endif /* MCU_APP_H */
