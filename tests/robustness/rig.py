@@ -181,7 +181,7 @@ class Cycle:
 class OutputChecker:
     """Every output frame: CRC, counter +1 mod 16, and the steering contract of the DBC and
     faults.h — ACTIVE exactly in state ACTIVE, never with a blocking fault, |angle| within the
-    vehicle's max_steer, while inactive the last commanded angle held, and between active
+    vehicle's max_steer, while inactive near the last commanded angle (the echoed wheel), and between active
     cycles no step beyond max_steer_rate·dt (one quantum of slack). Problems are collected
     as text, so one assert shows them all."""
 
@@ -221,8 +221,12 @@ class OutputChecker:
             self.problems.append(f"{where}: ACTIVE=1 with a fault")
         if abs(angle) > VEHICLE.max_steer + STEER_LSB:
             self.problems.append(f"{where}: |STEER_ANGLE| {angle} beyond max_steer")
-        if not cy.active and abs(angle - self.held) > STEER_LSB / 2:
-            self.problems.append(f"{where}: inactive STEER_ANGLE {angle} != held {self.held}")
+        # inactive, STEER_ANGLE echoes the measured wheel angle; the rig's ideal EPS reports a
+        # recent command (in real time one or two cycles old): within two rate steps of the
+        # last active angle, never a fresh computation
+        if not cy.active and \
+                abs(angle - self.held) > 2 * VEHICLE.max_steer_rate * CYCLE_S + STEER_LSB / 2:
+            self.problems.append(f"{where}: inactive STEER_ANGLE {angle} far from held {self.held}")
         if cy.active and self.prev_active and \
                 abs(angle - self.held) > VEHICLE.max_steer_rate * CYCLE_S + 1.5 * STEER_LSB:
             self.problems.append(f"{where}: steering step {self.held} -> {angle}")
