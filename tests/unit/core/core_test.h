@@ -20,6 +20,7 @@
 /* Each test file exposes one group; test_main.c runs them all. */
 int run_table_tests(void);
 int run_angle_tests(void);
+int run_trig_tests(void);
 int run_model_tests(void);
 int run_predict_tests(void);
 int run_nearest_tests(void);
