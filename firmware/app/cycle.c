@@ -5,7 +5,6 @@
 #include <string.h>
 
 #include "fault_bits.h"
-#include "lat_cycle.h"
 
 #define TIMEOUT_CYCLES 3
 
@@ -39,7 +38,7 @@ bool cycle_init(cycle_t *c, const vehicle_file_t *vf, const lat_table_t *table, 
         .release_ns = seconds_to_ns(vi->driver_release_time_s),
     };
     engage_init(&c->engage, &ep);
-    lat_cycle_reset(&c->core);
+    app_core_reset(&c->core);
     output_init(&c->out);
     const lat_vehicle_t *v = &vf->vehicle;
     const safety_vehicle_t sv = {
@@ -62,20 +61,7 @@ void cycle_set_table(cycle_t *c, const lat_table_t *table)
      * actuator state — the last output, the command history and the road-wheel estimate are
      * facts about the wheel, not about the gains — so the rate limit and the augmented state go
      * on from the angles actually commanded and a reload while steering moves nothing */
-    const lat_ctx_t kept = c->core;
-    lat_cycle_reset(&c->core);
-    c->core.last_delta_rad = kept.last_delta_rad;
-    c->core.act_delta_rad = kept.act_delta_rad;
-    c->core.act_pred_rad = kept.act_pred_rad;
-    memcpy(c->core.cmd_hist_rad, kept.cmd_hist_rad, sizeof c->core.cmd_hist_rad);
-}
-
-/* The envelope sent less than the core asked for: the core's history must hold what went on the
- * bus (as its own limits do), or its next increment would start from an angle never sent. */
-static void core_takes_sent_angle(lat_ctx_t *core, float sent_rad)
-{
-    core->last_delta_rad = sent_rad;
-    core->cmd_hist_rad[0] = sent_rad;
+    app_core_forget_search(&c->core);
 }
 
 void cycle_run(cycle_t *c, int64_t now_ns, const lat_traj_t *traj, uint16_t loop_faults,
@@ -113,13 +99,11 @@ void cycle_run(cycle_t *c, int64_t now_ns, const lat_traj_t *traj, uint16_t loop
         if (!was_active) {
             /* not steering: the core starts from where the wheel is, so the first active
              * command is at most max_steer_rate·dt away from the angle STEER_ANGLE echoes */
-            lat_cycle_hold(&c->core, hold_rad);
+            app_core_hold(&c->core, hold_rad);
         }
-        c->core.blend = out->blend;
-        c->core.measured_valid = fresh;
-        c->core.measured_delta_rad = measured_rad;
-        lat_cycle_run(&c->core, c->vehicle, c->table, traj, inputs_sample(in), c->dt_s,
-                      &out->result);
+        const app_core_inputs_t ci = {out->blend, fresh, measured_rad};
+        app_core_run(&c->core, c->vehicle, c->table, traj, inputs_sample(in), c->dt_s, &ci,
+                     &out->result);
         if ((out->result.flags & (LAT_FLAG_REVERSE | LAT_FLAG_BAD_INPUT)) != 0) {
             bits |= FAULT_BAD_STATE;
         }
@@ -162,7 +146,9 @@ void cycle_run(cycle_t *c, int64_t now_ns, const lat_traj_t *traj, uint16_t loop
     }
     if (active && !sent.refused) {
         if (sent.clamped) {
-            core_takes_sent_angle(&c->core, sent.sent_rad);
+            /* the core's history must hold what went on the bus (as its own limits do), or
+             * its next increment would start from an angle never sent */
+            app_core_take_sent(&c->core, c->table, sent.sent_rad);
         }
         actuator_monitor_follow(&c->monitor, sent.sent_rad);
     } else {

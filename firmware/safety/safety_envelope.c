@@ -25,8 +25,10 @@ bool safety_limits_init(safety_limits_t *out, const safety_vehicle_t *v)
         return false;
     }
     const double l = (double)v->a_m + (double)v->b_m;
-    const double k = (double)v->m_kg / l *
-                     ((double)v->b_m / -(double)v->cf_n_rad - (double)v->a_m / -(double)v->cr_n_rad);
+    const double k_us = (double)v->m_kg / l *
+                        ((double)v->b_m / -(double)v->cf_n_rad - (double)v->a_m / -(double)v->cr_n_rad);
+    /* oversteer: the kinematic bound (see the header) */
+    const double k = k_us > 0.0 ? k_us : 0.0;
     *out = (safety_limits_t){
         .wheelbase_m = (float)l,
         .understeer_gradient_rad_m_s2 = (float)k,
@@ -45,14 +47,13 @@ float safety_rad_per_lat_accel(const safety_limits_t *lim, float vx_m_s)
     const float k = lim->understeer_gradient_rad_m_s2;
     const float v = fabsf(vx_m_s);
     if (!isfinite(v)) {
-        return k > 0.0f ? k : 0.0f;
+        return k;
     }
     if (!(v > 0.0f)) { /* standing: no lateral acceleration from any angle */
         return INFINITY;
     }
     const float v2 = v * v;
-    const float num = lim->wheelbase_m + k * v2;
-    return num > 0.0f ? num / v2 : 0.0f;
+    return (lim->wheelbase_m + k * v2) / v2;
 }
 
 /** ⌊bound / lsb⌋' as a raw step count, never negative; +∞ saturates at INT32_MAX / 4. */

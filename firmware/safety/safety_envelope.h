@@ -8,12 +8,14 @@
  * steps of angle_lsb_rad), so the value checked is bit for bit the value on the bus.
  *
  * The relation (steady state at constant speed v, understeer gradient K, wheelbase L):
- *     a_y = v²·δ / (L + K·v²)     so  δ per unit a_y is g(v) = (L + K·v²) / v²
+ *     a_y = v²·δ / (L + K⁺·v²)    so  δ per unit a_y is g(v) = (L + K⁺·v²) / v²,  K⁺ = max(K, 0)
+ * An oversteering vehicle (K < 0) has a critical speed above which the steady-state model has
+ * no meaning; it is bounded kinematically instead, a_y = v²·δ/L (Apollo's atan(a·L/v²)), which
+ * for K < 0 is the tighter of the two below the critical speed anyway.
  *   angle bound   A(v) = min(max_steer, max_lat_accel · g(v))
  *   step bound    S(v) = min(max_steer_rate · cycle, max_lat_jerk · cycle · g(v))
- * with g = +∞ at v = 0 (only max_steer / max_steer_rate bound a standing car) and g = 0 when
- * L + K·v² ≤ 0 (an oversteering car beyond its critical speed has no steady state: no angle is
- * allowed). Negative v (reverse) counts as |v|; a non-finite v as v = +∞ (g → K, or 0 if K ≤ 0).
+ * with g = +∞ at v = 0 (only max_steer / max_steer_rate bound a standing car). Negative v
+ * (reverse) counts as |v|; a non-finite v as v = +∞ (g → K⁺).
  * In raw steps, with ⌊x⌋' = floor(x + 1e-3) (a bound within a thousandth of a step counts as
  * that step, so 0.6 rad / 1e-4 rad is 6000 steps whatever float32 makes of the division):
  *     A_raw = ⌊A / lsb⌋'
@@ -37,7 +39,7 @@
 /** The limits, in SI units; build once with safety_limits_init, then read-only. */
 typedef struct {
     float wheelbase_m;                /**< L = a + b, > 0 */
-    float understeer_gradient_rad_m_s2; /**< K = (m/L)·(b/(−cf) − a/(−cr)), rad per m/s² */
+    float understeer_gradient_rad_m_s2; /**< K⁺ = max(0, (m/L)·(b/(−cf) − a/(−cr))), rad per m/s² */
     float max_lat_accel_m_s2;         /**< > 0 */
     float max_lat_jerk_m_s3;          /**< > 0 */
     float max_steer_rad;              /**< > 0 */
@@ -66,7 +68,7 @@ bool safety_limits_init(safety_limits_t *out, const safety_vehicle_t *v);
 /** Slack of the raw bounds, in steps (see ⌊x⌋' above). */
 #define SAFETY_RAW_SLACK 1e-3f
 
-/** g(v) = (L + K·v²)/v², rad of δ per m/s² of steady-state lateral acceleration (+∞ at v = 0). */
+/** g(v) = (L + K⁺·v²)/v², rad of δ per m/s² of steady-state lateral acceleration (+∞ at v = 0). */
 float safety_rad_per_lat_accel(const safety_limits_t *lim, float vx_m_s);
 
 /**

@@ -86,12 +86,13 @@ static void check_cycle(const cycle_t *c, const cycle_output_t *o, int32_t prev_
     FUZZ_CHECK(safety_envelope_check_raw(&c->limits, vx, m.steer_angle, prev_raw, &again) ==
                m.steer_angle);
     const double v = fabs((double)vx), l = (double)(vf.vehicle.a_m + vf.vehicle.b_m);
-    const double k = (double)vf.vehicle.m_kg / l *
-                     ((double)vf.vehicle.b_m / -(double)vf.vehicle.cf_n_rad -
-                      (double)vf.vehicle.a_m / -(double)vf.vehicle.cr_n_rad);
+    const double k_us = (double)vf.vehicle.m_kg / l *
+                        ((double)vf.vehicle.b_m / -(double)vf.vehicle.cf_n_rad -
+                         (double)vf.vehicle.a_m / -(double)vf.vehicle.cr_n_rad);
+    const double k = fmax(k_us, 0.0); /* oversteer: bounded kinematically */
     const double delta = fabs(can_steer_angle_from_raw(m.steer_angle));
     FUZZ_CHECK(v * v * delta <= ((double)vf.integration.max_lat_accel_m_s2 + 1e-3) *
-                                    fmax(l + k * v * v, 0.0) + 1e-9);
+                                    (l + k * v * v) + 1e-9);
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)

@@ -1,5 +1,6 @@
 """The safety envelope (firmware/safety/safety_envelope.h) against an independent float64
-oracle of the same steady-state bicycle relation, a_y = v²·δ / (L + K·v²), on random
+oracle of the same steady-state bicycle relation, a_y = v²·δ / (L + max(K, 0)·v²) (an
+oversteering car is bounded kinematically, v²·δ/L), on random
 (speed, command, previous command) triples in raw STEER_ANGLE steps (the DBC's 1e-4 rad).
 
 The oracle derives L and K itself from the vehicle parameters and checks two things:
@@ -28,7 +29,7 @@ N_TRIPLES = 12000
 SEDAN = dict(a=1.015, b=1.895, cf=-110000.0, cr=-110000.0, m=1412.0, max_lat_accel=3.0 + 9.81 * 0.06,
              max_lat_jerk=5.0, max_steer=0.6, max_steer_rate=0.4, cycle=0.01)
 # stiffer rear than front: strong understeer; and a front-heavy oversteering car whose critical
-# speed (~29 m/s) lies inside the DBC's speed range
+# speed (~29 m/s) lies inside the DBC's speed range (bounded kinematically: K taken as 0)
 UNDERSTEER = dict(SEDAN, a=1.2, b=1.5, cf=-60000.0, cr=-180000.0, m=2200.0)
 OVERSTEER = dict(SEDAN, a=1.8, b=1.0, cf=-150000.0, cr=-70000.0, m=1500.0, max_lat_accel=6.0,
                  max_lat_jerk=12.0, max_steer=0.5, max_steer_rate=0.8, cycle=0.02)
@@ -57,10 +58,11 @@ def oracle_geom(p: dict, v: float) -> float:
     a, b, cf, cr, m = (f32(p[k]) for k in ("a", "b", "cf", "cr", "m"))
     L = a + b
     K = m / L * (b / -cf - a / -cr)  # understeer gradient (cornering stiffness negative)
+    K = max(K, 0.0)                  # oversteer: the kinematic bound a_y = v²·δ/L
     v = abs(v)
     if v == 0.0:
         return math.inf
-    return max(L + K * v * v, 0.0) / (v * v)
+    return (L + K * v * v) / (v * v)
 
 
 SLACK = 1e-3  # a bound within a thousandth of a step counts as that step
@@ -176,6 +178,16 @@ def test_full_lock_and_the_rate_limit_are_not_clamped_at_low_speed(lsb):
     got = run_cli(SEDAN, lsb, np.array([[1.0, 6000, 5990], [1.0, -6000, -5960], [1.0, 41, 0],
                                         [1.0, 42, 0], [0.0, 6001, 6000]]))
     assert got.tolist() == [[6000, 0], [-6000, 0], [41, 0], [41, 1], [6000, 1]]
+
+
+def test_an_oversteering_car_is_bounded_kinematically_beyond_its_critical_speed(lsb):
+    """Above the critical speed (~29 m/s here) the steady state does not exist; the bound is
+    a_y = v²·δ/L, so the car still steers (no zero-angle cliff)."""
+    v = 40.0
+    L = f32(OVERSTEER["a"]) + f32(OVERSTEER["b"])
+    want = math.floor(f32(OVERSTEER["max_lat_accel"]) * L / (v * v) / lsb + SLACK)
+    got = run_cli(OVERSTEER, lsb, np.array([[v, 8000, want]]))
+    assert got[0].tolist() == [want, 1] and want > 0
 
 
 def test_refuses_bad_limits(lsb):

@@ -202,7 +202,9 @@ static void test_actuator_mismatch_latches_until_engage_is_switched_off(void **s
 static void test_engage_is_refused_while_the_error_is_large_but_never_dropped_for_it(void **state)
 {
     drive_t *d = *state;
-    const drive_injection_t far = {.y_m = 0.6}; /* 1.1 m left of the path: above 1.0 m */
+    /* 0.1 m beyond the vehicle file's bound (the drive runs 0.5 m left of the path) */
+    const drive_injection_t far = {
+        .y_m = (double)d->vf.integration.engage_max_lat_error_m - 0.5 + 0.1};
     drive_result_t r;
     for (int k = 0; k < 100; k++) {
         r = drive_step(d, &far);
