@@ -36,7 +36,7 @@ FAULTS = ["fault-pose-stop", "fault-bad-checksum", "fault-frozen-counter", "faul
 # the actuator monitor, the two new timeouts, the envelope in a 2 m pose jump at 30 m/s
 INTEGRATION = ["engage-toggle", "driver-override", "driver-fight", "eps-temp-fault",
                "eps-perm-fault", "actuator-stuck", "actuator-slowed", "steering-status-timeout",
-               "adas-request-timeout", "pose-jump-30"]
+               "adas-request-timeout", "pose-jump-30", "highway-lc-iso-100"]
 
 
 def result_name(name: str, realtime: bool = False) -> str:

@@ -187,3 +187,11 @@ def test_pose_jump_at_30_m_s_stays_inside_the_envelope(results):
     assert rec["clamp_count"][-1] > 0   # the glitch asked for more: the envelope acted
     assert (rec["active"][at(rec, 1.0):] == 1).all()  # and latctl kept steering, gently
     assert math.isclose(rec["vx"][-1], 30.0, abs_tol=1e-6)
+
+
+def test_driving_inside_iso_is_never_clamped(results):
+    """A lane change within ISO 11270 (1.5 m/s², 2.5 m/s³) on the street profile: the envelope
+    never acts, and the tracking is the controller's own."""
+    rec = rows(results, "highway-lc-iso-100")
+    assert rec["clamp_count"][-1] == 0 and (rec["clamp"] == 0).all()
+    assert load_result(results, "highway-lc-iso-100")["figures"]["max_abs_e_d_m"] <= 0.03
