@@ -48,6 +48,40 @@ $(MCU_M4F_ELF): $(MCU_M4F_OBJ) firmware/arm/mps2-an386.ld firmware/arm/sections.
 	@mkdir -p $(@D)
 	$(ARM_CC) $(M4F_FLAGS) $(ARM_LDFLAGS) --specs=nosys.specs -T firmware/arm/mps2-an386.ld $(filter %.o,$^) -o $@ -lm
 
+# The Cortex-M0 image: the same sources with the fixed-point core (-DAPP_CORE_FIXED=1, app_core.h),
+# Cortex-M0 code (ARMv6-M, soft-float for the app's float parts). It runs on qemu's mps2-an385
+# (a Cortex-M3, which executes ARMv6-M code as a Cortex-M0 does: the same instructions, the same
+# results and counts) with the an386's memory map: qemu's only Cortex-M0 board, the microbit, has
+# 16 KiB of RAM, less than the replay's trajectory and its Q copy need.
+MCU_FIXED_DEF := -DAPP_CORE_FIXED=1 $(COREQ_INC)
+
+$(OBJ)/mcu-m0/%.o: %.c $(MCU_HDRS) $(wildcard firmware/core_q/*.h)
+	@mkdir -p $(@D)
+	$(ARM_CC) $(ARM_CFLAGS) $(M0_FLAGS) $(MCU_FIXED_DEF) -I$(MCU_DIR)/compat $(MCU_INC) -c $< -o $@
+
+$(OBJ)/mcu-m0/gen/latctl.o: $(CAN_GEN_SRC) $(GEN)/latctl.h
+	@mkdir -p $(@D)
+	$(ARM_CC) $(ARM_CFLAGS) $(M0_FLAGS) -I$(GEN) -c $< -o $@
+
+$(OBJ)/mcu-m0/flash_region.o: $(MCU_DIR)/flash_region.S $(MCU_FLASH_IMG)
+	@mkdir -p $(@D)
+	$(ARM_CC) $(M0_FLAGS) -DLATCTL_FLASH_IMAGE_PATH='"$(MCU_FLASH_IMG)"' -c $< -o $@
+
+MCU_M0_ELF := $(BUILD)/mcu/mcu-m0.elf
+MCU_M0_OBJ := $(patsubst %.c,$(OBJ)/mcu-m0/%.o,$(MCU_PORTABLE_SRC) $(COREQ_SRC) $(MCU_ARM_SRC)) \
+              $(OBJ)/mcu-m0/gen/latctl.o $(OBJ)/mcu-m0/flash_region.o
+
+$(MCU_M0_ELF): $(MCU_M0_OBJ) firmware/arm/mps2-an386.ld firmware/arm/sections.ld
+	@mkdir -p $(@D)
+	$(ARM_CC) $(M0_FLAGS) $(ARM_LDFLAGS) --specs=nosys.specs -T firmware/arm/mps2-an386.ld $(filter %.o,$^) -o $@ -lm
+
+# the host's build of the fixed-core app: the same main loop and sources, -DAPP_CORE_FIXED=1
+MCU_APP_HOST_FIXED := $(BIN)/mcu-app-host-fixed
+MCU_HOST_FIXED_SRC := $(MCU_DIR)/host_main.c $(MCU_PORTABLE_SRC) $(COREQ_SRC) $(CAN_GEN_SRC)
+$(MCU_APP_HOST_FIXED): $(MCU_HOST_FIXED_SRC) $(MCU_HDRS) $(wildcard firmware/core_q/*.h)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(MCU_FIXED_DEF) $(MCU_INC) $(MCU_HOST_FIXED_SRC) $(LDLIBS) -o $@
+
 MCU_APP_HOST := $(BIN)/mcu-app-host
 $(MCU_APP_HOST): $(MCU_DIR)/host_main.c $(MCU_DIR)/mcu_app.c $(MCU_DIR)/flash_mem_dev.c $(MCU_HDRS) \
                  $(APP_LIB) $(CONFIG_LIB) $(CAN_LIB) $(FLASH_LIB) $(CORE_LIB)
@@ -63,12 +97,12 @@ $(MCU_STREAM_TOOL): host_tools/mcu/latctl_mcu_stream.c host_tools/replay/candump
 	    $(filter %.c,$^) $(CAN_LIB) $(CORE_LIB) $(LDLIBS) -o $@
 
 .PHONY: mcu test-mcu-replay
-mcu: $(MCU_M4F_ELF) $(MCU_APP_HOST) $(MCU_STREAM_TOOL)
+mcu: $(MCU_M4F_ELF) $(MCU_M0_ELF) $(MCU_APP_HOST) $(MCU_APP_HOST_FIXED) $(MCU_STREAM_TOOL)
 
 test-mcu-replay: $(DEPS_STAMP) mcu $(VCAN_RUN) $(LATCTLD) $(BUILD)/tables/sedan.bin
 	$(VENV)/bin/pytest -q tests/mcu
 
-BINS += $(MCU_M4F_ELF) $(MCU_APP_HOST) $(MCU_STREAM_TOOL)
+BINS += $(MCU_M4F_ELF) $(MCU_M0_ELF) $(MCU_APP_HOST) $(MCU_APP_HOST_FIXED) $(MCU_STREAM_TOOL)
 HELP_LINES += mcu:the-Cortex-M4F-app-image,-its-host-build-and-the-stream-converter \
               test-mcu-replay:recorded-HIL-sessions-replayed-on-the-Cortex-M4F-image,-bit-for-bit
 

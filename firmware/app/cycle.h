@@ -28,6 +28,7 @@
 #include <stdint.h>
 
 #include "actuator_monitor.h"
+#include "app_core.h"
 #include "engage.h"
 #include "faults.h"
 #include "frame_rx.h"
@@ -48,7 +49,7 @@ typedef struct {
     faults_t faults;
     engage_t engage;
     actuator_monitor_t monitor;
-    lat_ctx_t core;
+    app_core_t core;              /**< the float or fixed core (app_core.h: APP_CORE_FIXED) */
     output_t out;
     uint32_t steering_seen;       /**< inputs.updates[STEERING] at the last cycle */
     uint16_t carried_faults;      /**< raised by this cycle, reported by the next */

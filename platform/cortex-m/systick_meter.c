@@ -27,7 +27,11 @@ void systick_meter_start(void)
     uint32_t n = CALIBRATION_LOOPS;
     const uint32_t t0 = systick_meter_now();
     /* two instructions per iteration */
+#if __ARM_ARCH_ISA_THUMB == 1 /* ARMv6-M: GCC's inline asm is in divided syntax, sub sets flags */
+    __asm__ volatile("1: sub %0, #1\n\tbne 1b" : "+l"(n) : : "cc");
+#else
     __asm__ volatile("1: subs %0, #1\n\tbne 1b" : "+l"(n) : : "cc");
+#endif
     calib_ticks = systick_meter_since(t0);
 }
 

@@ -9,6 +9,9 @@ qemu-system-arm -M mps2-an386; every STEERING_CMD, LATCTL_STATUS and LATCTL_ENGA
 sends must equal the recorded one bit for bit, in number and order (frames compared as bytes,
 decoded with cantools only to show what the scenario did). The host build of the same main
 loop (mcu-app-host) must give the same bytes too.
+The Cortex-M0 image (mcu-m0.elf: the app on the fixed-point core, APP_CORE_FIXED) must send
+exactly what the host's build of the fixed-core app (mcu-app-host-fixed) sends; against
+latctld's float core its STEER_ANGLE stays within a few DBC steps.
 
 MCU_REPLAY_REC=DIR reuses a recording made before (record_session.py's output) instead of
 booting the VM.
@@ -28,15 +31,19 @@ REPO = Path(__file__).resolve().parents[2]
 BIN = REPO / "build" / "bin"
 VCAN_RUN = BIN / "vcan-run"
 M4F_ELF = REPO / "build" / "mcu" / "mcu-m4f.elf"
+M0_ELF = REPO / "build" / "mcu" / "mcu-m0.elf"
 FLASH_IMG = REPO / "build" / "mcu" / "flash.img"
 OUT = REPO / "build" / "mcu-replay" / "rec"
 DB = cantools.database.load_file(str(REPO / "dbc" / "latctl.dbc"))
 OUTPUT_IDS = {DB.get_message_by_name(n).frame_id: n
               for n in ("STEERING_CMD", "LATCTL_STATUS", "LATCTL_ENGAGE_STATUS")}
 SCENARIOS = ["iso-dlc-60", "s-curve", "fault-bad-checksum", "eps-perm-fault", "driver-override"]
-QEMU = ["qemu-system-arm", "-M", "mps2-an386", "-nographic", "-monitor", "none", "-serial", "none",
-        "-chardev", "stdio,id=semi", "-semihosting-config", "enable=on,target=native,chardev=semi",
-        "-kernel", str(M4F_ELF)]
+QEMU_BASE = ["qemu-system-arm", "-nographic", "-monitor", "none", "-serial", "none",
+             "-chardev", "stdio,id=semi", "-semihosting-config",
+             "enable=on,target=native,chardev=semi"]
+QEMU = QEMU_BASE + ["-M", "mps2-an386", "-kernel", str(M4F_ELF)]
+# Cortex-M0 code (ARMv6-M) on the an385's Cortex-M3 (mk/86-mcu.mk says why not the microbit)
+QEMU_M0 = QEMU_BASE + ["-M", "mps2-an385", "-kernel", str(M0_ELF)]
 
 
 @pytest.fixture(scope="module")
@@ -87,8 +94,8 @@ def make_stream(recording: Path, name: str, work: Path) -> Path:
     return stream
 
 
-def run_m4f(work: Path) -> str:
-    r = subprocess.run(QEMU, cwd=work, capture_output=True, text=True, timeout=600)
+def run_m4f(work: Path, qemu: list[str] = QEMU) -> str:
+    r = subprocess.run(qemu, cwd=work, capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stdout + r.stderr
     return r.stdout
 
@@ -153,3 +160,29 @@ def test_an_altered_input_frame_changes_the_replay(recording, tmp_path):
     sid = DB.get_message_by_name("LATCTL_STATUS").frame_id
     bad = [k for k, (g, w) in enumerate(zip(got[sid], want[sid])) if g != w]
     assert bad and abs(bad[0] - len(hits) // 2) <= 2
+
+
+STEP_RAD = DB.get_message_by_name("STEERING_CMD").get_signal_by_name("STEER_ANGLE").scale
+
+
+@pytest.mark.parametrize("name", SCENARIOS)
+def test_m0_fixed_core_image_sends_the_host_fixed_core_frames_bit_for_bit(recording, tmp_path,
+                                                                          name):
+    make_stream(recording, name, tmp_path)
+    run_m4f(tmp_path, QEMU_M0)
+    subprocess.run([str(BIN / "mcu-app-host-fixed"), str(FLASH_IMG), str(tmp_path / "mcu-in.bin"),
+                    str(tmp_path / "host-out.bin")], check=True, capture_output=True)
+    got = (tmp_path / "mcu-out.bin").read_bytes()
+    assert got == (tmp_path / "host-out.bin").read_bytes()
+    # the fixed core against latctld's float core: the same frames in number, angles close
+    fixed = replayed_outputs(tmp_path / "mcu-out.bin")
+    want = recorded_outputs(recording / f"{name}.can.log")
+    cmd = DB.get_message_by_name("STEERING_CMD")
+    a = np.array([cmd.decode(f)["STEER_ANGLE"] for f in fixed[cmd.frame_id]])
+    b = np.array([cmd.decode(f)["STEER_ANGLE"] for f in want[cmd.frame_id]])
+    assert len(a) == len(b)
+    steps = np.abs(a - b) / STEP_RAD
+    same = sum(f == w for f, w in zip(fixed[cmd.frame_id], want[cmd.frame_id]))
+    print(f"{name}: M0 fixed == host fixed ({len(got) // 16} frames); vs latctld float: "
+          f"{same}/{len(a)} STEERING_CMD identical, worst {steps.max():.0f} DBC steps")
+    assert steps.max() <= 3
