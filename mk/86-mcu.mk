@@ -106,7 +106,7 @@ BINS += $(MCU_M4F_ELF) $(MCU_M0_ELF) $(MCU_APP_HOST) $(MCU_APP_HOST_FIXED) $(MCU
 HELP_LINES += mcu:the-Cortex-M4F-app-image,-its-host-build-and-the-stream-converter \
               test-mcu-replay:recorded-HIL-sessions-replayed-on-the-Cortex-M4F-image,-bit-for-bit
 
-# Benchmark 6: image sizes and whole-app instructions per cycle on the Cortex-M4F, over the
+# Benchmark 6: image sizes and whole-app instructions per cycle on both images, over the
 # sessions test-mcu-replay recorded (one VM boot records them when they are missing).
 MCU_REC := $(BUILD)/mcu-replay/rec
 $(MCU_REC)/manifest.json: | $(VCAN_RUN) $(LATCTLD)
@@ -115,9 +115,10 @@ $(MCU_REC)/manifest.json: | $(VCAN_RUN) $(LATCTLD)
 	    fault-bad-checksum eps-perm-fault driver-override
 
 .PHONY: bench-mcu
-bench-mcu: $(MCU_M4F_ELF) $(MCU_STREAM_TOOL) $(MCU_REC)/manifest.json $(DEPS_STAMP)
-	$(PY) bench/mcu_app_cost.py "$(QEMU_ARM) -icount shift=0" $(MCU_M4F_ELF) $(MCU_STREAM_TOOL) $(MCU_REC)
+bench-mcu: $(MCU_M4F_ELF) $(MCU_M0_ELF) $(MCU_STREAM_TOOL) $(MCU_REC)/manifest.json $(DEPS_STAMP)
+	$(PY) bench/mcu_app_cost.py "$(QEMU_ARM) -icount shift=0" $(MCU_M4F_ELF) $(MCU_M0_ELF) \
+	    $(MCU_STREAM_TOOL) $(MCU_REC)
 
 BENCHES := $(filter-out bench-results,$(BENCHES)) bench-mcu bench-results
 TESTS += test-mcu-replay
-HELP_LINES += bench-mcu:MCU-image-sizes-and-whole-app-instructions-per-cycle-on-Cortex-M4F
+HELP_LINES += bench-mcu:MCU-image-sizes-and-whole-app-instructions-per-cycle-(M4F,-M0)

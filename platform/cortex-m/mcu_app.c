@@ -122,7 +122,9 @@ mcu_app_status_t mcu_app_run(const frame_port_t *in, const frame_port_t *out,
             continue;
         }
         report->app_ticks += sample_ticks;
-        if (sample_ticks > report->max_cycle_ticks) {
+        if (report->cycles == 0u) {
+            report->first_cycle_ticks = sample_ticks;
+        } else if (sample_ticks > report->max_cycle_ticks) {
             report->max_cycle_ticks = sample_ticks;
         }
         sample_ticks = 0;

@@ -38,7 +38,9 @@ typedef struct {
     uint32_t table_sequence;
     uint64_t app_ticks;       /**< clock ticks in the app (frame_rx_handle + cycle_run), the
                                    ports' I/O excluded */
-    uint32_t max_cycle_ticks; /**< the costliest sample: its frames + its cycle */
+    uint32_t first_cycle_ticks; /**< the first sample (the fixed core converts the table
+                                     and trajectory there) */
+    uint32_t max_cycle_ticks; /**< the costliest later sample: its frames + its cycle */
 } mcu_app_report_t;
 
 /**

@@ -46,6 +46,8 @@ int main(void)
     semihost_write_int((int64_t)(systick_meter_instructions(rep.app_ticks) / rep.cycles));
     semihost_write0(", max ");
     semihost_write_int((int64_t)systick_meter_instructions(rep.max_cycle_ticks));
+    semihost_write0(", first ");
+    semihost_write_int((int64_t)systick_meter_instructions(rep.first_cycle_ticks));
     semihost_write0("\n");
     return 0;
 }
