@@ -123,3 +123,37 @@ can_inactive_reason_t engage_reason(const engage_t *e, const engage_inputs_t *in
     }
     return CAN_REASON_ERROR_TOO_LARGE;
 }
+
+const char *engage_reason_name(can_inactive_reason_t reason)
+{
+    switch (reason) {
+    case CAN_REASON_NONE:
+        return "NONE";
+    case CAN_REASON_INIT:
+        return "INIT";
+    case CAN_REASON_EPS_PERM_FAULT:
+        return "EPS_PERM_FAULT";
+    case CAN_REASON_EPS_TEMP_FAULT:
+        return "EPS_TEMP_FAULT";
+    case CAN_REASON_ACTUATOR_MISMATCH:
+        return "ACTUATOR_MISMATCH";
+    case CAN_REASON_FAULT:
+        return "FAULT";
+    case CAN_REASON_NOT_ENGAGED:
+        return "NOT_ENGAGED";
+    case CAN_REASON_EPS_NOT_READY:
+        return "EPS_NOT_READY";
+    case CAN_REASON_DRIVER_OVERRIDE:
+        return "DRIVER_OVERRIDE";
+    case CAN_REASON_DRIVER_RELEASE:
+        return "DRIVER_RELEASE";
+    case CAN_REASON_ENGAGE_HOLD:
+        return "ENGAGE_HOLD";
+    case CAN_REASON_BELOW_ENGAGE_SPEED:
+        return "BELOW_ENGAGE_SPEED";
+    case CAN_REASON_ERROR_TOO_LARGE:
+        return "ERROR_TOO_LARGE";
+    default:
+        return "?";
+    }
+}

@@ -93,4 +93,7 @@ typedef struct {
 can_inactive_reason_t engage_reason(const engage_t *e, const engage_inputs_t *in,
                                     const engage_situation_t *s);
 
+/** The DBC VAL_ name of an INACTIVE_REASON ("NONE", "DRIVER_OVERRIDE", ...), "?" if unknown. */
+const char *engage_reason_name(can_inactive_reason_t reason);
+
 #endif /* ENGAGE_H */

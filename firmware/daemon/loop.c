@@ -33,6 +33,7 @@ typedef struct {
     uint64_t ticks;           /**< timer mode: expirations so far */
     int64_t first_tick_ns;    /**< timer mode: ideal time of tick 0 */
     can_latctl_state_t last_state;
+    can_inactive_reason_t last_reason; /**< INACTIVE_REASON of the previous cycle */
     uint16_t logged_faults;   /**< faults named by the last line printed */
     uint16_t last_faults;     /**< FAULTS of the previous cycle (telemetry's stale edge) */
     int log_tokens;
@@ -138,16 +139,19 @@ static bool may_log(loop_state_t *ls, int64_t now_ns)
 }
 
 /**
- * One line when the state changed or a bit rose that the last line printed did not name; the
- * line names the bits raised and cleared since that line. So a flapping bit is told once, and a
- * bit that only cleared is told with the next state change, which is what an operator awaits.
+ * One line when the state or the inactive reason (named in brackets) changed, or a bit rose that
+ * the last line printed did not name; the line names the bits raised and cleared since that
+ * line. So a flapping bit is told once, and a bit that only cleared is told with the next state
+ * change, which is what an operator awaits.
  */
 static void log_change(daemon_t *d, loop_state_t *ls, const cycle_output_t *out, int64_t now_ns)
 {
     const uint16_t raised = (uint16_t)(out->faults & ~ls->logged_faults);
     const uint16_t cleared = (uint16_t)(ls->logged_faults & ~out->faults);
     const can_latctl_state_t was = ls->last_state;
-    if (out->state == was && raised == 0) {
+    const bool reason_changed = out->reason != ls->last_reason;
+    ls->last_reason = out->reason;
+    if (out->state == was && raised == 0 && !reason_changed) {
         return;
     }
     ls->last_state = out->state;
@@ -160,6 +164,9 @@ static void log_change(daemon_t *d, loop_state_t *ls, const cycle_output_t *out,
             latctl_state_name(was));
     if (out->state != was) {
         fprintf(d->log, " -> %s", latctl_state_name(out->state));
+    }
+    if (out->reason != CAN_REASON_NONE) {
+        fprintf(d->log, " (%s)", engage_reason_name(out->reason));
     }
     if (raised != 0) {
         fprintf(d->log, ", fault +%s", fault_bits_format(raised, up, sizeof up));
@@ -317,6 +324,7 @@ int loop_run(daemon_t *d)
     loop_state_t ls;
     memset(&ls, 0, sizeof ls);
     ls.last_state = CAN_STATE_INIT;
+    ls.last_reason = CAN_REASON_INIT;
     ls.log_tokens = LOG_TOKENS_MAX;
     int status = 0;
     if (d->cfg->trigger == TRIGGER_TIMER && !arm_timer(d, &ls)) {

@@ -45,8 +45,13 @@ def session() -> Path:
     return OUT
 
 
+# the vehicle file latctld ran with: the scenario's profile (iso-dlc-60: the track profile,
+# whose envelope differs; the table is sedan.toml's)
+VEHICLE = REPO / "tables" / "sedan-track.toml"
+
+
 def replay(out: Path, log: Path) -> subprocess.CompletedProcess:
-    return subprocess.run([str(REPLAY), "--vehicle", str(REPO / "tables/sedan.toml"),
+    return subprocess.run([str(REPLAY), "--vehicle", str(VEHICLE),
                            "--table", str(REPO / "build/tables/sedan.bin"),
                            "--traj", str(out / "path.csv"), str(log)],
                           capture_output=True, text=True)
