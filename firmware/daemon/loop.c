@@ -219,8 +219,10 @@ static void run_cycle(daemon_t *d, loop_state_t *ls, int64_t now_ns, uint16_t fo
     const double t_s = (double)(now_ns - ls->first_tick_ns) * 1e-9;
     const float vx = d->cycle.inputs.seen[INPUT_STREAM_SPEED] ? inputs_sample(&d->cycle.inputs)->vx_m_s
                                                               : NAN;
+    const trace_engage_t eng = {(unsigned)out.reason, out.blend, out.envelope_clamp,
+                                out.sent_angle_rad, out.actuator_residual_rad};
     trace_row(&d->trace, t_s, (unsigned)out.state, out.faults, out.core_ran ? &out.result : NULL,
-              vx);
+              vx, &eng);
     log_change(d, ls, &out, now_ns);
     trace_flush(&d->trace, TRACE_FLUSH_ROWS);
 }

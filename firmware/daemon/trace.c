@@ -23,13 +23,13 @@ bool trace_open(trace_t *tr, const char *path)
         return false;
     }
     fputs("time_s,state,faults,delta,delta_ff,e_d,e_d_dot,e_phi,e_phi_dot,k_r,k1,k2,k3,k4,"
-          "index,flags,vx\n",
+          "index,flags,vx,reason,blend,clamp,steer_angle,act_residual\n",
           tr->f);
     return true;
 }
 
 void trace_row(trace_t *tr, double time_s, unsigned state, uint16_t faults,
-               const lat_result_t *result, float vx_m_s)
+               const lat_result_t *result, float vx_m_s, const trace_engage_t *eng)
 {
     if (tr->f == NULL) {
         return;
@@ -46,7 +46,9 @@ void trace_row(trace_t *tr, double time_s, unsigned state, uint16_t faults,
     } else {
         fputs("nan,nan,nan,nan,nan,nan,nan,nan,nan,nan,nan,0,0,", tr->f);
     }
-    fprintf(tr->f, "%.9g\n", (double)vx_m_s);
+    fprintf(tr->f, "%.9g,%u,%.9g,%u,%.9g,%.9g\n", (double)vx_m_s, eng->reason,
+            (double)eng->blend, eng->clamp ? 1u : 0u, (double)eng->steer_angle_rad,
+            (double)eng->act_residual_rad);
     tr->rows_since_flush++;
 }
 

@@ -30,12 +30,21 @@ typedef struct {
 /** Open `path` (NULL: off) and write the header. False with errno set when it cannot. */
 bool trace_open(trace_t *tr, const char *path);
 
+/** The engage and envelope figures of a row (LATCTL_ENGAGE_STATUS and the angle sent). */
+typedef struct {
+    unsigned reason;          /**< INACTIVE_REASON */
+    float blend;              /**< α the core ran with */
+    bool clamp;               /**< the envelope clamped this STEERING_CMD */
+    float steer_angle_rad;    /**< STEER_ANGLE as sent */
+    float act_residual_rad;   /**< the actuator monitor's residual */
+} trace_engage_t;
+
 /**
  * Append one row. `result` NULL when the core did not run; `vx_m_s` may be NAN. Never blocks
  * unless the 256 KiB buffer is full.
  */
 void trace_row(trace_t *tr, double time_s, unsigned state, uint16_t faults,
-               const lat_result_t *result, float vx_m_s);
+               const lat_result_t *result, float vx_m_s, const trace_engage_t *eng);
 
 /** Write buffered rows out when at least `every_rows` rows are waiting (0: always). */
 void trace_flush(trace_t *tr, uint32_t every_rows);
