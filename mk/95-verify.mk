@@ -69,9 +69,11 @@ COVERAGE_VM_SUITES := test-python test-hil test-hil-flash test-replay test-vcan 
 COVERAGE_VM_LOCK := flock /tmp/latctl-vm.lock
 COVERAGE_CFLAGS := $(filter-out -O2,$(CFLAGS)) -O0 --coverage
 COVERAGE_CXXFLAGS := $(CXXFLAGS) --coverage
+# LDLIBS too: a link that takes no CFLAGS (the simulator's shared library) still needs libgcov.
 COVERAGE_MAKE = env PYTHONPATH=$(CURDIR)/$(COVERAGE_TREE)/host_tools/python \
                 VCAN_RUN_CACHE=$${VCAN_RUN_CACHE:-$(CURDIR)/.cache/vcan-vm} $(MAKE) --no-print-directory \
-                -C $(COVERAGE_TREE) CFLAGS='$(COVERAGE_CFLAGS)' CXXFLAGS='$(COVERAGE_CXXFLAGS)'
+                -C $(COVERAGE_TREE) CFLAGS='$(COVERAGE_CFLAGS)' CXXFLAGS='$(COVERAGE_CXXFLAGS)' \
+                LDLIBS='$(LDLIBS) --coverage'
 GCOVR := gcovr
 GCOVR_FLAGS = --root $(CURDIR)/$(COVERAGE_TREE) --filter $(CURDIR)/$(COVERAGE_TREE)/$(VERIFY_FIRMWARE_ROOT)/ \
               --exclude-unreachable-branches --exclude-throw-branches -j 2
