@@ -20,6 +20,7 @@ VERIFY_PORTABLE_DIRS := $(VERIFY_SAFETY_DIRS) firmware/config firmware/flash fir
                         firmware/telemetry
 VERIFY_HOST_DIRS    := firmware/daemon
 VERIFY_FIRMWARE_ROOT := firmware
+VERIFY_COVERAGE_EXCLUDE := firmware/arm  # runs only on the Cortex-M targets (qemu), no gcov there
 VERIFY_GEN_SRC      := $(GEN)/latctl.c
 
 VERIFY_DIR := $(BUILD)/verify
@@ -104,6 +105,7 @@ coverage-run: $(DEPS_STAMP) coverage-tree
 coverage-gate:
 	python3 $(VERIFY_TOOLS)/coverage_gate.py $(COVERAGE_DIR)/coverage.json --root $(COVERAGE_TREE) \
 	    --safety $(VERIFY_SAFETY_DIRS) $(VERIFY_SAFETY_FILES) --firmware $(VERIFY_FIRMWARE_ROOT) \
+	    --exclude $(VERIFY_COVERAGE_EXCLUDE) \
 	    --report $(COVERAGE_DIR)/summary.txt $(if $(filter 0,$(COVERAGE_GATE)),--no-gate)
 
 coverage-report:

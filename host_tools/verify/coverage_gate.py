@@ -92,6 +92,9 @@ def main() -> int:
     ap.add_argument("--root", type=Path, required=True, help="the tree the paths are relative to")
     ap.add_argument("--safety", nargs="+", default=[], help="safety-path folders and files")
     ap.add_argument("--firmware", default="firmware", help="the folder every other gate covers")
+    ap.add_argument("--exclude", nargs="*", default=[],
+                    help="folders or files under --firmware that no gate covers (code that only "
+                         "runs on the target, under qemu, where gcov cannot count)")
     ap.add_argument("--no-gate", action="store_true", help="report only, never fail")
     ap.add_argument("--all-lines", action="store_true", help="list uncovered lines of every file")
     ap.add_argument("--report", type=Path)
@@ -103,6 +106,8 @@ def main() -> int:
     files_seen = []
     for f in data["files"]:
         path = f["file"]
+        if any(path == e or path.startswith(e.rstrip("/") + "/") for e in args.exclude):
+            continue
         g = group_of(path, args.safety, args.firmware)
         if g is None:
             continue
