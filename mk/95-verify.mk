@@ -9,7 +9,8 @@
 #                   host_tools/verify/coverage_gate.py; COVERAGE_GATE=0 reports without failing
 #   coverage-report the HTML report of the last run: build/coverage/html/index.html
 #   mutation        every mutant of the safety-path C files (host_tools/verify/mutate.py)
-#   test-mutation   a seeded sample of them (MUTATION_SAMPLE); fails below 95 % killed
+#   test-mutation   a seeded sample of them (MUTATION_SAMPLE); fails below 95 % killed or on an
+#                   unlisted survivor; MUTATION_GATE=0 reports without failing
 # Reports: build/verify/{misra,tidy}.txt, build/coverage/, build/mutation/.
 #
 # Every folder list of this fragment is in the block below and nowhere else (the scripts take
@@ -144,9 +145,10 @@ MUTATION_DIR := $(BUILD)/mutation
 MUTATION_SAMPLE ?= 40
 MUTATION_SEED ?= 14
 MUTATION_MIN_KILL ?= 95
+MUTATION_GATE ?= 1
 MUTATION_ARGS = --files $(MUTATION_SRC) $(foreach t,$(MUTATION_TESTS),--test '$(subst +, ,$(t))') \
                 --survivors $(MUTATION_SURVIVORS) --out $(MUTATION_DIR) --jobs 2 \
-                --min-kill $(MUTATION_MIN_KILL)
+                --min-kill $(MUTATION_MIN_KILL) $(if $(filter 0,$(MUTATION_GATE)),--no-gate)
 
 .PHONY: mutation test-mutation
 mutation: $(FLASH_VARIANT_TABLE) $(DEPS_STAMP)

@@ -385,6 +385,7 @@ def main() -> int:
     ap.add_argument("--min-kill", type=float, default=95.0)
     ap.add_argument("--timeout-factor", type=float, default=10.0)
     ap.add_argument("--list", action="store_true", help="only list the mutants")
+    ap.add_argument("--no-gate", action="store_true", help="report only, never fail")
     args = ap.parse_args()
 
     tests = [Test.parse(t) for t in args.test]
@@ -486,6 +487,8 @@ def main() -> int:
                                            for m, v, why in results))
     (args.out / "survivors.txt").write_text(
         "".join(f"{m.ident}  REASON ({m.describe()})\n" for m, v, _ in results if v == "survived"))
+    if args.no_gate:
+        return 0
     return 1 if rate < args.min_kill or unlisted or stale else 0
 
 
