@@ -56,6 +56,53 @@ def test_a_drawn_vehicle_file_reads_back_with_the_drawn_values(tmp_path: Path) -
         (base.method, base.ts, base.max_steer, base.engage_speed)
 
 
+def test_the_track_overlay_on_the_sedan_is_the_track_profile(tmp_path: Path) -> None:
+    """The track profile's overlay (its keys that differ from sedan.toml) applied to sedan.toml
+    gives tables/sedan-track.toml key for key; no table key is in it."""
+    import tomllib
+    track = REPO / "tables" / "sedan-track.toml"
+    overlay = vehicles.profile_overlay(track)
+    assert overlay and not overlay.keys() & vehicles.TABLE_KEYS
+    assert {"max_lat_accel", "max_lat_jerk"} <= overlay.keys()
+    made = vehicles.apply_profile(SEDAN, track, tmp_path)
+    assert tomllib.loads(made.read_text()) == tomllib.loads(track.read_text())
+    assert vehicle.load(made) == vehicle.load(track)
+    assert vehicles.apply_profile(SEDAN, track, tmp_path) == made  # named by its content
+
+
+def test_a_profile_changing_a_table_key_is_refused(tmp_path: Path) -> None:
+    for key, value in (("actuator_lag", 0.2), ("r", [0.1, 0.1, 0.3]), ("m", 1500.0)):
+        bad = vehicles.write_variant(REPO / "tables" / "sedan-track.toml",
+                                     tmp_path / f"bad-{key}.toml", {key: value})
+        try:
+            vehicles.profile_overlay(bad)
+        except vehicles.ProfileError as e:
+            assert key in str(e)
+        else:
+            raise AssertionError(f"a profile changing {key} was accepted")
+
+
+def test_a_drawn_car_keeps_its_file_and_table_under_the_track_profile(tmp_path: Path) -> None:
+    """scenario_options on a track-profile scenario: the controller's file is the drawn car's
+    with the profile's envelope (its chassis, EPS and weights, so its own table matches it);
+    the emulated car is the drawn file itself."""
+    d = sweep.draws(1, seed=SAMPLE_SEED)[0]
+    vf = vehicles.write_variant(SEDAN, tmp_path / "car.toml", d.vehicle_values())
+    sc = registry.get("highway-dlc-100")
+    assert sc.vehicle is not None
+    opts = runner.scenario_options(sc, runner.RunOptions(vehicle=vf, table=tmp_path / "t.bin"))
+    assert opts.plant_vehicle == vf and opts.table == tmp_path / "t.bin"
+    ctl, car = vehicle.load(opts.vehicle), vehicle.load(vf)
+    track = vehicle.load(REPO / "tables" / "sedan-track.toml")
+    assert (ctl.chassis, ctl.actuator_delay, ctl.actuator_lag, ctl.max_steer_rate,
+            ctl.r_rows) == (car.chassis, car.actuator_delay, car.actuator_lag,
+                            car.max_steer_rate, car.r_rows)
+    assert (ctl.max_lat_accel, ctl.max_lat_jerk, ctl.engage_max_lat_error) == \
+        (track.max_lat_accel, track.max_lat_jerk, track.engage_max_lat_error)
+    assert runner.scenario_options(registry.get("s-curve"), runner.RunOptions(vehicle=vf)) \
+        .vehicle == vf  # no profile: the run's file as is
+
+
 def test_the_watch_names_what_diverged() -> None:
     from latctl import paths
     from latctl.emulator.bicycle import BicycleState

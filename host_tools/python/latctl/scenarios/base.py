@@ -93,8 +93,9 @@ class Scenario:
     origin: tuple[float, float] = (1200.0, -800.0)  # map position of the path's start, m
     eps: EpsScript | None = None         # the EPS, driver, ENGAGE and pose as reported
                                          # (emulator/eps.py); None: ideal EPS, hands off, ENGAGE=1
-    vehicle: str | None = None           # the controller's vehicle file in tables/ (e.g.
-                                         # "sedan-track.toml"), with its table; None: the run's
+    vehicle: str | None = None           # a profile in tables/ (e.g. "sedan-track.toml"):
+                                         # its keys that differ from sedan.toml (no table key)
+                                         # set in the run's file; None: the run's file as is
 
     def injector(self) -> Callable[[int, float], Injection] | None:
         if not self.faults:

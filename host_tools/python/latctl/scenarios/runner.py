@@ -92,11 +92,14 @@ def plant_config(opts: RunOptions) -> PlantConfig:
 
 def scenario_options(sc: Scenario, opts: RunOptions) -> RunOptions:
     """A scenario with a vehicle profile of its own (Scenario.vehicle, e.g. the track profile
-    sedan-track.toml: the same car and table, a wider safety envelope) gives the controller that
-    file; the emulated car stays the run's."""
+    sedan-track.toml: a wider safety envelope) gives the controller a copy of the run's vehicle
+    file with the profile's overlay (vehicles.apply_profile: the keys the profile changes
+    relative to sedan.toml, never a table key), with the run's own table; the emulated car stays
+    the run's file."""
     if sc.vehicle is None:
         return opts
-    return replace(opts, vehicle=repo_root() / "tables" / sc.vehicle,
+    return replace(opts, vehicle=vehicles.apply_profile(opts.vehicle,
+                                                        repo_root() / "tables" / sc.vehicle),
                    plant_vehicle=opts.plant_vehicle or opts.vehicle)
 
 

@@ -50,10 +50,9 @@ SCENARIOS = ("highway-dlc-100", "highway-dlc-120", "iso-dlc-60", "circle-engage"
 MISMATCH = Mismatch(m=1.2, iz=1.2, extra_delay_s=0.030)
 CASES = {"nominal": Mismatch(), "mismatch": MISMATCH}
 BASE_VEHICLE = repo_root() / "tables" / "sedan.toml"
-# the ISO lane change needs more lateral acceleration and jerk than a road car's envelope
-# allows (tables/sedan.toml: 3.6 m/s², 5 m/s³): it runs with a track profile of the same file
-TRACK_PROFILE: dict[str, float | str] = {"max_lat_accel": 8.0, "max_lat_jerk": 100.0}
-TRACK_SCENARIOS = frozenset({"iso-dlc-60"})
+# a scenario beyond a road car's envelope (Scenario.vehicle, the track profile) gets the
+# profile's keys set in the drawn car's own file, with the car's own table (the runner's
+# scenario_options, vehicles.apply_profile)
 # 8 KiB is the default vehicle's flash budget; a drawn car with up to ⌈80 ms / ts⌉ delay states
 # has up to 13 gains a row and may need more rows: its table is a file, so the sweep allows 32 KiB
 TABLE_MAX_BYTES = 32768
@@ -113,14 +112,13 @@ def run_draw(draw: Draw, cfg: SweepConfig) -> dict[str, object]:
                               "runs": {}}
     if not ok:
         return out
-    track = vehicles.write_variant(vf, d / "vehicle-track.toml", TRACK_PROFILE)
     runs: dict[str, dict[str, object]] = {}
     for case in cfg.cases:
         runs[case] = {}
         for name in cfg.scenarios:
             sc = registry.get(name)
-            opts = runner.RunOptions(vehicle=track if name in TRACK_SCENARIOS else vf,
-                                     table=table, mode="offline", mismatch=CASES[case])
+            opts = runner.RunOptions(vehicle=vf, table=table, mode="offline",
+                                     mismatch=CASES[case])
             try:
                 runs[case][name] = _figures(runner.run_offline(sc, opts))
             except SimError as e:  # the C side refused the file or table
@@ -228,14 +226,25 @@ def plot(doc: dict[str, object], png: Path) -> Path:
     return png
 
 
+def profiles(scenarios: Iterable[str]) -> dict[str, dict[str, object]]:
+    """Each scenario's profile: its file and the overlay set in every drawn car's file."""
+    out: dict[str, dict[str, object]] = {}
+    for name in scenarios:
+        prof = registry.get(name).vehicle
+        if prof is not None:
+            out[name] = {"profile": prof,
+                         "overlay": vehicles.profile_overlay(repo_root() / "tables" / prof)}
+    return out
+
+
 def report(results: list[dict[str, object]], cfg: SweepConfig, seed: int,
            out_dir: Path) -> tuple[dict[str, object], Path]:
     """sweep.json in out_dir; returns (its document, its path)."""
     out_dir.mkdir(parents=True, exist_ok=True)
     doc = {"seed": seed, "ranges": RANGES, "scenarios": list(cfg.scenarios),
            "cases": {c: asdict(CASES[c]) for c in cfg.cases},
-           "base_vehicle": str(cfg.base_vehicle), "track_profile": TRACK_PROFILE,
-           "track_scenarios": sorted(TRACK_SCENARIOS), "summary": summarise(results, cfg),
+           "base_vehicle": str(cfg.base_vehicle), "profiles": profiles(cfg.scenarios),
+           "summary": summarise(results, cfg),
            "results": results}
     path = out_dir / "sweep.json"
     path.write_text(json.dumps(doc, indent=1) + "\n")
