@@ -1,6 +1,6 @@
 """S-curve: left then right bend (R = 40 m at the apexes, sine curvature) at 12 m/s."""
 from .. import paths
-from .base import Criteria, Scenario, constant
+from .base import TRACK_PROFILE, Criteria, Scenario, constant
 
 SCENARIO = Scenario(
     name="s-curve",
@@ -9,4 +9,5 @@ SCENARIO = Scenario(
     speed=constant(12.0),
     duration_s=18.0,
     criteria=Criteria(max_abs_e_d_m=0.10),
+    vehicle=TRACK_PROFILE,  # 3.60 m/s² at the apexes: just beyond ISO 11270's 3.5886
 )
