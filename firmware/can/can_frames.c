@@ -221,11 +221,6 @@ double can_steer_angle_lsb_rad(void)
     return latctl_steering_cmd_steer_angle_decode(1) - latctl_steering_cmd_steer_angle_decode(0);
 }
 
-int32_t can_steer_angle_raw_max(void)
-{
-    return (int32_t)lround(LATCTL_STEERING_CMD_STEER_ANGLE_MAX / can_steer_angle_lsb_rad());
-}
-
 double can_steer_angle_from_raw(int32_t raw)
 {
     return latctl_steering_cmd_steer_angle_decode((int16_t)raw);

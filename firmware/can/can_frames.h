@@ -124,9 +124,6 @@ extern const uint32_t can_latctl_engage_status_frame_id;
 /** STEER_ANGLE's resolution, rad (the DBC factor, read off the generated decode). */
 double can_steer_angle_lsb_rad(void);
 
-/** |raw STEER_ANGLE| the DBC range allows (0.8 rad / 1e-4 rad = 8000). */
-int32_t can_steer_angle_raw_max(void);
-
 /**
  * The raw STEER_ANGLE (units of can_steer_angle_lsb_rad) an angle encodes to: rounded to the
  * nearest step. Returns CAN_FRAME_OUT_OF_RANGE (raw untouched) for a non-finite angle or one
@@ -170,7 +167,7 @@ can_frame_status_t can_frame_encode_steering_cmd(const can_steering_cmd_t *cmd, 
 /**
  * Fill `out` (8 bytes) with STEERING_CMD carrying exactly the raw angle `raw` (what the safety
  * envelope checked), ACTIVE, COUNTER = counter & 15, CHECKSUM. Returns CAN_FRAME_OUT_OF_RANGE
- * (out unchanged) when |raw| > can_steer_angle_raw_max().
+ * (out unchanged) when raw is outside the DBC range (±8000 steps of 1e-4 rad).
  */
 can_frame_status_t can_frame_encode_steering_cmd_raw(int32_t raw, bool active, uint8_t counter,
                                                      uint8_t out[CAN_FRAME_DLC]);
