@@ -52,7 +52,9 @@ double closed_loop_radius(const GainProblem &gp, double vx_m_s, const Eigen::Row
  * kDelayResolution (the unstable end is reported); the stiffness range by a geometric scan
  * (kStiffnessScanSteps per decade) from 1 down to 1/kMaxStiffnessFactor and up to
  * kMaxStiffnessFactor, bisected at the first crossing to kStiffnessResolution. With ρ ≥ 1 at
- * nominal the margins are 0 and [1, 1]. Cost: a few hundred closed_loop_radius calls.
+ * nominal the margins are 0 and [1, 1]. Cost: a few hundred loops; each loop the scans meet is
+ * first tried by power_stable (riccati.hpp), and only one it cannot prove stable gets the
+ * eigenvalue problem (the same ρ ≥ 1 decision).
  */
 Certificate certify(const GainProblem &gp, double vx_m_s, const Eigen::RowVectorXd &k);
 

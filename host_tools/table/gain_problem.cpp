@@ -51,7 +51,9 @@ int gain_count(const GainProblem &gp)
                : LAT_N_STATES;
 }
 
-RiccatiSolution solve_gain(const GainProblem &gp, double vx_m_s)
+namespace {
+
+RiccatiSolution solve_gain_uncached(const GainProblem &gp, double vx_m_s)
 {
     const ContinuousModel c = lateral_model(gp.vehicle, vx_m_s);
     const LqrWeights w = weights_at(gp, vx_m_s);
@@ -73,6 +75,20 @@ RiccatiSolution solve_gain(const GainProblem &gp, double vx_m_s)
     RiccatiSolution bad;
     bad.error = "unknown method";
     return bad;
+}
+
+}  // namespace
+
+RiccatiSolution solve_gain(const GainProblem &gp, double vx_m_s)
+{
+    const auto hit = gp.solved.find(vx_m_s);
+    if (hit != gp.solved.end()) {
+        return hit->second;
+    }
+    RiccatiSolution s = solve_gain_uncached(gp, vx_m_s);
+    s.p.resize(0, 0);
+    gp.solved.emplace(vx_m_s, s);
+    return s;
 }
 
 std::vector<double> geometric_speeds(double v_min, double v_max, int n)

@@ -2,6 +2,7 @@
 // the method, read from a vehicle file, and the LQR gain K(vx) at any speed.
 #pragma once
 
+#include <map>
 #include <vector>
 
 extern "C" {
@@ -24,6 +25,9 @@ struct GainProblem {
     double ts_s;
     double actuator_delay_s, actuator_lag_s;
     double v_min_m_s, v_max_m_s;
+    /** solve_gain's answers by speed (without P): the auto grid, the final check and the rows
+     * ask for the same speeds again. Filled by solve_gain from one thread only. */
+    mutable std::map<double, RiccatiSolution> solved;
 };
 
 /** The file's float32 values widened to double: a table's header alone reproduces its gains. */
@@ -41,6 +45,7 @@ int gain_count(const GainProblem &gp);
  *   dare:          DARE of the ZOH model (Ad, Bd) with diag(q), r (not scaled by ts, as dlqr)
  *   dare-actuator: DARE of the augmented model (actuator_model.hpp) with
  *                  Q_d = diag(q, 0, …)·ts and R_d = r/ts (the sampled Σ eᵀQe·ts + r·(Δu/ts)²·ts)
+ * Memoised in gp.solved (the same speed gives the same answer; `p` is left empty).
  */
 RiccatiSolution solve_gain(const GainProblem &gp, double vx_m_s);
 

@@ -86,7 +86,7 @@ bool segment_passes(const vehicle_file_t &vf, const GainProblem &gp, const Gains
         *solve_failed = true;  // cannot happen unless generator and core disagree on the format
         return false;
     }
-    const InterpolationError e = interpolation_error(gp, t, scale);
+    const InterpolationError e = interpolation_error(gp, t, scale, tolerance);
     *solve_failed = !e.ok;
     return e.ok && e.max_error <= tolerance;
 }
@@ -94,7 +94,7 @@ bool segment_passes(const vehicle_file_t &vf, const GainProblem &gp, const Gains
 }  // namespace
 
 InterpolationError interpolation_error(const GainProblem &gp, const lat_table_t &t,
-                                       const Gains &scale)
+                                       const Gains &scale, double stop_above)
 {
     InterpolationError r;
     auto check = [&](double v_double) {
@@ -114,6 +114,10 @@ InterpolationError interpolation_error(const GainProblem &gp, const lat_table_t 
             r.max_error = e;
             r.at_speed = double(v);
             r.gain = worst;
+        }
+        if (e > stop_above) {
+            r.ok = r.stopped = true;
+            return false;
         }
         return true;
     };

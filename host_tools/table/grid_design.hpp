@@ -2,6 +2,7 @@
 // interpolation on it reproduces the exact gains.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -15,10 +16,13 @@ constexpr int kChecksPerCell = 20;
 /**
  * Worst interpolation error of table `t` (through the core's lat_table_gain_at, float32) against
  * the exact double-precision gains at the check speeds, per gain relative to scale[i] (its
- * largest |value|). `ok` is false, with the speed, when an exact solve fails.
+ * largest |value|). `ok` is false, with the speed, when an exact solve fails. With stop_above
+ * finite the check stops at the first speed whose error exceeds it (`stopped`; max_error is
+ * then that error, a lower bound of the worst): the auto grid only asks "within tolerance?".
  */
 struct InterpolationError {
     bool ok = false;
+    bool stopped = false;   ///< ended at an error above stop_above
     double max_error = 0.0;
     double at_speed = 0.0;
     int gain = 0;           ///< 0-based index of the worst gain
@@ -28,7 +32,7 @@ struct InterpolationError {
 };
 
 InterpolationError interpolation_error(const GainProblem &gp, const lat_table_t &t,
-                                       const Gains &scale);
+                                       const Gains &scale, double stop_above = INFINITY);
 
 /** A grid, or why none could be made. */
 struct GridDesign {

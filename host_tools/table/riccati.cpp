@@ -203,8 +203,13 @@ Mat refine(Mat p, Step step, Residual residual)
     return p;
 }
 
-void finish(RiccatiSolution *s, const Eigen::VectorXcd &closed_loop_eigs, bool discrete)
+// The closed loop's eigenvalue check (skipped, for a discrete loop, when power_stable proves
+// it), then the residual's.
+void finish(RiccatiSolution *s, const Eigen::MatrixXd &closed_loop, bool discrete)
 {
+    const Eigen::VectorXcd closed_loop_eigs =
+        discrete && power_stable(closed_loop, kStableSquarings) ? Eigen::VectorXcd()
+                                                                 : closed_loop.eigenvalues();
     for (Eigen::Index i = 0; i < closed_loop_eigs.size(); i++) {
         const bool stable = discrete ? std::abs(closed_loop_eigs[i]) < 1.0
                                      : closed_loop_eigs[i].real() < 0.0;
@@ -239,12 +244,27 @@ RiccatiSolution refined_solution(bool started, const Mat &p0, const char *no_sta
     s.p = p;
     s.k = gain(p);
     s.relative_residual = residual(p);
-    const Eigen::MatrixXd ac = closed_loop(s.k);
-    finish(&s, ac.eigenvalues(), discrete);
+    finish(&s, closed_loop(s.k), discrete);
     return s;
 }
 
 }  // namespace
+
+bool power_stable(Eigen::MatrixXd a, int max_squarings)
+{
+    constexpr double kProven = 0.5, kGiveUp = 1e4;
+    for (int j = 0; j <= max_squarings; j++) {
+        const double norm = a.cwiseAbs().colwise().sum().maxCoeff();  // induced 1-norm
+        if (norm <= kProven) {
+            return true;
+        }
+        if (!(norm < kGiveUp) || j == max_squarings) {
+            return false;
+        }
+        a = a * a;
+    }
+    return false;
+}
 
 RiccatiSolution solve_care(const ContinuousModel &c, const LqrWeights &w)
 {

@@ -44,6 +44,21 @@ struct RiccatiSolution {
 constexpr double kMaxRelativeResidual = 1e-9;
 
 /**
+ * Stability proven without an eigenvalue problem: true when ‖a^(2^j)‖₁ ≤ 1/2 for some
+ * j ≤ max_squarings (then ρ(a)^(2^j) ≤ ‖a^(2^j)‖₁ ≤ 1/2 < 1). A wrong "stable" needs the
+ * products' rounding to reach 1/2; the squaring gives up once a power's norm reaches 1e4, so it
+ * runs only on powers of modest size. false means "not proven": ρ ≥ 1, or ρ too close to 1 (or
+ * a transient too large) — the caller then decides by the eigenvalues, so the answer is the
+ * eigenvalues' (measured: the tables of sedan.toml and drawn cars are byte-identical).
+ * Cost: at most max_squarings n×n products (a loop with ρ = 1 − 1e-6 is proven at j ≈ 21).
+ */
+bool power_stable(Eigen::MatrixXd a, int max_squarings);
+
+/** The squarings the generator allows power_stable before it solves for the eigenvalues (the
+ * slow loops at low speed, ρ ≈ 1 − 1e-5, need about 20). */
+constexpr int kStableSquarings = 24;
+
+/**
  * CARE of the 4-state model, K = R⁻¹BᵀP. Method: the matrix sign function of the Hamiltonian
  * (Newton iteration with determinant scaling) gives the stable invariant subspace and so P;
  * Newton–Kleinman steps (Lyapunov equations solved exactly through their 16×16 Kronecker form)
