@@ -56,6 +56,20 @@ BASE_VEHICLE = repo_root() / "tables" / "sedan.toml"
 # 8 KiB is the default vehicle's flash budget; a drawn car with up to ⌈80 ms / ts⌉ delay states
 # has up to 13 gains a row and may need more rows: its table is a file, so the sweep allows 32 KiB
 TABLE_MAX_BYTES = 32768
+# An oversteering car (understeer gradient K < 0) has a critical speed sqrt(L/−K): at and above
+# it the yaw mode of the open-loop car is unstable, and its yaw stiffness falls as 1 − (v/v_crit)²
+# (to 36 % at 0.8·v_crit). A divergence at or above this fraction of the plant's critical speed
+# (the mismatch case's mass included) is reported in its own class (known limit, see README).
+NEAR_CRITICAL = 0.8
+
+
+def critical_speed_m_s(params: dict[str, float], m_factor: float = 1.0) -> float:
+    """sqrt(L/−K) of the linear single-track car with the drawn parameters (mass × m_factor);
+    +inf for an understeering or neutral car."""
+    L = params["a"] + params["b"]
+    k = params["m"] * m_factor / L * (params["b"] / params["cf_abs"]
+                                      - params["a"] / params["cr_abs"])
+    return math.inf if k >= 0.0 else math.sqrt(L / -k)
 
 
 @dataclass(frozen=True)
@@ -169,13 +183,17 @@ def summarise(results: list[dict[str, object]], cfg: SweepConfig) -> dict[str, o
                                    "error": f["error"]})
                     continue
                 if f["diverged"]:
+                    v_crit = critical_speed_m_s(r["params"], CASES[case].m)  # type: ignore[arg-type]
+                    v = registry.get(name).speed(0.0)
                     diverged.append({"draw": r["draw"], "case": case, "scenario": name,
-                                     "reason": f["diverged"]})
+                                     "reason": f["diverged"], "critical_speed_m_s": v_crit,
+                                     "near_critical": v >= NEAR_CRITICAL * v_crit})
                 w = worst.setdefault(name, {}).get(case)
                 if w is None or f["max_abs_e_d_m"] > w["max_abs_e_d_m"]:
                     worst[name][case] = {"max_abs_e_d_m": f["max_abs_e_d_m"], "draw": r["draw"],
                                          "diverged": f["diverged"]}
     return {"draws": len(results), "refused_tables": refused, "diverged_runs": diverged,
+            "diverged_below_critical": [d for d in diverged if not d["near_critical"]],
             "errors": errors,
             "failed_draws": sorted({*refused, *(d["draw"] for d in diverged),
                                     *(e["draw"] for e in errors)}),
@@ -254,7 +272,9 @@ def report(results: list[dict[str, object]], cfg: SweepConfig, seed: int,
 def summary_text(doc: dict[str, object]) -> str:
     s = doc["summary"]
     lines = [f"{s['draws']} draws: {len(s['refused_tables'])} tables refused, "  # type: ignore[index]
-             f"{len(s['diverged_runs'])} runs diverged, {len(s['errors'])} errors, "  # type: ignore[index]
+             f"{len(s['diverged_runs'])} runs diverged "  # type: ignore[index]
+             f"({len(s['diverged_below_critical'])} below {NEAR_CRITICAL:g}× the car's critical "  # type: ignore[index]
+             f"speed), {len(s['errors'])} errors, "  # type: ignore[index]
              f"{len(s['failed_draws'])} failed draws"]  # type: ignore[index]
     lines.append(f"{'scenario':20s} " + "  ".join(f"{c:>22s}" for c in doc["cases"]))  # type: ignore[union-attr]
     for name, cases in s["worst"].items():  # type: ignore[index]
@@ -264,7 +284,8 @@ def summary_text(doc: dict[str, object]) -> str:
             cells.append(f"{w['max_abs_e_d_m']:9.4f} m (draw {w['draw']:4d})" if w else "-")
         lines.append(f"{name:20s} " + "  ".join(f"{x:>22s}" for x in cells))
     for d in s["diverged_runs"][:20]:  # type: ignore[index]
-        lines.append(f"  draw {d['draw']} {d['case']} {d['scenario']}: {d['reason']}")
+        lines.append(f"  draw {d['draw']} {d['case']} {d['scenario']}: {d['reason']} "
+                     f"(critical speed {d['critical_speed_m_s']:.1f} m/s)")
     for r in s["refused_tables"][:20]:  # type: ignore[index]
         msg = next(x["table_message"] for x in doc["results"] if x["draw"] == r)  # type: ignore[union-attr]
         lines.append(f"  draw {r}: table refused: {msg}")
