@@ -49,7 +49,10 @@ def hil_results() -> Path:
     for old in OUT.glob("*.json"):
         old.unlink()
     names = DRIVING + [f"{n}:realtime" for n in REALTIME_DRIVING] + FAULTS + INTEGRATION
-    proc = subprocess.run([str(VCAN_RUN), "--timeout", str(VM_TIMEOUT_S), "--",
+    # this checkout's package first, whatever tree the venv's editable install points at (a
+    # second clone sharing the venv re-points it: the run would test that tree)
+    proc = subprocess.run([str(VCAN_RUN), "--timeout", str(VM_TIMEOUT_S), "--", "env",
+                           f"PYTHONPATH={REPO / 'host_tools' / 'python'}",
                            str(SCENARIO_CLI), "run", *names, "--realtime-hz", str(REALTIME_HZ),
                            "--no-plot", "--out", str(OUT)],
                           cwd=REPO, capture_output=True, text=True, timeout=VM_TIMEOUT_S + 120)
