@@ -3,13 +3,16 @@
 
 For each scenario named on the command line, the harness's runner drives latctld (frame
 trigger) and records the bus (NAME.can.log, candump format); this script adds NAME.path.csv, the
-published trajectory at full double precision (as tests/hil/replay_session.py does), and
-manifest.json: per scenario the vehicle file latctld ran with, whether the run passed.
+published trajectory at full double precision (as tests/hil/replay_session.py does),
+NAME.vehicle.toml, a copy of the vehicle file latctld ran with (a scenario's profile is an
+overlay written to a temporary file), and manifest.json: per scenario that copy, whether the run
+passed.
 
     vcan-run -- .venv/bin/python tests/mcu/record_session.py OUT_DIR NAME...
 """
 import json
 import os
+import shutil
 import sys
 from pathlib import Path
 
@@ -30,7 +33,9 @@ def main() -> int:
                 f.write(",".join(repr(float(v)) for v in row) + "\n")
         opts = runner.scenario_options(sc, runner.RunOptions(mode="lockstep"))
         res = runner.run_can(sc, runner.RunOptions(mode="lockstep"), out)
-        manifest[name] = {"vehicle": str(opts.vehicle), "passed": res.passed,
+        vehicle_copy = out / f"{name}.vehicle.toml"
+        shutil.copyfile(opts.vehicle, vehicle_copy)
+        manifest[name] = {"vehicle": str(vehicle_copy), "passed": res.passed,
                           "failures": res.failures}
         print(f"{name}: passed={res.passed} failures={res.failures}", flush=True)
     (out / "manifest.json").write_text(json.dumps(manifest, indent=1))
