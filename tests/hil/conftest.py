@@ -71,9 +71,11 @@ def load_result(out: Path, name: str) -> dict:
     return json.loads(path.read_text())
 
 
-# the first three draws of `make sweep` (seed 1), in the sweep's mismatch case
+# three draws of `make sweep` (seed 1), in the sweep's mismatch case: understeering ones (draws 1
+# and 2 oversteer with critical speeds of 16–17 m/s and diverge at 100 km/h, the sweep's known
+# limit; a divergence would still be compared, but this test wants converging runs to match)
 VCAN_DRAW_SEED = 1
-VCAN_DRAWS = (0, 1, 2)
+VCAN_DRAWS = (0, 4, 8)
 VCAN_DRAW_SCENARIO = "highway-dlc-100"
 DRAWS_OUT = OUT / "draws"
 
