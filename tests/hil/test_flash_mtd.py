@@ -215,7 +215,7 @@ def test_refusals_leave_the_partition_untouched(tmp_path: Path):
     (tmp_path / "broken.bin").write_bytes(bytes(broken))
     r = run_flash("write", MTD, tmp_path / "broken.bin")
     assert r.returncode == 2 and "CRC mismatch" in r.stderr
-    other = vehicle_variant(VEHICLE, "r", tmp_path / "other.toml")
+    other = vehicle_variant(VEHICLE, "actuator_lag", tmp_path / "other.toml")
     r = run_flash("write", MTD, TABLE, "--vehicle", other)
     assert r.returncode == 2 and "was not solved for" in r.stderr
     assert dump(tmp_path) == before
