@@ -99,8 +99,8 @@ def test_a_drawn_car_keeps_its_file_and_table_under_the_track_profile(tmp_path: 
                             car.max_steer_rate, car.r_rows)
     assert (ctl.max_lat_accel, ctl.max_lat_jerk, ctl.engage_max_lat_error) == \
         (track.max_lat_accel, track.max_lat_jerk, track.engage_max_lat_error)
-    assert runner.scenario_options(registry.get("s-curve"), runner.RunOptions(vehicle=vf)) \
-        .vehicle == vf  # no profile: the run's file as is
+    street = registry.get("highway-lc-iso-100")  # no profile: the run's file as is
+    assert runner.scenario_options(street, runner.RunOptions(vehicle=vf)).vehicle == vf
 
 
 def test_the_watch_names_what_diverged() -> None:
