@@ -75,7 +75,7 @@ ARM_CC := arm-none-eabi-gcc
 ARM_NM := arm-none-eabi-nm
 CORE_ARM_FLAGS := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
 CORE_ARM_OBJ := $(patsubst firmware/core/%.c,$(OBJ)/arm/core/%.o,$(CORE_SRC))
-CORE_ARM_ALLOWED := memcpy memmove memset memcmp sqrtf fabsf roundf fmaxf fminf __aeabi_l2f
+CORE_ARM_ALLOWED := memcpy memmove memset memcmp sqrtf fabsf roundf fmodf fmaxf fminf __aeabi_l2f
 
 $(OBJ)/arm/core/%.o: firmware/core/%.c $(wildcard firmware/core/*.h)
 	@mkdir -p $(@D)
