@@ -94,7 +94,7 @@ void cycle_run(cycle_t *c, int64_t now_ns, const lat_traj_t *traj, uint16_t loop
     bits |= engage_update(&c->engage, &ei, now_ns);
 
     out->core_ran = c->table != NULL && traj != NULL && (timeouts & CORE_TIMEOUTS) == 0;
-    out->blend = engage_blend(&c->engage, now_ns);
+    out->blend = engage_blend_factor(&c->engage, now_ns);
     if (out->core_ran) {
         if (!was_active) {
             /* not steering: the core starts from where the wheel is, so the first active

@@ -64,7 +64,7 @@ bool engage_allowed(const engage_t *e, const engage_inputs_t *in, bool was_activ
            (was_active || errors_small(e, in));
 }
 
-float engage_blend(const engage_t *e, int64_t now_ns)
+float engage_blend_factor(const engage_t *e, int64_t now_ns)
 {
     if (!e->active) {
         return 0.0f; /* if this cycle engages, its first command carries no error feedback */

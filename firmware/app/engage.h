@@ -10,7 +10,7 @@
  *   engage_allowed    ENGAGE = 1, EPS_STATE READY or ACTIVE, no driver override, and — only to
  *                     begin steering, never to stop — |e_d| ≤ engage_max_lat_error and
  *                     |e_φ| ≤ engage_max_heading_error
- *   engage_blend      α for this cycle's core run: 0 until ACTIVE, then ramping to 1 over
+ *   engage_blend_factor α for this cycle's core run: 0 until ACTIVE, then ramping to 1 over
  *                     engage_blend_time (the first ACTIVE cycle runs with α = 0)
  * and after it:
  *   engage_note_state the state the machine chose (ACTIVE starts the blend ramp)
@@ -76,7 +76,7 @@ bool engage_allowed(const engage_t *e, const engage_inputs_t *in, bool was_activ
 bool engage_overridden(const engage_t *e);
 
 /** α ∈ [0, 1] for the core run of the cycle at now_ns. */
-float engage_blend(const engage_t *e, int64_t now_ns);
+float engage_blend_factor(const engage_t *e, int64_t now_ns);
 
 /** The state the machine chose this cycle. */
 void engage_note_state(engage_t *e, can_latctl_state_t state, int64_t now_ns);
