@@ -129,7 +129,8 @@ HELP_LINES += test-coverage:gcov-build-of-the-tree,-unit+Python+VM-suites,-per-f
               coverage-report:HTML-coverage-report-in-build/coverage/html
 
 # ---- mutation testing (host_tools/verify/mutate.py) ---------------------------------------------
-# Every safety-path C file is mutated; each mutant is rebuilt into build/mutation/ (a copy of the
+# Every safety-path C file is mutated (the app tests read build/tables/sedan.bin, hence the
+# prerequisite); each mutant is rebuilt into build/mutation/ (a copy of the
 # file, never the tracked one) into the cmocka programs below that depend on it, which run until
 # one fails. MUTATION_TESTS: each entry is one program with its arguments (spaces as `+`), or
 # VAR=PROGRAM+COMMAND+ARGS: COMMAND (pytest, say) runs with VAR naming the mutant's PROGRAM, for
@@ -152,13 +153,13 @@ MUTATION_ARGS = $(foreach t,$(MUTATION_TESTS),--test '$(subst +, ,$(t))') \
                 --min-kill $(MUTATION_MIN_KILL) $(if $(filter 0,$(MUTATION_GATE)),--no-gate)
 
 .PHONY: mutation test-mutation
-mutation: $(FLASH_VARIANT_TABLE) $(DEPS_STAMP)
+mutation: $(FLASH_VARIANT_TABLE) $(BUILD)/tables/sedan.bin $(DEPS_STAMP)
 	nice -n 10 python3 $(VERIFY_TOOLS)/mutate.py --files $(MUTATION_SRC) $(MUTATION_ARGS)
 
 # make test's sample is drawn from the files that already meet the gate (the others' kill rates
 # and open gaps: tests/verify/README.md); `make mutation` judges every safety-path file
 MUTATION_GATED_SRC ?= firmware/flash/flash_slots.c
-test-mutation: $(FLASH_VARIANT_TABLE) $(DEPS_STAMP)
+test-mutation: $(FLASH_VARIANT_TABLE) $(BUILD)/tables/sedan.bin $(DEPS_STAMP)
 	nice -n 10 python3 $(VERIFY_TOOLS)/mutate.py --files $(MUTATION_GATED_SRC) $(MUTATION_ARGS) \
 	    --sample $(MUTATION_SAMPLE) --seed $(MUTATION_SEED)
 
