@@ -26,6 +26,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .shm_name import TrajShmError, shm_path, unlink  # noqa: F401 (this module's API too)
+
 MAGIC = b"LTRJ"
 VERSION = 1
 HEADER_BYTES = 64
@@ -37,18 +39,6 @@ _OFF_SEQ = 16
 _IDENT = struct.Struct("<4sHHII")  # magic, version, header_bytes, capacity, reserved0
 _BODY = struct.Struct("<IIqii")    # count, reserved1, publish_time_ns, origin_x_mm, origin_y_mm
 _OFF_BODY = 24
-
-
-class TrajShmError(RuntimeError):
-    """The object is missing, too small, or not a v1 trajectory object."""
-
-
-def shm_path(name: str) -> str:
-    """/dev/shm path of a POSIX shm name ("/latctl_traj" or "latctl_traj")."""
-    base = name.lstrip("/")
-    if not base or "/" in base:
-        raise TrajShmError(f"bad shm name {name!r}: one path component, e.g. /latctl_traj")
-    return os.path.join("/dev/shm", base)
 
 
 def to_local(xy_map: np.ndarray) -> tuple[int, int, np.ndarray]:
@@ -259,10 +249,3 @@ class TrajShmReader(_Closable):
     def close(self) -> None:
         self._m.close()
 
-
-def unlink(name: str) -> None:
-    """Remove the object (shm_unlink); missing is not an error."""
-    try:
-        os.unlink(shm_path(name))
-    except FileNotFoundError:
-        pass

@@ -20,17 +20,14 @@ import can
 import cantools
 
 from ..can_checksum import frame_checksum
+from ..harness.bus import open_bus, rx_filters
+from ..tree import repo_root
 from .sensors import Measurement
 
 INPUTS = ("VEHICLE_SPEED", "YAW_RATE", "STEERING_STATUS", "ADAS_REQUEST", "POSE_XY",
           "POSE_HEADING")
 OUTPUTS = ("STEERING_CMD", "LATCTL_STATUS", "LATCTL_ENGAGE_STATUS")
 ROAD_WHEEL_ANGLE_MAX_RAD = 0.8  # the DBC range of STEERING_STATUS.ROAD_WHEEL_ANGLE
-
-
-def repo_root() -> Path:
-    """The source tree this package is installed from (an editable install)."""
-    return Path(__file__).resolve().parents[4]
 
 
 def default_dbc() -> Path:
@@ -103,19 +100,25 @@ class FrameCodec:
         return msg.name, sig, self.crc(msg, data) == data[self._checksum_byte(msg)]
 
 
+def output_ids(codec: FrameCodec) -> list[int]:
+    """The frame IDs of latctld's outputs, the ones the vehicle's socket receives."""
+    return [codec.by_name[n].frame_id for n in OUTPUTS]
+
+
 class VehicleBus:
     """The vehicle's end of the bus: sends samples, collects latctld's replies."""
 
     def __init__(self, channel: str = "vcan0", dbc: str | Path | None = None,
-                 bus: can.BusABC | None = None) -> None:
-        """SocketCAN on `channel`, or the given `bus` (e.g. latctl.emulator.c_cycle.SimBus)."""
-        self.codec = FrameCodec(dbc)
-        filters = [{"can_id": self.codec.by_name[n].frame_id, "can_mask": 0x7FF,
-                    "extended": False} for n in OUTPUTS]
+                 bus: can.BusABC | None = None, codec: FrameCodec | None = None) -> None:
+        """SocketCAN on `channel`, or the given `bus` (latctl.emulator.c_cycle.SimBus, or the
+        socket a latctl.harness.LatctldOnVcan owns and shuts down); `codec`: one already
+        loaded (else the DBC is read)."""
+        self.codec = codec or FrameCodec(dbc)
+        ids = output_ids(self.codec)
         if bus is None:
-            bus = can.Bus(interface="socketcan", channel=channel, can_filters=filters)
+            bus = open_bus(channel, ids)
         else:
-            bus.set_filters(filters)
+            bus.set_filters(rx_filters(ids))
         self.bus = bus
         self._tx_counter = {n: 0 for n in INPUTS}
         self._rx_counter: dict[str, int] = {}

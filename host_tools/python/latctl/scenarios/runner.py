@@ -10,7 +10,6 @@ import math
 import os
 import shutil
 import signal
-import subprocess
 import tempfile
 import time
 from collections.abc import Callable
@@ -19,14 +18,16 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import traj_shm, vehicle
+from .. import vehicle
 from ..emulator.actuator import ActuatorParams
 from ..emulator.bicycle import BicycleParams, BicycleState, steady_turn
-from ..emulator.canio import NO_INJECTION, Injection, Reply, VehicleBus, repo_root
+from ..emulator.canio import (NO_INJECTION, FrameCodec, Injection, Reply, VehicleBus,
+                              output_ids, repo_root)
 from ..emulator.eps import EpsPlant
 from ..emulator.drive import COLUMNS, CanController, Recording, run_lockstep, run_realtime
 from ..emulator.plant import Mismatch, Plant, PlantConfig
 from ..emulator.sensors import SensorNoise
+from ..harness import DaemonError, LatctldOnVcan, LatctldProcess
 from ..paths import Path2D
 from . import faultcheck, metrics, trajfaults, vehicles
 from .base import RunContext, Scenario
@@ -225,13 +226,8 @@ def plot_outputs(json_path: Path) -> Path:
 
 
 SCRATCH = Path("/dev/shm")
-CANDUMP_START_S = 0.2  # candump binds its socket before latctld starts, and drains at the end
 HEARTBEAT_S = 0.2   # republish the trajectory every 200 ms (latctld's stale age is 1 s)
 WARMUP_TIMEOUT_S = 30.0
-
-
-class DaemonError(RuntimeError):
-    """latctld did not start, died, or did not answer."""
 
 
 def corrupt_table_copy(table: Path, out_dir: Path) -> Path:
@@ -270,12 +266,12 @@ def _read_csv_columns(path: Path) -> dict[str, np.ndarray]:
 
 def run_can(sc: Scenario, opts: RunOptions, work_dir: Path,
             progress: Callable[[int, int], None] | None = None) -> RunResult:
-    """Publish the path, start latctld on opts.can, drive the emulator against it, stop it."""
+    """Publish the path, start latctld on opts.can, drive the emulator against it, stop it
+    (latctl.harness.LatctldOnVcan owns the trajectory, the socket, candump and the daemon)."""
     realtime = opts.mode == "realtime"
     opts = scenario_options(sc, opts)
     path, init = prepare(sc)
     work_dir.mkdir(parents=True, exist_ok=True)
-    traj_name = f"/latctl_hil_{os.getpid()}"
     stem = result_stem(sc, opts.mode)
     # latctld's trace and log go to a tmpfs while it runs: in the VM work_dir is the host's
     # disk over 9p, and a flush there can stall the daemon's loop for tens of milliseconds
@@ -288,42 +284,37 @@ def run_can(sc: Scenario, opts: RunOptions, work_dir: Path,
         else (opts.vehicle, opts.table)
     if sc.daemon_table == "corrupt":
         table = corrupt_table_copy(table, work_dir)
-    writer = traj_shm.TrajShmWriter(traj_name, capacity=len(path) + 16)
-    writer.publish(path.as_array())
-    cmd = [str(opts.latctld), "--can", opts.can, "--vehicle", str(vehicle_file),
-           "--table", str(table), "--traj", traj_name,
-           "--trigger", "timer" if realtime else "frame", "--trace", str(trace)]
-    if realtime:
-        cmd += ["--rate", f"{hz:g}"]
     # Every run leaves its LCM telemetry log (latctld --lcm, file provider: no network) and a
     # CAN log of the bus (candump's log format: canplayer, cantools and latctl-replay read it).
     lcm_log = scratch / f"{stem}.lcmlog"
     can_log = scratch / f"{stem}.can.log"
-    cmd += ["--lcm", f"file://{lcm_log}?mode=w"]
     log_path = scratch / f"{stem}.latctld.log"
-    notes: dict[str, object] = {"latctld": " ".join(cmd)}
-    extra: list[str] = []
-    with log_path.open("w") as log, can_log.open("w") as can_out, VehicleBus(opts.can) as bus:
+    codec = FrameCodec()
+    on_vcan = LatctldOnVcan(
+        opts.can, log=log_path, latctld=opts.latctld, traj=f"/latctl_hil_{os.getpid()}",
+        points=path.as_array(), capacity=len(path) + 16, rx_ids=output_ids(codec),
         # only the DBC's frames: a bus-load test's flood of foreign IDs stays out of the log
-        ids = ",".join(f"{fid:03X}:7FF" for fid in sorted(bus.codec.by_id))
-        candump = subprocess.Popen(["candump", "-L", f"{opts.can},{ids}"], stdout=can_out,
-                                   stderr=subprocess.DEVNULL)
-        time.sleep(CANDUMP_START_S)
-        t_start = time.monotonic()
-        daemon = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT)
-        try:
+        can_log=can_log, can_log_ids=codec.by_id, wait_start=False,
+        vehicle=vehicle_file, table=table, trigger="timer" if realtime else "frame",
+        trace=trace, rate_hz=hz if realtime else None, lcm=f"file://{lcm_log}?mode=w")
+    notes: dict[str, object] = {"latctld": " ".join([str(opts.latctld), *on_vcan.args])}
+    extra: list[str] = []
+    try:
+        with on_vcan:
+            daemon, traj = on_vcan.daemon, on_vcan.traj
+            bus = VehicleBus(bus=on_vcan.bus, codec=codec)
             heartbeat = {"on": True}
             ctx = RunContext(
-                traj_name=traj_name, map_points=path.as_array(),
-                publish=lambda: writer.publish(path.as_array()),
-                kill_writer_mid_write=lambda: trajfaults.kill_writer_mid_write(traj_name),
+                traj_name=traj.name, map_points=path.as_array(),
+                publish=lambda: traj.publish(path.as_array()),
+                kill_writer_mid_write=lambda: trajfaults.kill_writer_mid_write(traj.name),
                 stop_heartbeat=lambda: heartbeat.update(on=False),
                 resume_heartbeat=lambda: heartbeat.update(on=True))
             plant = make_plant(sc, opts, init)
             try:
-                warm = _warm_up(bus, plant, daemon, realtime, log_path)
+                warm = _warm_up(bus, plant, daemon, realtime)
             except DaemonError:
-                if sc.refusal_exit_status is None or daemon.poll() is None:
+                if sc.refusal_exit_status is None or daemon.running():
                     raise
                 return _refused(sc, opts.mode, path, daemon.returncode, log_path, table, bus)
             notes["warmup_answers"] = warm
@@ -335,7 +326,7 @@ def run_can(sc: Scenario, opts: RunOptions, work_dir: Path,
                 if sc.event is not None:
                     sc.event(ctx, k)
                 if heartbeat["on"] and k % heartbeat_cycles == 0:  # k = 0: fresh at the start
-                    writer.touch()
+                    traj.touch()
                 return user_inj(k, t) if user_inj else NO_INJECTION
 
             t_run = time.monotonic()
@@ -350,36 +341,26 @@ def run_can(sc: Scenario, opts: RunOptions, work_dir: Path,
             notes["wall_s"] = round(time.monotonic() - t_run, 2)
             if realtime:
                 notes["late_ticks"] = rec.late_ticks
-            if daemon.poll() is not None:
-                raise DaemonError(f"latctld exited with {daemon.returncode} during the run "
-                                  f"(log: {log_path})")
+            daemon.check_running("during the run")
             daemon.send_signal(signal.SIGTERM)
             final = _final_frame(bus)
-            rc = daemon.wait(timeout=10)
+            rc = daemon.wait(timeout_s=10)
             notes["latctld_exit"] = rc
             if rc != 0:
                 extra.append(f"latctld exit status {rc} after SIGTERM (expected 0)")
             if final is None or int(final.signals["ACTIVE"]) != 0:
                 extra.append("no final STEERING_CMD with ACTIVE=0 after SIGTERM")
-        finally:
-            if daemon.poll() is None:
-                daemon.kill()
-                daemon.wait()
-            time.sleep(CANDUMP_START_S)  # the last frames reach the log
-            candump.terminate()
-            candump.wait()
-            writer.close()
-            traj_shm.unlink(traj_name)
-            for f in (trace, log_path, lcm_log, can_log):
-                if f.exists():
-                    shutil.move(str(f), str(work_dir / f.name))
-            shutil.rmtree(scratch, ignore_errors=True)
+    finally:
+        for f in (trace, log_path, lcm_log, can_log):
+            if f.exists():
+                shutil.move(str(f), str(work_dir / f.name))
+        shutil.rmtree(scratch, ignore_errors=True)
     data = rec.array()
     # δ_f for the plots comes from latctld's telemetry. Frame mode: record i is the daemon's
     # i-th closed sample, the warm-up ones first; timer mode: records are one period apart
     # from the daemon's start.
     ff = _lcm_delta_ff(work_dir / lcm_log.name)
-    skip = warm if not realtime else int(round((t_run - t_start) / dt_s))
+    skip = warm if not realtime else int(round((t_run - daemon.started_at) / dt_s))
     delta_ff = ff[skip:skip + len(data["t"])] if len(ff) else None
     extra += faultcheck.check(sc, data, rec.commands, vehicle.load(opts.vehicle).max_steer_rate,
                               notes, dt_s)
@@ -406,28 +387,15 @@ def _refused(sc: Scenario, mode: str, path: Path2D, rc: int, log_path: Path, tab
                   {"latctld_exit": rc, "latctld_message": message.splitlines()[-1:]})
 
 
-def _wait_listening(daemon: subprocess.Popen, log_path: Path, deadline: float) -> None:
-    """Until latctld prints its start line, which it does once its CAN socket is bound: a sample
-    sent before could be heard in part (a lock-step run would then not be reproducible)."""
-    while time.monotonic() < deadline:
-        if daemon.poll() is not None:
-            raise DaemonError(f"latctld exited with {daemon.returncode} at start")
-        if " trigger" in log_path.read_text(errors="replace"):
-            return
-        time.sleep(0.02)
-    raise DaemonError(f"latctld did not start within {WARMUP_TIMEOUT_S:g} s")
-
-
-def _warm_up(bus: VehicleBus, plant: Plant, daemon: subprocess.Popen, realtime: bool,
-             log_path: Path) -> int:
-    """Once latctld listens: frame mode, offer the start sample every 0.1 s (the vehicle does
-    not move) and count the answered ones; timer mode, wait for its first LATCTL_STATUS."""
+def _warm_up(bus: VehicleBus, plant: Plant, daemon: LatctldProcess, realtime: bool) -> int:
+    """Once latctld listens (its start line): frame mode, offer the start sample every 0.1 s
+    (the vehicle does not move) and count the answered ones; timer mode, wait for its first
+    LATCTL_STATUS."""
     deadline = time.monotonic() + WARMUP_TIMEOUT_S
-    _wait_listening(daemon, log_path, deadline)
+    daemon.wait_started(WARMUP_TIMEOUT_S)
     answered = 0
     while time.monotonic() < deadline:
-        if daemon.poll() is not None:
-            raise DaemonError(f"latctld exited with {daemon.returncode} at start")
+        daemon.check_running("at start")
         if realtime:
             r = bus.receive(0.1)
             if r is not None and r.name == "LATCTL_STATUS":
@@ -440,7 +408,7 @@ def _warm_up(bus: VehicleBus, plant: Plant, daemon: subprocess.Popen, realtime: 
             while bus.receive(0.05) is not None:  # its companion frame
                 pass
             return answered
-    raise DaemonError(f"latctld did not answer within {WARMUP_TIMEOUT_S:g} s")
+    raise daemon.failure(f"latctld did not answer within {WARMUP_TIMEOUT_S:g} s")
 
 
 def _final_frame(bus: VehicleBus, timeout_s: float = 5.0) -> Reply | None:
