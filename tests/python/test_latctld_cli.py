@@ -257,18 +257,19 @@ def session(tmp_path_factory):
     corrupt = bytearray(TABLE.read_bytes())
     corrupt[len(corrupt) // 2] ^= 0x01
     (tmp / "corrupt.bin").write_bytes(bytes(corrupt))
-    plan = {"shm_name": name, "shm_file": str(tmp / "traj.shm"),
+    plan = {"latctld": str(LATCTLD), "shm_name": name, "shm_file": str(tmp / "traj.shm"),
             "samples": [sample_frames(k) for k in range(SAMPLES)],
-            "timer_cmd": [str(LATCTLD), "--no-rt", "--traj", "/latctl_absent"], "timer_s": 1.5,
+            "timer": {"extra": ["--no-rt"], "traj": "/latctl_absent"}, "timer_s": 1.5,
+            "session": {"extra": ["--no-rt"], "trigger": "frame", "table": str(table),
+                        "engage_hold_ms": 500, "traj_stale_ms": 0, "trace": str(trace)},
             "table": str(table), "hup_at": list(HUP_AT),
             "hup_files": [str(tmp / "corrupt.bin"), str(tmp / "good.bin")],
             "echo_steering": True}
     (tmp / "plan.json").write_text(json.dumps(plan))
-    cmd = [str(VCAN_RUN), "--timeout", "400", "--",
-           str(ROOT / ".venv" / "bin" / "python"), str(SESSION), str(tmp / "plan.json"),
-           str(tmp / "out.json"), str(LATCTLD), "--no-rt", "--trigger", "frame",
-           "--table", str(table),
-           "--engage-hold-ms", "500", "--traj-stale-ms", "0", "--trace", str(trace)]
+    # this checkout's package first, whatever tree the venv's editable install points at
+    cmd = [str(VCAN_RUN), "--timeout", "400", "--", "env",
+           f"PYTHONPATH={ROOT / 'host_tools' / 'python'}", str(ROOT / ".venv" / "bin" / "python"),
+           str(SESSION), str(tmp / "plan.json"), str(tmp / "out.json")]
     r = subprocess.run(cmd, capture_output=True, text=True, timeout=500, cwd=ROOT)
     assert r.returncode == 0, r.stdout + r.stderr
     out = json.loads((tmp / "out.json").read_text())
