@@ -218,9 +218,11 @@ uint32_t lat_cycle_run(lat_ctx_t *ctx, const lat_vehicle_t *veh, const lat_table
         out->delta_unlimited_rad = lat_output_command(out->k, out->e, out->delta_ff_rad);
     }
 
-    /* a trajectory point with NaN (the view is validated once, not per cycle) ends up here */
-    if (!all_finite(out->e, LAT_N_STATES) || !isfinite(out->delta_unlimited_rad) ||
-        !isfinite(dt_s) || !(dt_s > 0.0f) || measured_bad || (augmented && isnan(ctx->blend))) {
+    /* a trajectory point with NaN (the view is validated once, not per cycle) ends up here;
+     * a NaN blend is named before the command it makes NaN */
+    if (!all_finite(out->e, LAT_N_STATES) || (augmented && isnan(ctx->blend)) ||
+        !isfinite(out->delta_unlimited_rad) || !isfinite(dt_s) || !(dt_s > 0.0f) ||
+        measured_bad) {
         flags |= LAT_FLAG_BAD_INPUT;
     }
     if (state->vx_m_s < 0.0f) {

@@ -29,6 +29,9 @@ int run_feedforward_tests(void);
 int run_output_tests(void);
 int run_cycle_tests(void);
 int run_cycle_actuator_tests(void);
+int run_actuator_tests(void);
+int run_vehicle_tests(void);
+int run_target_tests(void);
 
 /** Fail the test unless |actual − expected| ≤ tol (compared in double). */
 #define assert_near(actual, expected, tol)                                                     \
@@ -77,6 +80,15 @@ size_t test_table_build(uint32_t *buf, size_t cap_bytes, const test_segment_t *s
 size_t test_table_build_method(uint32_t *buf, size_t cap_bytes, const test_segment_t *segs,
                                unsigned n_segs, lat_method_t method, double delay_s,
                                test_gain_fn gain);
+
+/**
+ * The same with n_delay and n_gains as given (the header's layout follows them, so a table
+ * whose counts disagree with its method still has a consistent size): for the checks of
+ * those counts.
+ */
+size_t test_table_build_layout(uint32_t *buf, size_t cap_bytes, const test_segment_t *segs,
+                               unsigned n_segs, lat_method_t method, double delay_s,
+                               uint32_t n_delay, uint32_t n_gains, test_gain_fn gain);
 
 /** Recompute the trailing CRC (zlib) after a deliberate edit of a table image. */
 void test_table_reseal(uint8_t *bytes, size_t len);

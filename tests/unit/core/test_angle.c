@@ -42,12 +42,39 @@ static void random_angles_land_in_range(void **state)
     }
 }
 
+/* Near the odd multiples of π the reduction lands on the range's edge and its final
+ * correction decides the side (0x1.2d97c8p+3f, just above 3π, reduces to ≤ −π_f first;
+ * −25135.8828125f to > π_f): every float within 40 ulps of (2k+1)π is in range and a whole
+ * number of turns away (in double). |k| ≤ 4090 keeps the angles below 4096 turns, where the
+ * reduction is exact to float rounding. */
+static void odd_multiples_of_pi_land_in_range(void **state)
+{
+    (void)state;
+    for (int k = -4090; k <= 4090; k++) {
+        float a = (float)((2.0 * k + 1.0) * M_PI);
+        for (int s = 0; s < 40; s++) {
+            a = nextafterf(a, -INFINITY);
+        }
+        for (int s = 0; s < 80; s++, a = nextafterf(a, INFINITY)) {
+            const float w = lat_angle_wrap(a);
+            if (!(w > -LAT_PI_F && w <= LAT_PI_F)) {
+                fail_msg("wrap(%.9g) = %.9g", (double)a, (double)w);
+            }
+            const double removed = (double)a - (double)w;
+            assert_near(removed, 2.0 * M_PI * round(removed / (2.0 * M_PI)), 1e-6);
+        }
+    }
+    assert_near(lat_angle_wrap(0x1.2d97c8p+3f), 0x1.2d97c8p+3 - 2.0 * M_PI, 1e-6);
+    assert_near(lat_angle_wrap(-25135.8828125f), -25135.8828125 + 8000.0 * M_PI, 1e-6);
+}
+
 int run_angle_tests(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(inside_is_unchanged),
         cmocka_unit_test(boundaries_and_known_values),
         cmocka_unit_test(random_angles_land_in_range),
+        cmocka_unit_test(odd_multiples_of_pi_land_in_range),
     };
     return cmocka_run_group_tests_name("angle", tests, NULL, NULL);
 }

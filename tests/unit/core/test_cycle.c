@@ -183,6 +183,75 @@ static void bad_input_holds(void **state)
     assert_near(out.delta_rad, -0.05f, 0.0);
 }
 
+/* NULL inputs and a trajectory without points are refused before anything runs. An absurd
+ * but finite speed (1e30 m/s: vx² overflows in the feedforward) gives finite errors and a
+ * non-finite command: held. */
+static void null_inputs_and_overflowing_command_hold(void **state)
+{
+    cycle_fixture_t *f = *state;
+    lat_cycle_hold(&f->ctx, 0.03f);
+    const lat_ctx_t before = f->ctx;
+    const lat_state_t good = state_at(1.0f, 0.2f, 0.0f, 8.0f);
+    lat_result_t out;
+    assert_int_equal(lat_cycle_run(&f->ctx, NULL, &f->table, &f->traj, &good, 0.02f, &out),
+                     LAT_FLAG_BAD_INPUT);
+    assert_int_equal(lat_cycle_run(&f->ctx, &f->veh, NULL, &f->traj, &good, 0.02f, &out),
+                     LAT_FLAG_BAD_INPUT);
+    assert_int_equal(lat_cycle_run(&f->ctx, &f->veh, &f->table, &f->traj, NULL, 0.02f, &out),
+                     LAT_FLAG_BAD_INPUT);
+    const lat_traj_t no_points = { NULL, 201, 0, 0, 1 };
+    assert_int_equal(lat_cycle_run(&f->ctx, &f->veh, &f->table, &no_points, &good, 0.02f, &out),
+                     LAT_FLAG_BAD_INPUT);
+    assert_near(out.delta_rad, 0.03f, 0.0);
+    assert_memory_equal(&before, &f->ctx, sizeof before);
+
+    lat_state_t absurd = good;
+    absurd.vx_m_s = 1e30f;
+    const uint32_t flags = lat_cycle_run(&f->ctx, &f->veh, &f->table, &f->traj, &absurd, 0.02f, &out);
+    assert_true((flags & LAT_FLAG_BAD_INPUT) != 0);
+    for (unsigned i = 0; i < LAT_N_STATES; i++) {
+        assert_true(isfinite(out.e[i]));
+    }
+    assert_true(isnan(out.delta_unlimited_rad) || isinf(out.delta_unlimited_rad));
+    assert_near(out.delta_rad, 0.03f, 0.0);
+}
+
+/* PATH_END: the predicted pose matched the first or the last point (informational: the
+ * command is not held). */
+static void path_end_flags_both_ends(void **state)
+{
+    cycle_fixture_t *f = *state;
+    lat_result_t out;
+    const float xs[] = { -130.0f, 0.0f, 100.2f, 160.0f };
+    const uint32_t expected_index[] = { 0, 100, 200, 200 };
+    for (unsigned i = 0; i < 4; i++) {
+        lat_cycle_reset(&f->ctx);
+        const lat_state_t st = state_at(xs[i], 0.1f, 0.0f, 5.0f);
+        const uint32_t flags = lat_cycle_run(&f->ctx, &f->veh, &f->table, &f->traj, &st, 0.02f, &out);
+        assert_int_equal(out.match_index, expected_index[i]);
+        const bool at_end = expected_index[i] == 0u || expected_index[i] == 200u;
+        assert_int_equal((flags & LAT_FLAG_PATH_END) != 0, at_end);
+        assert_int_equal(flags & LAT_FLAG_BAD_INPUT, 0);
+        assert_true(out.delta_rad < 0.0f); /* steering back towards the line */
+    }
+}
+
+/* With a CARE table the model-free prediction follows what was sent. */
+static void take_sent_without_a_model(void **state)
+{
+    cycle_fixture_t *f = *state;
+    lat_result_t out;
+    const lat_state_t st = state_at(3.0f, 0.5f, 0.0f, 5.0f);
+    lat_cycle_run(&f->ctx, &f->veh, &f->table, &f->traj, &st, 0.02f, &out);
+    assert_near(f->ctx.act_pred_rad, out.delta_rad, 0.0);
+    const float hist1 = f->ctx.cmd_hist_rad[1];
+    lat_cycle_take_sent(&f->ctx, &f->table, 0.25f * out.delta_rad);
+    assert_near(f->ctx.act_pred_rad, 0.25f * out.delta_rad, 0.0);
+    assert_near(f->ctx.last_delta_rad, 0.25f * out.delta_rad, 0.0);
+    assert_near(f->ctx.cmd_hist_rad[0], 0.25f * out.delta_rad, 0.0);
+    assert_near(f->ctx.cmd_hist_rad[1], hist1, 0.0);
+}
+
 /* 5 m left of a straight path: −K·e is far beyond −max_steer, so δ ramps down at
  * max_steer_rate·dt per cycle and then rests on the clamp. */
 static void limits_act_and_flag(void **state)
@@ -290,6 +359,9 @@ int run_cycle_tests(void)
         cmocka_unit_test_setup(bad_input_holds, setup_cycle),
         cmocka_unit_test_setup(limits_act_and_flag, setup_cycle),
         cmocka_unit_test_setup(composes_the_modules_on_a_drive, setup_cycle),
+        cmocka_unit_test_setup(null_inputs_and_overflowing_command_hold, setup_cycle),
+        cmocka_unit_test_setup(path_end_flags_both_ends, setup_cycle),
+        cmocka_unit_test_setup(take_sent_without_a_model, setup_cycle),
         cmocka_unit_test(reset_clears_the_context),
     };
     return cmocka_run_group_tests_name("cycle", tests, NULL, NULL);

@@ -17,6 +17,8 @@
 /* gains of a plausible sign pattern, rising with v so a wrong lookup speed shows */
 static const double BASE[N_GAINS] = { 0.02, 0.004, 0.09, 0.006, 0.05, 0.3, -0.05, -0.04, -0.03 };
 static double gain(double v, unsigned i) { return BASE[i] * (1.0 + 0.02 * v); }
+/* the same for a longer history: the gains beyond BASE are 0 */
+static double gain_or_zero(double v, unsigned i) { return i < N_GAINS ? gain(v, i) : 0.0; }
 
 typedef struct {
     uint32_t table_words[4096];
@@ -245,6 +247,68 @@ static void bad_blend_measured_or_clamp_hold(void **state)
     assert_near(o1.delta_rad, o2.delta_rad, 1e-7);
 }
 
+/* The blend is clamped to [0, 1] before it weights the errors (the oracle clamps too). */
+static void blend_outside_the_unit_interval_is_clamped(void **state)
+{
+    fixture_t *f = *state;
+    const float blends[] = { 1.5f, -0.5f, 40.0f, -INFINITY };
+    for (unsigned n = 0; n < 4; n++) {
+        f->ctx.blend = blends[n];
+        const lat_state_t st = on_circle(120.0 + n, 0.25, 0.02, 15.0f);
+        check_cycle(f, &st, 1e-6);
+    }
+    /* blend 1.5 acts as 1 exactly */
+    lat_ctx_t c1 = f->ctx, c2 = f->ctx;
+    c1.blend = 1.0f;
+    c2.blend = 1.5f;
+    const lat_state_t st = on_circle(130.0, 0.25, 0.02, 15.0f);
+    lat_result_t o1, o2;
+    lat_cycle_run(&c1, &f->veh, &f->table, &f->traj, &st, 0.01f, &o1);
+    lat_cycle_run(&c2, &f->veh, &f->table, &f->traj, &st, 0.01f, &o2);
+    assert_near(o1.delta_rad, o2.delta_rad, 0.0);
+}
+
+/* A table struct whose counts exceed the ctx's arrays (a caller that filled it by hand) or a
+ * non-finite feedback clamp is refused before anything runs. */
+static void table_beyond_the_ctx_arrays_is_refused(void **state)
+{
+    fixture_t *f = *state;
+    const lat_state_t st = on_circle(50.0, 0.2, 0.0, 15.0f);
+    lat_result_t out;
+    lat_cycle_hold(&f->ctx, 0.07f);
+    const lat_ctx_t before = f->ctx;
+    lat_table_t t = f->table;
+    t.n_delay = LAT_MAX_DELAY_STATES + 1u;
+    t.n_gains = LAT_X_HIST + t.n_delay;
+    assert_int_equal(lat_cycle_run(&f->ctx, &f->veh, &t, &f->traj, &st, 0.01f, &out),
+                     LAT_FLAG_BAD_INPUT);
+    t = f->table;
+    t.n_gains = N_GAINS - 1u;
+    assert_int_equal(lat_cycle_run(&f->ctx, &f->veh, &t, &f->traj, &st, 0.01f, &out),
+                     LAT_FLAG_BAD_INPUT);
+    t = f->table;
+    t.act_m = LAT_MAX_DELAY_STATES + 1u;
+    assert_int_equal(lat_cycle_run(&f->ctx, &f->veh, &t, &f->traj, &st, 0.01f, &out),
+                     LAT_FLAG_BAD_INPUT);
+    lat_vehicle_t veh = f->veh;
+    veh.max_feedback_lat_error_m = NAN;
+    assert_int_equal(lat_cycle_run(&f->ctx, &veh, &f->table, &f->traj, &st, 0.01f, &out),
+                     LAT_FLAG_BAD_INPUT);
+    assert_near(out.delta_rad, 0.07f, 0.0);
+    assert_memory_equal(&before, &f->ctx, sizeof before);
+    /* the limits themselves are accepted: 160 ms is 16 history states and act_m 16 */
+    uint32_t words[4096];
+    const test_segment_t seg[] = { { 1.0, 1.0, 50 } };
+    const size_t len = test_table_build_method(words, sizeof words, seg, 1,
+                                               LAT_METHOD_DARE_ACTUATOR, 0.16, gain_or_zero);
+    assert_int_equal(lat_table_open(&t, words, len), LAT_TABLE_OK);
+    assert_int_equal(t.n_delay, LAT_MAX_DELAY_STATES);
+    assert_int_equal(t.act_m, LAT_MAX_DELAY_STATES);
+    assert_int_equal(lat_cycle_run(&f->ctx, &f->veh, &t, &f->traj, &st, 0.01f, &out) &
+                         LAT_FLAG_BAD_INPUT, 0);
+    assert_int_equal(out.n_gains, LAT_X_HIST + LAT_MAX_DELAY_STATES);
+}
+
 /* A later stage sent less than the core asked: lat_cycle_take_sent makes that the history's
  * newest command and, with a delay under one period (the model reads this cycle's command),
  * the prediction what the model gives for it. */
@@ -273,6 +337,14 @@ static void take_sent_rewrites_history_and_prediction(void **state)
     const double phi = exp(-ts / LAG_S), g0 = 1 - exp(-(ts - th) / LAG_S),
                  g1 = exp(-(ts - th) / LAG_S) * (1 - exp(-th / LAG_S));
     assert_near(f->ctx.act_pred_rad, phi * 0.02 + g0 * sent + g1 * 0.02, 1e-7);
+
+    /* with the fixture's 35 ms (act_m = 3) the prediction read only older commands: kept */
+    lat_cycle_hold(&f->ctx, 0.02f);
+    lat_cycle_run(&f->ctx, &f->veh, &f->table, &f->traj, &st, 0.01f, &out);
+    const float pred = f->ctx.act_pred_rad;
+    lat_cycle_take_sent(&f->ctx, &f->table, 0.5f * out.delta_rad);
+    assert_near(f->ctx.act_pred_rad, pred, 0.0);
+    assert_near(f->ctx.cmd_hist_rad[0], 0.5f * out.delta_rad, 0.0);
 }
 
 int run_cycle_actuator_tests(void)
@@ -283,6 +355,8 @@ int run_cycle_actuator_tests(void)
         cmocka_unit_test_setup(hold_is_bumpless, setup),
         cmocka_unit_test_setup(bad_blend_measured_or_clamp_hold, setup),
         cmocka_unit_test_setup(take_sent_rewrites_history_and_prediction, setup),
+        cmocka_unit_test_setup(blend_outside_the_unit_interval_is_clamped, setup),
+        cmocka_unit_test_setup(table_beyond_the_ctx_arrays_is_refused, setup),
     };
     return cmocka_run_group_tests_name("cycle (dare-actuator)", tests, NULL, NULL);
 }

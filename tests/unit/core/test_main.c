@@ -15,5 +15,8 @@ int main(void)
     failed += run_output_tests();
     failed += run_cycle_tests();
     failed += run_cycle_actuator_tests();
+    failed += run_actuator_tests();
+    failed += run_vehicle_tests();
+    failed += run_target_tests();
     return failed == 0 ? 0 : 1;
 }

@@ -71,13 +71,24 @@ size_t test_table_build_method(uint32_t *buf, size_t cap_bytes, const test_segme
                                unsigned n_segs, lat_method_t method, double delay_s,
                                test_gain_fn gain)
 {
+    uint32_t m;
+    double theta;
+    split_delay(delay_s, 0.01, &m, &theta);
+    const uint32_t n_delay =
+        method == LAT_METHOD_DARE_ACTUATOR ? (theta > 0.0 ? m + 1u : (m > 1u ? m : 1u)) : 0u;
+    const uint32_t n_gains = method == LAT_METHOD_DARE_ACTUATOR ? 5u + n_delay : 4u;
+    return test_table_build_layout(buf, cap_bytes, segs, n_segs, method, delay_s, n_delay,
+                                   n_gains, gain);
+}
+
+size_t test_table_build_layout(uint32_t *buf, size_t cap_bytes, const test_segment_t *segs,
+                               unsigned n_segs, lat_method_t method, double delay_s,
+                               uint32_t n_delay, uint32_t n_gains, test_gain_fn gain)
+{
     const double ts = 0.01, lag = 0.1;
     uint32_t m;
     double theta;
     split_delay(delay_s, ts, &m, &theta);
-    const uint32_t n_delay =
-        method == LAT_METHOD_DARE_ACTUATOR ? (theta > 0.0 ? m + 1u : (m > 1u ? m : 1u)) : 0u;
-    const uint32_t n_gains = method == LAT_METHOD_DARE_ACTUATOR ? 5u + n_delay : 4u;
     uint32_t n_rows = 0;
     for (unsigned i = 0; i < n_segs; i++) {
         n_rows += segs[i].n_points;

@@ -249,6 +249,68 @@ static void cert_high_below_one(uint8_t *b, size_t *len)
     test_put_f32(cert_row(b, 21) + 12, 0.9f);
 }
 
+static void cert_negative_radius(uint8_t *b, size_t *len)
+{
+    (void)len;
+    test_put_f32(cert_row(b, 2), -0.1f);
+}
+static void cert_low_zero(uint8_t *b, size_t *len) { (void)len; test_put_f32(cert_row(b, 4) + 8, 0.0f); }
+/* dv = +inf: the only clause that names it (the grid checks after it would see an infinite end) */
+static void infinite_dv(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 276 + 4, INFINITY); }
+/* the rows end before n_rows: the second segment is one point short, v_max follows it */
+static void rows_short(uint8_t *b, size_t *len)
+{
+    (void)len;
+    test_put_u32(b + 276 + 16 + 8, 12);
+    test_put_f32(b + 52, (float)(2.01 + 4.0 * 11));
+}
+/* A point count that wraps the row counter: 9 + (2^32 − 1) rows is 8 modulo 2^32, and a third
+ * segment from row 8 would end exactly at n_rows with speeds that chain (the second segment's
+ * end, computed in float as the check does, is the third's start and v_max). Only the bound
+ * on each segment's count refuses it. */
+static void rows_wrap(uint8_t *b, size_t *len)
+{
+    (void)len;
+    const uint32_t huge = 0xFFFFFFFFu;
+    const float end = 2.01f + 4.0f * (float)(huge - 1u);
+    b[17] = 3;
+    test_put_u32(b + 276 + 16 + 8, huge);
+    uint8_t *third = b + 276 + 2 * 16;
+    test_put_f32(third, end);
+    test_put_f32(third + 4, 4.0f);
+    test_put_u32(third + 8, 14);
+    test_put_u32(third + 12, 8);
+    test_put_f32(b + 52, end + 4.0f * 13.0f);
+}
+static void weight_speed_nan(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 84, NAN); }
+static void q_infinite(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 116 + 8, INFINITY); }
+static void r_infinite(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 244, INFINITY); }
+static void unused_weight_speed_set(uint8_t *b, size_t *len)
+{
+    (void)len;
+    test_put_f32(b + 84 + 4, 1.0f);
+}
+static void unused_q_set(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 116 + 16 + 4, 1.0f); }
+static void zero_ts(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 44, 0.0f); }
+static void v_min_nan(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 48, NAN); }
+static void v_max_infinite(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 52, INFINITY); }
+/* n_rows so large that the certificate would start beyond the image */
+static void n_rows_huge(uint8_t *b, size_t *len) { (void)len; test_put_u32(b + 12, 0x10000000u); }
+/* An actuator model that sums to 1 (the DC gain check passes) but has one coefficient out of
+ * its range; the fixture's 30 ms on a 10 ms period is m = 3, θ = 0. */
+static void put_model(uint8_t *b, float phi, float g0, float g1)
+{
+    test_put_f32(b + 64, phi);
+    test_put_f32(b + 68, g0);
+    test_put_f32(b + 72, g1);
+}
+static void phi_zero(uint8_t *b, size_t *len) { (void)len; put_model(b, 0.0f, 1.0f, 0.0f); }
+static void phi_one(uint8_t *b, size_t *len) { (void)len; put_model(b, 1.0f, 1e-7f, 0.0f); }
+static void g0_zero(uint8_t *b, size_t *len) { (void)len; put_model(b, 0.99f, 0.0f, 0.01f); }
+static void g0_above_one(uint8_t *b, size_t *len) { (void)len; put_model(b, 1e-8f, 1.000005f, 0.0f); }
+static void g1_negative(uint8_t *b, size_t *len) { (void)len; put_model(b, 0.9f, 0.11f, -0.01f); }
+static void g1_one(uint8_t *b, size_t *len) { (void)len; put_model(b, 1e-7f, 1e-7f, 1.0f); }
+
 typedef struct {
     const char *name;
     mutate_fn mutate;
@@ -302,6 +364,26 @@ static const corruption_t corruptions[] = {
     { "certificate margin < 0", cert_negative_margin, true, LAT_TABLE_ERR_LAYOUT },
     { "certificate low > 1", cert_low_above_one, true, LAT_TABLE_ERR_LAYOUT },
     { "certificate high < 1", cert_high_below_one, true, LAT_TABLE_ERR_LAYOUT },
+    { "certificate rho < 0", cert_negative_radius, true, LAT_TABLE_ERR_LAYOUT },
+    { "certificate low = 0", cert_low_zero, true, LAT_TABLE_ERR_LAYOUT },
+    { "dv = inf", infinite_dv, true, LAT_TABLE_ERR_LAYOUT },
+    { "rows short of n_rows", rows_short, true, LAT_TABLE_ERR_LAYOUT },
+    { "point count wraps the rows", rows_wrap, true, LAT_TABLE_ERR_LAYOUT },
+    { "weight speed NaN", weight_speed_nan, true, LAT_TABLE_ERR_LAYOUT },
+    { "q = inf", q_infinite, true, LAT_TABLE_ERR_LAYOUT },
+    { "r = inf", r_infinite, true, LAT_TABLE_ERR_LAYOUT },
+    { "unused weight speed set", unused_weight_speed_set, true, LAT_TABLE_ERR_LAYOUT },
+    { "unused q set", unused_q_set, true, LAT_TABLE_ERR_LAYOUT },
+    { "ts = 0", zero_ts, true, LAT_TABLE_ERR_LAYOUT },
+    { "v_min NaN", v_min_nan, true, LAT_TABLE_ERR_LAYOUT },
+    { "v_max inf", v_max_infinite, true, LAT_TABLE_ERR_LAYOUT },
+    { "n_rows beyond the image", n_rows_huge, true, LAT_TABLE_ERR_LAYOUT },
+    { "phi = 0", phi_zero, true, LAT_TABLE_ERR_LAYOUT },
+    { "phi = 1", phi_one, true, LAT_TABLE_ERR_LAYOUT },
+    { "g0 = 0", g0_zero, true, LAT_TABLE_ERR_LAYOUT },
+    { "g0 > 1", g0_above_one, true, LAT_TABLE_ERR_LAYOUT },
+    { "g1 < 0", g1_negative, true, LAT_TABLE_ERR_LAYOUT },
+    { "g1 = 1", g1_one, true, LAT_TABLE_ERR_LAYOUT },
 };
 
 static void open_rejects_each_corruption(void **state)
@@ -392,6 +474,113 @@ static void actuator_table_opens_and_fills_n_gains(void **state)
     assert_int_equal(lat_table_open(&t, copy, len), LAT_TABLE_ERR_LAYOUT);
 }
 
+/* The layout counts against the method, with tables whose size follows the counts (so the
+ * total-bytes check passes and the count checks are the ones that refuse). */
+static void counts_must_match_the_method(void **state)
+{
+    (void)state;
+    static uint32_t words[TABLE_CAP_BYTES / 4];
+    const test_segment_t seg[] = { { 0.5, 0.5, 40 } };
+    typedef struct {
+        const char *name;
+        lat_method_t method;
+        double delay_s;
+        uint32_t n_delay, n_gains;
+        lat_table_status_t expected;
+    } layout_t;
+    const layout_t layouts[] = {
+        { "care with 5 gains", LAT_METHOD_CARE, 0.03, 0, 5, LAT_TABLE_ERR_LAYOUT },
+        { "dare-actuator without history", LAT_METHOD_DARE_ACTUATOR, 0.004, 0, 5,
+          LAT_TABLE_ERR_LAYOUT },
+        { "dare-actuator with 17 history states", LAT_METHOD_DARE_ACTUATOR, 0.165, 17, 22,
+          LAT_TABLE_ERR_LAYOUT },
+        { "act_m 3 beyond 2 history states", LAT_METHOD_DARE_ACTUATOR, 0.03, 2, 7,
+          LAT_TABLE_ERR_LAYOUT },
+        /* a delay of whole periods: g1 = 0, so the history may end at u[k−m] */
+        { "act_m 3 = n_delay with g1 = 0", LAT_METHOD_DARE_ACTUATOR, 0.03, 3, 8, LAT_TABLE_OK },
+        { "16 history states", LAT_METHOD_DARE_ACTUATOR, 0.155, 16, 21, LAT_TABLE_OK },
+    };
+    for (size_t c = 0; c < sizeof layouts / sizeof layouts[0]; c++) {
+        const layout_t *l = &layouts[c];
+        const size_t len = test_table_build_layout(words, sizeof words, seg, 1, l->method,
+                                                   l->delay_s, l->n_delay, l->n_gains,
+                                                   actuator_gain);
+        assert_true(len > 0);
+        lat_table_t t;
+        const lat_table_status_t st = lat_table_open(&t, words, len);
+        if (st != l->expected) {
+            fail_msg("%s: got \"%s\", expected \"%s\"", l->name, lat_table_status_name(st),
+                     lat_table_status_name(l->expected));
+        }
+        if (st == LAT_TABLE_OK) {
+            assert_int_equal(t.n_delay, l->n_delay);
+            assert_int_equal(t.n_gains, l->n_gains);
+            /* a history that ends at u[k−m] leaves no room for g1 */
+            assert_int_equal(t.act_m == t.n_delay, !(t.act_g1 > 0.0f));
+        }
+    }
+}
+
+/* Method 1 is the discrete lecture law: four gains, no history, and its own name. */
+static void dare_table_opens(void **state)
+{
+    (void)state;
+    static uint32_t words[TABLE_CAP_BYTES / 4];
+    const size_t len = test_table_build_method(words, sizeof words, two_segments, 2,
+                                               LAT_METHOD_DARE, 0.03, curved_gain);
+    lat_table_t t;
+    assert_int_equal(lat_table_open(&t, words, len), LAT_TABLE_OK);
+    assert_int_equal(t.params.method, LAT_METHOD_DARE);
+    assert_int_equal(t.n_gains, 4);
+    assert_string_equal(lat_table_method_name(t.params.method), "dare");
+    assert_string_equal(lat_table_method_name(LAT_METHOD_CARE), "care");
+    /* a value no table carries (the parser maps bytes to the three methods) */
+    assert_string_equal(lat_table_method_name((lat_method_t)7), "?");
+}
+
+/* A grid narrower than the speed slack: 100 … 100.0001 m/s chains with v_min = v_max = 100
+ * within GRID_REL_TOL, and only v_min < v_max refuses the empty speed range. */
+static void empty_speed_range_is_refused(void **state)
+{
+    (void)state;
+    static uint32_t words[TABLE_CAP_BYTES / 4];
+    const test_segment_t narrow[] = { { 100.0, 1e-4, 2 } };
+    const size_t len = test_table_build(words, sizeof words, narrow, 1, linear_gain);
+    lat_table_t t;
+    assert_int_equal(lat_table_open(&t, words, len), LAT_TABLE_OK);
+    test_put_f32((uint8_t *)words + 52, 100.0f);
+    test_table_reseal((uint8_t *)words, len);
+    assert_int_equal(lat_table_open(&t, words, len), LAT_TABLE_ERR_LAYOUT);
+}
+
+/* Two weight rows at increasing speeds are read back as written. */
+static void second_weight_row_is_read(void **state)
+{
+    table_fixture_t *f = *state;
+    static uint32_t copy[TABLE_CAP_BYTES / 4];
+    memcpy(copy, f->words, f->len);
+    uint8_t *b = (uint8_t *)copy;
+    test_put_u32(b + 80, 2);
+    test_put_f32(b + 84 + 4, 12.5f);
+    const float q1[] = { 0.5f, 0.0f, 7.0f, 0.25f };
+    for (unsigned i = 0; i < 4; i++) {
+        test_put_f32(b + 116 + 16 + 4 * i, q1[i]);
+    }
+    test_put_f32(b + 244 + 4, 3.0f);
+    test_table_reseal(b, f->len);
+    lat_table_t t;
+    assert_int_equal(lat_table_open(&t, copy, f->len), LAT_TABLE_OK);
+    assert_int_equal(t.params.n_weights, 2);
+    assert_near(t.params.weight_speeds_m_s[0], 0.0, 0.0);
+    assert_near(t.params.weight_speeds_m_s[1], 12.5, 0.0);
+    for (unsigned i = 0; i < 4; i++) {
+        assert_near(t.params.q[0][i], i + 1.0, 0.0);
+        assert_near(t.params.q[1][i], q1[i], 0.0);
+    }
+    assert_near(t.params.r[1], 3.0, 0.0);
+    assert_near(t.params.weight_speeds_m_s[2], 0.0, 0.0);
+}
+
 static void status_names_are_distinct(void **state)
 {
     (void)state;
@@ -404,6 +593,9 @@ static void status_names_are_distinct(void **state)
             assert_string_not_equal(lat_table_status_name(all[i]), lat_table_status_name(all[j]));
         }
     }
+    assert_string_equal(lat_table_status_name(LAT_TABLE_ERR_CRC), "CRC mismatch");
+    /* a value outside the enum (a caller's corrupted status) still gets a name */
+    assert_string_equal(lat_table_status_name((lat_table_status_t)99), "unknown status");
 }
 
 int run_table_tests(void)
@@ -416,6 +608,10 @@ int run_table_tests(void)
         cmocka_unit_test_setup(open_rejects_each_corruption, setup_table),
         cmocka_unit_test_setup(open_rejects_null_and_misaligned, setup_table),
         cmocka_unit_test(actuator_table_opens_and_fills_n_gains),
+        cmocka_unit_test(counts_must_match_the_method),
+        cmocka_unit_test(dare_table_opens),
+        cmocka_unit_test(empty_speed_range_is_refused),
+        cmocka_unit_test_setup(second_weight_row_is_read, setup_table),
         cmocka_unit_test(status_names_are_distinct),
     };
     return cmocka_run_group_tests_name("table", tests, NULL, NULL);
