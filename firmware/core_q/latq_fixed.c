@@ -30,9 +30,23 @@ int32_t latq_sub(int32_t a, int32_t b, uint32_t *sat)
     return latq_sat32((int64_t)a - b, sat);
 }
 
+int64_t latq_asr64(int64_t v, unsigned shift)
+{
+    /* C11 6.5.7p5 leaves >> of a negative value to the implementation: shift magnitudes as
+     * uint64 instead. For v < 0, −(v + 1) = ~v ≥ 0 (no overflow, even at INT64_MIN) and
+     * ⌊v / 2^s⌋ = −⌊(−v − 1) / 2^s⌋ − 1. */
+    if (v >= 0) {
+        const uint64_t q = (uint64_t)v >> shift;
+        return (int64_t)q;
+    }
+    const uint64_t q = (uint64_t)(-(v + 1)) >> shift;
+    return -(int64_t)q - 1;
+}
+
 int64_t latq_round_shift(int64_t v, unsigned shift)
 {
-    return (v + ((int64_t)1 << (shift - 1u))) >> shift;
+    const int64_t half = (int64_t)(UINT64_C(1) << (shift - 1u));
+    return latq_asr64(v + half, shift);
 }
 
 int32_t latq_mul(int32_t a, int32_t b, unsigned shift, uint32_t *sat)
@@ -42,10 +56,12 @@ int32_t latq_mul(int32_t a, int32_t b, unsigned shift, uint32_t *sat)
 
 int32_t latq_narrow(int64_t v, unsigned shift, uint32_t *sat)
 {
-    /* beyond 2^62 the rounding add could overflow, and the result saturates anyway */
-    const int64_t big = (int64_t)1 << 62;
+    /* from 2^62 on the rounding add could overflow: round ⌊v/2⌋ by shift − 1 instead, the same
+     * ⌊v/2^shift + 1/2⌋ (nested floors); with shift 1 such a v saturates whatever the rounding */
+    const int64_t big = (int64_t)(UINT64_C(1) << 62);
     if (v >= big || v <= -big) {
-        return latq_sat32(v >> shift, sat);
+        const int64_t half_v = latq_asr64(v, 1u);
+        return latq_sat32(shift == 1u ? half_v : latq_round_shift(half_v, shift - 1u), sat);
     }
     return latq_sat32(latq_round_shift(v, shift), sat);
 }

@@ -4,8 +4,8 @@
  * conversion, and binary angles (BAM, latq_types.h).
  *
  * Rounding: a result that drops `shift` bits is rounded to nearest, ties towards +∞
- * ((v + 2^(shift−1)) >> shift). Signed >> is arithmetic (GCC and Clang define it so; C11 leaves
- * it to the implementation). Saturation: a result outside int32 becomes INT32_MIN or INT32_MAX
+ * (⌊(v + 2^(shift−1)) / 2^shift⌋, by latq_asr64: no right shift of a negative value, which
+ * C11 leaves to the implementation). Saturation: a result outside int32 becomes INT32_MIN or INT32_MAX
  * and adds one to *sat (which must not be NULL). All functions are pure apart from *sat, O(1),
  * and use no float arithmetic.
  */
@@ -23,6 +23,9 @@ int32_t latq_sat32(int64_t v, uint32_t *sat);
 /** a + b and a − b, saturated. */
 int32_t latq_add(int32_t a, int32_t b, uint32_t *sat);
 int32_t latq_sub(int32_t a, int32_t b, uint32_t *sat);
+
+/** ⌊v / 2^shift⌋ (shift 0..63) for any v: the arithmetic right shift, in defined C. */
+int64_t latq_asr64(int64_t v, unsigned shift);
 
 /** v / 2^shift rounded (shift 1..62, |v| < 2^62 so the rounding add cannot overflow). */
 int64_t latq_round_shift(int64_t v, unsigned shift);

@@ -5,6 +5,12 @@
 
 #include "latq_fixed.h"
 
+/* inside ±LATQ_POS_LIMIT, so that the difference of two positions fits an int32 */
+static bool inside_pos_limit(int32_t v_q16)
+{
+    return v_q16 > -LATQ_POS_LIMIT && v_q16 < LATQ_POS_LIMIT;
+}
+
 static bool convert_point(const lat_traj_point_t *p, latq_traj_point_t *q)
 {
     int64_t theta_q29;
@@ -15,8 +21,7 @@ static bool convert_point(const lat_traj_point_t *p, latq_traj_point_t *q)
     return latq_from_f32_i32(p->x_m, LATQ_POS_FRAC, &q->x_q16) &&
            latq_from_f32_i32(p->y_m, LATQ_POS_FRAC, &q->y_q16) &&
            latq_from_f32_i32(p->kappa_1_m, LATQ_KAPPA_FRAC, &q->kappa_q28) &&
-           q->x_q16 > -LATQ_POS_LIMIT && q->x_q16 < LATQ_POS_LIMIT &&
-           q->y_q16 > -LATQ_POS_LIMIT && q->y_q16 < LATQ_POS_LIMIT;
+           inside_pos_limit(q->x_q16) && inside_pos_limit(q->y_q16);
 }
 
 /* round(√n) for any uint64 n, bit by bit (start-up only: no division, no float) */

@@ -28,13 +28,14 @@ bool latq_vehicle_init(const lat_vehicle_t *veh, latq_vehicle_t *out)
     const float wheelbase = veh->a_m + veh->b_m;
     const float mass_per_length = veh->m_kg / wheelbase;
     latq_vehicle_t q = { .theta_ref = veh->theta_ref };
+    /* b before a + b: b < a + b, so in the other order b's own check could never fail */
     const bool fits =
         latq_from_f32_i32(veh->max_steer_rad, LATQ_DELTA_FRAC, &q.max_steer_q24) &&
         latq_from_f32_i32(veh->max_steer_rate_rad_s, LATQ_RATE_FRAC, &q.max_steer_rate_q24) &&
         latq_from_f32_i32(veh->preview_time_s, LATQ_TIME_FRAC, &q.preview_time_q24) &&
         latq_from_f32_i32(veh->engage_speed_m_s, LATQ_SPEED_FRAC, &q.engage_speed_q20) &&
-        latq_from_f32_i32(wheelbase, LATQ_LENGTH_FRAC, &q.wheelbase_q24) &&
         latq_from_f32_i32(veh->b_m, LATQ_LENGTH_FRAC, &q.b_q24) &&
+        latq_from_f32_i32(wheelbase, LATQ_LENGTH_FRAC, &q.wheelbase_q24) &&
         latq_from_f32_i32(mass_per_length * (veh->b_m / veh->cf_n_rad), LATQ_US_FRAC,
                           &q.us_b_cf_q34) &&
         latq_from_f32_i32(mass_per_length * (veh->a_m / veh->cr_n_rad), LATQ_US_FRAC,

@@ -14,6 +14,9 @@ int run_table_q_tests(void);
 int run_nearest_q_tests(void);
 int run_cycle_q_tests(void);
 int run_predict_q_tests(void);
+int run_convert_q_tests(void);
+int run_errors_q_tests(void);
+int run_cycle_aug_q_tests(void);
 
 /** A Q value as a double (for comparisons with a double oracle). */
 static inline double q_to_double(int64_t v, unsigned frac) { return ldexp((double)v, -(int)frac); }

@@ -86,6 +86,29 @@ static void straight_line_command_matches_the_equations(void **state)
     assert_near(q_to_double(r.delta_q24, LATQ_DELTA_FRAC), -0.016, 1e-7);
 }
 
+/* past either end of the path the match is that end point, and PATH_END says so */
+static void path_ends_are_flagged(void **state)
+{
+    fixture_t *f = *state;
+    const double th = 0.3;
+    const double us[] = { -5.0, 105.0 }; /* the 200 points span u = 0 .. 99.5 m */
+    const uint32_t want[] = { 0, N_PTS - 1 };
+    for (int i = 0; i < 2; i++) {
+        const lat_state_t s = { (int32_t)lround((us[i] * cos(th) + 1.0) * 1000),
+                                (int32_t)lround((us[i] * sin(th) - 2.0) * 1000), (float)th,
+                                10.0f, 0.0f, 0.0f };
+        latq_result_t r;
+        latq_cycle_reset(&f->ctx);
+        latq_cycle_run(&f->ctx, &f->veh, &f->table, &f->traj, &s, 0.01f, &r);
+        assert_int_equal(r.match_index, want[i]);
+        assert_true(r.flags & LAT_FLAG_PATH_END);
+    }
+    const lat_state_t mid = beside_the_line(10.0f);
+    latq_result_t r;
+    latq_cycle_run(&f->ctx, &f->veh, &f->table, &f->traj, &mid, 0.01f, &r);
+    assert_false(r.flags & LAT_FLAG_PATH_END);
+}
+
 static void assert_refused(fixture_t *f, const latq_vehicle_t *veh, const latq_table_t *table,
                            const lat_state_t *s)
 {
@@ -124,6 +147,61 @@ static void bad_inputs_are_refused_and_held(void **state)
                      LAT_FLAG_BAD_INPUT);
 }
 
+static void assert_refused_traj(fixture_t *f, const latq_traj_t *traj, const lat_state_t *s)
+{
+    const latq_ctx_t before = f->ctx;
+    latq_result_t r;
+    assert_int_equal(latq_cycle_run(&f->ctx, &f->veh, &f->table, traj, s, 0.01f, &r),
+                     LAT_FLAG_BAD_INPUT);
+    assert_int_equal(r.delta_q24, before.last_delta_q24);
+    assert_memory_equal(&f->ctx, &before, sizeof before);
+}
+
+static void missing_or_unusable_inputs_are_refused(void **state)
+{
+    fixture_t *f = *state;
+    f->ctx.last_delta_q24 = -4321;
+    const lat_state_t good = beside_the_line(10.0f);
+    lat_state_t s = good;
+    s.vy_m_s = -3000.0f; /* outside Q20 */
+    assert_refused(f, &f->veh, &f->table, &s);
+    s = good;
+    s.x_mm -= 40000000; /* 40 km west: outside Q16 on the negative side */
+    assert_refused(f, &f->veh, &f->table, &s);
+    s = good;
+    s.y_mm = f->traj.origin_y_mm - 16384000; /* 16 384 m exactly: the first distance refused */
+    assert_refused(f, &f->veh, &f->table, &s);
+    s.y_mm += 1; /* one mm inside: accepted */
+    latq_result_t r;
+    latq_ctx_t ctx = f->ctx;
+    assert_false(latq_cycle_run(&ctx, &f->veh, &f->table, &f->traj, &s, 0.01f, &r) &
+                 LAT_FLAG_BAD_INPUT);
+    assert_refused(f, NULL, &f->table, &good);
+    assert_refused(f, &f->veh, NULL, &good);
+    assert_refused(f, &f->veh, &f->table, NULL);
+    assert_refused_traj(f, NULL, &good);
+    latq_vehicle_t no_steer = f->veh;
+    no_steer.max_steer_q24 = 0;
+    assert_refused(f, &no_steer, &f->table, &good);
+    latq_traj_t t = f->traj;
+    t.points = NULL;
+    assert_refused_traj(f, &t, &good);
+    t = f->traj;
+    t.count = 1;
+    assert_refused_traj(f, &t, &good);
+    /* a dare-actuator table needs the feedback clamp (latq_vehicle.h) */
+    latq_table_t aug = f->table;
+    aug.method = LAT_METHOD_DARE_ACTUATOR;
+    latq_vehicle_t no_clamp = f->veh;
+    no_clamp.max_fb_lat_error_q16 = 0;
+    assert_refused(f, &no_clamp, &aug, &good);
+    /* no context: refused, and the result says so */
+    assert_int_equal(latq_cycle_run(NULL, &f->veh, &f->table, &f->traj, &good, 0.01f, &r),
+                     LAT_FLAG_BAD_INPUT);
+    assert_int_equal(r.flags, LAT_FLAG_BAD_INPUT);
+    assert_int_equal(r.delta_q24, 0);
+}
+
 static void holds_keep_the_last_output(void **state)
 {
     fixture_t *f = *state;
@@ -144,6 +222,9 @@ static void holds_keep_the_last_output(void **state)
     assert_int_equal(r.delta_q24, -777);
     assert_near(q_to_double(r.e_d_q16, LATQ_POS_FRAC), 0.5, 1e-3); /* errors still computed */
     assert_int_equal(f->ctx.last_delta_q24, -777);
+    latq_cycle_run(&f->ctx, &f->veh, &f->table, &f->traj, &s, 200.0f, &r); /* dt beyond Q24 */
+    assert_true(r.flags & LAT_FLAG_BAD_INPUT);
+    assert_int_equal(r.delta_q24, -777);
 }
 
 static void vehicle_init_refuses_what_the_float_core_refuses_or_does_not_fit(void **state)
@@ -167,7 +248,9 @@ int run_cycle_q_tests(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup(straight_line_command_matches_the_equations, setup),
+        cmocka_unit_test_setup(path_ends_are_flagged, setup),
         cmocka_unit_test_setup(bad_inputs_are_refused_and_held, setup),
+        cmocka_unit_test_setup(missing_or_unusable_inputs_are_refused, setup),
         cmocka_unit_test_setup(holds_keep_the_last_output, setup),
         cmocka_unit_test(vehicle_init_refuses_what_the_float_core_refuses_or_does_not_fit),
     };

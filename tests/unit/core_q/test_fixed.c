@@ -47,6 +47,45 @@ static void mul_rounds_to_nearest(void **state)
     assert_int_equal(sat, 0);
 }
 
+/* the arithmetic right shift in defined C: ⌊v / 2^shift⌋, oracle floorl (exact: 64-bit
+ * mantissa, and a power-of-two division is exact) */
+static void asr64_is_the_floor_of_the_quotient(void **state)
+{
+    (void)state;
+    const int64_t edges[] = { INT64_MIN, INT64_MIN + 1, -3, -2, -1, 0, 1, 2, 3, INT64_MAX };
+    test_rng_t rng = { 64 };
+    for (int i = 0; i < 64 * 200 + 10 * 64; i++) {
+        const unsigned shift = (unsigned)(i % 64);
+        const int64_t v = i < 10 * 64 ? edges[i / 64]
+                                      : (int64_t)ldexp(test_rng_uniform(&rng, -1.0, 1.0),
+                                                       (int)test_rng_uniform(&rng, 0.0, 63.0));
+        const long double want = floorl((long double)v / ldexpl(1.0L, (int)shift));
+        assert_true(latq_asr64(v, shift) == (int64_t)want);
+    }
+    assert_int_equal(latq_asr64(-1, 63), -1);
+    assert_int_equal(latq_asr64(INT64_MIN, 63), -1);
+    assert_int_equal(latq_asr64(-5, 1), -3); /* towards −∞, not towards 0 */
+}
+
+/* latq_narrow takes any int64: beyond ±2^62 it skips the rounding add (which could overflow)
+ * and saturates; the oracle is the rounded quotient in long double (exact: 64-bit mantissa) */
+static void narrow_handles_the_whole_int64_range(void **state)
+{
+    (void)state;
+    const int64_t big = (int64_t)1 << 62;
+    const int64_t vs[] = { INT64_MIN, -big - 1, -big, -big + 1, big - 1, big, INT64_MAX,
+                           -((int64_t)1 << 51) - 1, ((int64_t)1 << 51) - 1 };
+    for (size_t i = 0; i < sizeof vs / sizeof vs[0]; i++) {
+        for (unsigned shift = 1; shift <= 62; shift += 10) {
+            const long double q = floorl((long double)vs[i] / ldexpl(1.0L, (int)shift) + 0.5L);
+            const int32_t want = q > INT32_MAX ? INT32_MAX : q < INT32_MIN ? INT32_MIN : (int32_t)q;
+            uint32_t sat = 0;
+            assert_int_equal(latq_narrow(vs[i], shift, &sat), want);
+            assert_int_equal(sat, q > INT32_MAX || q < INT32_MIN ? 1u : 0u);
+        }
+    }
+}
+
 /* float32 → Q: the double product x·2^frac is exact, so the oracle is its rounding */
 static void from_f32_is_exact_rounding(void **state)
 {
@@ -88,6 +127,9 @@ static void from_f32_edges(void **state)
     assert_true(latq_from_f32_i32(-2048.0f, 20, &w) && w == INT32_MIN);
     assert_false(latq_from_f32_i32(2048.0f, 20, &w));
     assert_int_equal(w, 0);
+    assert_false(latq_from_f32_i32(nextafterf(-2048.0f, -INFINITY), 20, &w)); /* below INT32_MIN */
+    assert_int_equal(w, 0);
+    assert_true(latq_from_f32_i32(nextafterf(2048.0f, 0.0f), 20, &w) && w == INT32_MAX - 127);
 }
 
 /* BAM from rad: exact modulo a turn (double reference with fmod over a wide range) */
@@ -127,6 +169,8 @@ int run_fixed_tests(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(sat32_clamps_and_counts),
         cmocka_unit_test(mul_rounds_to_nearest),
+        cmocka_unit_test(asr64_is_the_floor_of_the_quotient),
+        cmocka_unit_test(narrow_handles_the_whole_int64_range),
         cmocka_unit_test(from_f32_is_exact_rounding),
         cmocka_unit_test(from_f32_edges),
         cmocka_unit_test(bam_from_rad_wraps_exactly),

@@ -46,6 +46,40 @@ static void windowed_equals_brute_force_along_a_drive(void **state)
     assert_true(full < 2000); /* mostly windowed */
 }
 
+/* when the window is the whole trajectory its edge minimum is the answer (no full search);
+ * another trajectory's match, or a match beyond this one's end, starts a full search */
+static void window_rules_on_short_and_changed_trajectories(void **state)
+{
+    (void)state;
+    enum { SHORT = 20 };
+    lat_traj_point_t fpts[SHORT];
+    latq_traj_point_t qpts[SHORT];
+    const test_path_t line = { TEST_PATH_STRAIGHT, 0 };
+    test_path_points(&line, 0.0, 1.0, SHORT, 0.0, NULL, fpts);
+    const lat_traj_t ft = { fpts, SHORT, 0, 0, 9 };
+    latq_traj_t t;
+    assert_int_equal(latq_traj_init(&ft, qpts, SHORT, &t, NULL), LATQ_TRAJ_OK);
+    /* 5 m beyond the last point, along the line */
+    const test_path_sample_t end = test_path_at(&line, SHORT - 1 + 5.0);
+    const int32_t x = (int32_t)lround(ldexp(end.x, 16)), y = (int32_t)lround(ldexp(end.y, 16));
+    const latq_ctx_t near_end = { .match_index = SHORT - 2, .traj_id = 9, .have_match = true };
+    latq_nearest_t r = latq_nearest_find(&t, &near_end, x, y);
+    assert_int_equal(r.index, brute_force(qpts, SHORT, x, y));
+    assert_int_equal(r.index, SHORT - 1);
+    assert_false(r.full_search);
+    const latq_ctx_t other = { .match_index = SHORT - 2, .traj_id = 8, .have_match = true };
+    r = latq_nearest_find(&t, &other, x, y);
+    assert_true(r.full_search);
+    assert_int_equal(r.index, SHORT - 1);
+    const latq_ctx_t stale = { .match_index = SHORT, .traj_id = 9, .have_match = true };
+    r = latq_nearest_find(&t, &stale, x, y);
+    assert_true(r.full_search);
+    assert_int_equal(r.index, SHORT - 1);
+    const latq_ctx_t none = { .match_index = 0, .traj_id = 9, .have_match = false };
+    r = latq_nearest_find(&t, &none, x, y);
+    assert_true(r.full_search);
+}
+
 static void traj_init_refuses_bad_points(void **state)
 {
     (void)state;
@@ -73,6 +107,7 @@ int run_nearest_q_tests(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(windowed_equals_brute_force_along_a_drive),
+        cmocka_unit_test(window_rules_on_short_and_changed_trajectories),
         cmocka_unit_test(traj_init_refuses_bad_points),
     };
     return cmocka_run_group_tests_name("nearest_q", tests, NULL, NULL);

@@ -39,10 +39,45 @@ static void a_car_on_a_circle_stays_on_it_q(void **state)
     }
 }
 
+/* a prediction that would leave ±LATQ_POS_LIMIT (16 384 m) stops one lsb inside it, counted */
+static void a_prediction_beyond_the_position_limit_saturates(void **state)
+{
+    (void)state;
+    const int32_t edge = LATQ_POS_LIMIT - q_of(10.0, LATQ_POS_FRAC); /* 10 m inside */
+    const int32_t t = q_of(1.0, LATQ_TIME_FRAC), v = q_of(20.0, LATQ_SPEED_FRAC);
+    const latq_bam_t east = 0, north = 0x40000000u, west = 0x80000000u, south = 0xC0000000u;
+    const struct {
+        latq_pose_t p;
+        int dir_x, dir_y; /* the unit direction of travel */
+    } cases[] = {
+        { { edge, 0, east }, 1, 0 },
+        { { -edge, 0, west }, -1, 0 },
+        { { 0, edge, north }, 0, 1 },
+        { { 0, -edge, south }, 0, -1 },
+    };
+    const int32_t five_m = q_of(5.0, LATQ_POS_FRAC);
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        const int dx = cases[i].dir_x, dy = cases[i].dir_y;
+        /* 20 m/s for 1 s would end 10 m beyond the limit */
+        uint32_t sat = 0;
+        const latq_pose_t q = latq_predict_pose(cases[i].p, v, 0, 0, t, &sat);
+        assert_int_equal(sat, 1);
+        assert_int_equal(q.x_q16, dx == 0 ? 0 : dx * (LATQ_POS_LIMIT - 1));
+        assert_int_equal(q.y_q16, dy == 0 ? 0 : dy * (LATQ_POS_LIMIT - 1));
+        /* 5 m/s for 1 s ends 5 m inside: exact, no saturation */
+        sat = 0;
+        const latq_pose_t r = latq_predict_pose(cases[i].p, v / 4, 0, 0, t, &sat);
+        assert_int_equal(sat, 0);
+        assert_int_equal(r.x_q16, cases[i].p.x_q16 + dx * five_m);
+        assert_int_equal(r.y_q16, cases[i].p.y_q16 + dy * five_m);
+    }
+}
+
 int run_predict_q_tests(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(a_car_on_a_circle_stays_on_it_q),
+        cmocka_unit_test(a_prediction_beyond_the_position_limit_saturates),
     };
     return cmocka_run_group_tests_name("predict (Q)", tests, NULL, NULL);
 }
