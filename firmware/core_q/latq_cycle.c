@@ -16,8 +16,7 @@
 
 void latq_cycle_reset(latq_ctx_t *ctx)
 {
-    memset(ctx, 0, sizeof *ctx);
-    ctx->blend_q30 = 1 << LATQ_UNIT_FRAC;
+    *ctx = (latq_ctx_t){ .blend_q30 = LATQ_ONE_Q30 };
 }
 
 void latq_cycle_hold(latq_ctx_t *ctx, int32_t angle_q24)
@@ -25,7 +24,7 @@ void latq_cycle_hold(latq_ctx_t *ctx, int32_t angle_q24)
     uint32_t sat = 0; /* an angle beyond ±8 rad is none the wheel can hold: clamped */
     const int32_t angle_q28 = latq_sat32((int64_t)angle_q24 * 16, &sat);
     ctx->last_delta_q24 = angle_q24;
-    for (uint32_t i = 0; i < LAT_MAX_DELAY_STATES; i++) {
+    for (uint32_t i = 0; i < (uint32_t)LAT_MAX_DELAY_STATES; i++) {
         ctx->cmd_hist_q28[i] = angle_q28;
     }
     ctx->act_delta_q28 = angle_q28;
@@ -62,7 +61,7 @@ static bool state_to_q(const lat_state_t *s, const latq_traj_t *traj, q_state_t 
     }
     q->pose.phi = latq_bam_from_rad_q29(phi_q29);
     uint32_t vx_bits;
-    memcpy(&vx_bits, &s->vx_m_s, sizeof vx_bits);
+    (void)memcpy(&vx_bits, &s->vx_m_s, sizeof vx_bits);
     q->reverse = (vx_bits >> 31) != 0u && (vx_bits & 0x7FFFFFFFu) != 0u; /* −0 is not < 0 */
     return latq_from_f32_i32(s->vx_m_s, LATQ_SPEED_FRAC, &q->vx_q20) &&
            latq_from_f32_i32(s->vy_m_s, LATQ_SPEED_FRAC, &q->vy_q20) &&
@@ -88,8 +87,7 @@ static bool q_table_usable(const latq_table_t *t, const latq_vehicle_t *veh)
 
 static int32_t clamp_unit_q30(int32_t v)
 {
-    const int32_t one = 1 << LATQ_UNIT_FRAC;
-    return v > one ? one : v < 0 ? 0 : v;
+    return v > LATQ_ONE_Q30 ? LATQ_ONE_Q30 : v < 0 ? 0 : v;
 }
 
 /* The dare-actuator law (as the float core's augmented_command): fills delta_ff (δ_ss),
@@ -142,7 +140,7 @@ uint32_t latq_cycle_run(latq_ctx_t *ctx, const latq_vehicle_t *veh, const latq_t
     if (out == NULL) {
         return LAT_FLAG_BAD_INPUT;
     }
-    memset(out, 0, sizeof *out);
+    *out = (latq_result_t){ 0 };
     if (ctx == NULL) {
         out->flags = LAT_FLAG_BAD_INPUT;
         return out->flags;
@@ -209,6 +207,8 @@ uint32_t latq_cycle_run(latq_ctx_t *ctx, const latq_vehicle_t *veh, const latq_t
         flags |= LAT_FLAG_REVERSE;
     } else if (s.vx_q20 < veh->engage_speed_q20) {
         flags |= LAT_FLAG_BELOW_ENGAGE;
+    } else {
+        /* forward at engage speed or above: not held for the speed */
     }
     /* the output u in Q28 for the history: the law's own, or δ (Q24) widened */
     int32_t u_q28 = latq_sat32((int64_t)ctx->last_delta_q24 * 16, &sat);
@@ -227,6 +227,8 @@ uint32_t latq_cycle_run(latq_ctx_t *ctx, const latq_vehicle_t *veh, const latq_t
         }
     } else if (augmented) {
         u_q28 = ctx->cmd_hist_q28[0]; /* held: the command stays what it was, to Q28 */
+    } else {
+        /* held, lecture law: u is the held δ widened (above) */
     }
     ctx->last_delta_q24 = out->delta_q24;
     q_actuator_update(ctx, table, delta_hat, u_q28, &sat);

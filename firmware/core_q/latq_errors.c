@@ -1,13 +1,8 @@
 /* latq_errors.c — lateral and heading errors in Q formats (see latq_errors.h). */
 #include "latq_errors.h"
 
-#include "lat_errors.h"
 #include "latq_fixed.h"
 #include "latq_trig.h"
-
-/* the float module's guard, as the Q30 integer nearest to the float constant (folded by the
- * compiler: no float arithmetic at run time) */
-static const int64_t MIN_DENOM_Q30 = (int64_t)(LAT_ERRORS_MIN_DENOM * 1073741824.0f + 0.5f);
 
 void latq_errors_compute(const latq_traj_point_t *ref, int32_t x_q16, int32_t y_q16,
                          latq_bam_t phi, int32_t vx_q20, int32_t vy_q20, int32_t yaw_rate_q24,
@@ -31,11 +26,11 @@ void latq_errors_compute(const latq_traj_point_t *ref, int32_t x_q16, int32_t y_
 
     /* 1 − κ·e_d in Q30, int64: large values (far outside a tight curve) are fine here */
     const unsigned kappa_pos_to_unit = LATQ_KAPPA_FRAC + LATQ_POS_FRAC - LATQ_UNIT_FRAC;
-    int64_t denom = ((int64_t)1 << LATQ_UNIT_FRAC) -
+    int64_t denom = (int64_t)LATQ_ONE_Q30 -
                     latq_round_shift((int64_t)kappa * e_d, kappa_pos_to_unit);
     out->flags = 0;
-    if (denom < MIN_DENOM_Q30) {
-        denom = MIN_DENOM_Q30;
+    if (denom < LATQ_ERRORS_MIN_DENOM_Q30) {
+        denom = LATQ_ERRORS_MIN_DENOM_Q30;
         out->flags |= LAT_FLAG_CURV_GUARD;
     }
     /* Q20·Q30 = Q50 each, |·| ≤ 2^61, so the difference fits; Q50 / Q30 = Q20 */

@@ -13,6 +13,10 @@
 
 #include "latq_types.h"
 
+/** The float module's guard LAT_ERRORS_MIN_DENOM (0.1f) in Q30, exactly: 0.1f is
+ *  13421773·2^−27 (test_errors_q.c checks it against the float constant). */
+#define LATQ_ERRORS_MIN_DENOM_Q30 107374184
+
 typedef struct {
     int32_t e_d_q16;
     int32_t e_d_dot_q20;

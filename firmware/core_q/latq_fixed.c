@@ -45,8 +45,8 @@ int64_t latq_asr64(int64_t v, unsigned shift)
 
 int64_t latq_round_shift(int64_t v, unsigned shift)
 {
-    const int64_t half = (int64_t)(UINT64_C(1) << (shift - 1u));
-    return latq_asr64(v + half, shift);
+    const uint64_t half = UINT64_C(1) << (shift - 1u);
+    return latq_asr64(v + (int64_t)half, shift);
 }
 
 int32_t latq_mul(int32_t a, int32_t b, unsigned shift, uint32_t *sat)
@@ -58,7 +58,7 @@ int32_t latq_narrow(int64_t v, unsigned shift, uint32_t *sat)
 {
     /* from 2^62 on the rounding add could overflow: round ⌊v/2⌋ by shift − 1 instead, the same
      * ⌊v/2^shift + 1/2⌋ (nested floors); with shift 1 such a v saturates whatever the rounding */
-    const int64_t big = (int64_t)(UINT64_C(1) << 62);
+    const int64_t big = INT64_C(4611686018427387904); /* 2^62 */
     if (v >= big || v <= -big) {
         const int64_t half_v = latq_asr64(v, 1u);
         return latq_sat32(shift == 1u ? half_v : latq_round_shift(half_v, shift - 1u), sat);
@@ -84,9 +84,9 @@ int32_t latq_dot2(int32_t a1, int32_t b1, int32_t a2, int32_t b2, unsigned shift
 bool latq_from_f32(float x, unsigned frac, int64_t *out)
 {
     uint32_t bits;
-    memcpy(&bits, &x, sizeof bits);
+    (void)memcpy(&bits, &x, sizeof bits);
     const uint32_t biased = (bits >> 23) & 0xFFu;
-    const uint64_t mant = bits & 0x7FFFFFu;
+    const uint64_t mant = (uint64_t)bits & 0x7FFFFFu;
     *out = 0;
     if (biased == 0xFFu) {
         return false; /* NaN or ±inf */
@@ -99,11 +99,12 @@ bool latq_from_f32(float x, unsigned frac, int64_t *out)
         if (e > 38) { /* m < 2^24, so m·2^e < 2^62 exactly when e ≤ 38 */
             return false;
         }
-        mag = m << e;
+        mag = m << (unsigned)e;
     } else if (e < -25) {
         mag = 0; /* below half an lsb */
     } else {
-        mag = (m + ((uint64_t)1 << (-e - 1))) >> -e;
+        const unsigned down = (unsigned)-e;
+        mag = (m + (UINT64_C(1) << (down - 1u))) >> down;
     }
     *out = (bits >> 31) != 0u ? -(int64_t)mag : (int64_t)mag;
     return true;
@@ -136,7 +137,8 @@ latq_bam_t latq_bam_from_rad_q29(int64_t rad_q29)
 int32_t latq_bam_signed(latq_bam_t a)
 {
     /* two's complement without an implementation-defined conversion */
-    return a < 0x80000000u ? (int32_t)a : -(int32_t)(~a) - 1;
+    const uint32_t inverse = ~a;
+    return a < 0x80000000u ? (int32_t)a : -(int32_t)inverse - 1;
 }
 
 int32_t latq_bam_to_rad_q29(latq_bam_t a)

@@ -8,7 +8,8 @@
 static uint64_t square(int32_t a, int32_t b)
 {
     const int32_t d = a - b;
-    return (uint64_t)((int64_t)d * d);
+    const int64_t d2 = (int64_t)d * d;
+    return (uint64_t)d2;
 }
 
 latq_nearest_t latq_nearest_in_range(const latq_traj_point_t *points, uint32_t first,

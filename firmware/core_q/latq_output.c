@@ -8,7 +8,8 @@
 static int64_t product_q40(int32_t k_q24, int32_t e, unsigned e_frac)
 {
     const int64_t p = (int64_t)k_q24 * e;
-    const unsigned extra = LATQ_GAIN_FRAC + e_frac - ACC_FRAC;
+    const unsigned gain_frac = LATQ_GAIN_FRAC, acc_frac = ACC_FRAC;
+    const unsigned extra = gain_frac + e_frac - acc_frac;
     return extra == 0u ? p : latq_round_shift(p, extra);
 }
 
@@ -22,8 +23,8 @@ int32_t latq_output_command_q24(const int32_t k_q24[LAT_N_STATES], const latq_er
                           sat);
     feedback = latq_add64(feedback, product_q40(k_q24[LAT_E_PHI_DOT], e->e_phi_dot_q24,
                                                 LATQ_RATE_FRAC), sat);
-    const int64_t ff_q39 = (int64_t)delta_ff_q24 * ((int64_t)1 << (ACC_FRAC - LATQ_DELTA_FRAC));
-    return latq_narrow(latq_add64(ff_q39, -feedback, sat), ACC_FRAC - LATQ_DELTA_FRAC, sat);
+    const int64_t ff_q40 = (int64_t)delta_ff_q24 * 65536; /* · 2^(ACC_FRAC − LATQ_DELTA_FRAC) */
+    return latq_narrow(latq_add64(ff_q40, -feedback, sat), ACC_FRAC - LATQ_DELTA_FRAC, sat);
 }
 
 int32_t latq_output_limit_q24(int32_t delta_q24, int32_t last_delta_q24, int32_t max_steer_q24,
@@ -37,6 +38,8 @@ int32_t latq_output_limit_q24(int32_t delta_q24, int32_t last_delta_q24, int32_t
     } else if (delta < -max_steer_q24) {
         delta = -max_steer_q24;
         *flags |= LAT_FLAG_ANGLE_LIMIT;
+    } else {
+        /* within the angle limit */
     }
     const int32_t max_step = latq_mul(max_steer_rate_q24, dt_q24,
                                       LATQ_RATE_FRAC + LATQ_TIME_FRAC - LATQ_DELTA_FRAC, sat);
@@ -48,6 +51,8 @@ int32_t latq_output_limit_q24(int32_t delta_q24, int32_t last_delta_q24, int32_t
     } else if (delta < down) {
         delta = down;
         *flags |= LAT_FLAG_RATE_LIMIT;
+    } else {
+        /* within the rate limit */
     }
     return delta;
 }
@@ -79,7 +84,7 @@ int32_t latq_output_increment_q28(const int32_t *k_q24, const latq_output_augmen
                                       LATQ_ANGLE_FRAC), sat);
     for (uint32_t i = 0; i < in->n_delay; i++) {
         feedback = latq_add64(feedback,
-                              product_q40(k_q24[LAT_X_HIST + i],
+                              product_q40(k_q24[(uint32_t)LAT_X_HIST + i],
                                           latq_sub(in->hist_q28[i], in->delta_ss_q28, sat),
                                           LATQ_ANGLE_FRAC), sat);
     }
@@ -99,6 +104,8 @@ int32_t latq_output_limit_increment_q28(int32_t du_q28, int32_t c0_q28, int32_t 
     } else if (du < -max_step) {
         du = -max_step;
         *flags |= LAT_FLAG_RATE_LIMIT;
+    } else {
+        /* within the rate limit */
     }
     const int32_t max_steer_q28 = latq_sat32((int64_t)max_steer_q24 * 16, sat);
     const int32_t u = latq_add(c0_q28, du, sat);

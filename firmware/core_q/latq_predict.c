@@ -24,13 +24,13 @@ static int32_t sinc_q30(int32_t h_q29)
     if (h_q29 < SERIES_H_Q29 && h_q29 > -SERIES_H_Q29) {
         const int64_t h2_q30 = latq_round_shift((int64_t)h_q29 * h_q29, 2 * LATQ_RAD_FRAC - 30);
         /* 1 − (h²/6)·(1 − h²/20); |h²| < 2^22 in Q30 here, so every product fits */
-        const int64_t inner_q30 = ((int64_t)1 << 30) - h2_q30 / 20;
+        const int64_t inner_q30 = (int64_t)LATQ_ONE_Q30 - h2_q30 / 20;
         const int64_t term_q30 = latq_round_shift((h2_q30 / 6) * inner_q30, 30);
-        return (int32_t)(((int64_t)1 << 30) - term_q30);
+        return (int32_t)((int64_t)LATQ_ONE_Q30 - term_q30);
     }
     const latq_sincos_t r = latq_sincos(latq_bam_from_rad_q29(h_q29));
     /* Q30 · 2^29 / Q29 = Q30; |sin h| ≤ |h| keeps it ≤ 2^30 */
-    return (int32_t)(((int64_t)r.sin_q30 * ((int64_t)1 << LATQ_RAD_FRAC)) / h_q29);
+    return (int32_t)(((int64_t)r.sin_q30 * LATQ_ONE_Q29) / h_q29);
 }
 
 latq_pose_t latq_predict_pose(latq_pose_t pose, int32_t vx_q20, int32_t vy_q20,

@@ -1,8 +1,6 @@
 /* latq_table.c — float32 table → Q24 rows once, integer K(vx) per cycle (see latq_table.h). */
 #include "latq_table.h"
 
-#include <string.h>
-
 #include "latq_fixed.h"
 
 static bool convert_segment(const lat_table_segment_t *s, latq_table_segment_t *q)
@@ -16,8 +14,9 @@ static bool convert_segment(const lat_table_segment_t *s, latq_table_segment_t *
 bool latq_table_init(const lat_table_t *t, int32_t *gains_q24, uint32_t cap_gains,
                      latq_table_t *out)
 {
-    memset(out, 0, sizeof *out);
-    if (t == NULL || t->n_rows == 0u || t->n_gains > LAT_MAX_GAINS ||
+    const uint32_t max_gains = LAT_MAX_GAINS;
+    *out = (latq_table_t){ 0 };
+    if (t == NULL || t->n_rows == 0u || t->n_gains > max_gains ||
         (uint64_t)t->n_rows * t->n_gains > cap_gains) {
         return false;
     }
@@ -29,7 +28,8 @@ bool latq_table_init(const lat_table_t *t, int32_t *gains_q24, uint32_t cap_gain
     int32_t delay_q24 = 0, lag_q24 = 0;
     uint32_t sat = 0;
     if (fits && t->params.method == LAT_METHOD_DARE_ACTUATOR) {
-        fits = t->n_delay <= LAT_MAX_DELAY_STATES && t->act_m <= LAT_MAX_DELAY_STATES &&
+        fits = t->n_delay <= (uint32_t)LAT_MAX_DELAY_STATES &&
+               t->act_m <= (uint32_t)LAT_MAX_DELAY_STATES &&
                latq_from_f32_i32(t->act_phi, LATQ_UNIT_FRAC, &q.act_phi_q30) &&
                latq_from_f32_i32(t->act_g0, LATQ_UNIT_FRAC, &q.act_g0_q30) &&
                latq_from_f32_i32(t->act_g1, LATQ_UNIT_FRAC, &q.act_g1_q30) &&
@@ -62,19 +62,23 @@ void latq_table_gain_at(const latq_table_t *t, int32_t vx_q20, int32_t k_q24[LAT
     }
     const latq_table_segment_t *s = &t->segments[seg];
     /* v ≥ v0 except for v_min rounding a hair below segment 0's v0: then cell 0, fraction 0 */
-    const uint32_t above = v > s->v0_q20 ? (uint32_t)((int64_t)v - s->v0_q20) : 0u;
+    const int64_t from_v0 = (int64_t)v - s->v0_q20;
+    const uint32_t above = v > s->v0_q20 ? (uint32_t)from_v0 : 0u;
     const uint32_t dv = (uint32_t)s->dv_q20;
     const uint32_t last_cell = s->n_points - 2u;
     uint32_t cell = above / dv;
     int64_t frac_q30;
     if (cell > last_cell) { /* past the last cell (v_max rounding): its end, as the float clamp */
         cell = last_cell;
-        frac_q30 = (int64_t)1 << 30;
+        frac_q30 = LATQ_ONE_Q30;
     } else {
-        frac_q30 = (int64_t)((((uint64_t)(above - cell * dv)) << 30) / dv);
+        const uint32_t in_cell = above - cell * dv;
+        const uint64_t frac = ((uint64_t)in_cell << 30) / dv;
+        frac_q30 = (int64_t)frac;
     }
-    const int32_t *lo = &t->gains_q24[(size_t)(s->first_row + cell) * t->n_gains];
-    const int32_t *hi = lo + t->n_gains;
+    const size_t row = ((size_t)s->first_row + cell) * t->n_gains;
+    const int32_t *lo = &t->gains_q24[row];
+    const int32_t *hi = &t->gains_q24[row + t->n_gains];
     for (uint32_t i = 0; i < t->n_gains; i++) {
         const int64_t span = (int64_t)hi[i] - lo[i];
         /* |span| < 2^32, frac ≤ 2^30: the product fits; the result lies between lo and hi */

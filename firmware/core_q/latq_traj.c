@@ -1,8 +1,6 @@
 /* latq_traj.c — float32 trajectory points → Q points (see latq_traj.h). */
 #include "latq_traj.h"
 
-#include <string.h>
-
 #include "latq_fixed.h"
 
 /* inside ±LATQ_POS_LIMIT, so that the difference of two positions fits an int32 */
@@ -48,13 +46,14 @@ static uint64_t isqrt_round(uint64_t n)
 static uint64_t chord_q16(const latq_traj_point_t *a, const latq_traj_point_t *b)
 {
     const int64_t dx = (int64_t)b->x_q16 - a->x_q16, dy = (int64_t)b->y_q16 - a->y_q16;
-    return isqrt_round((uint64_t)(dx * dx) + (uint64_t)(dy * dy));
+    const int64_t dx2 = dx * dx, dy2 = dy * dy;
+    return isqrt_round((uint64_t)dx2 + (uint64_t)dy2);
 }
 
 latq_traj_status_t latq_traj_init(const lat_traj_t *in, latq_traj_point_t *buf, uint32_t cap,
                                   latq_traj_t *out, uint32_t *bad_index)
 {
-    memset(out, 0, sizeof *out);
+    *out = (latq_traj_t){ 0 };
     if (bad_index != NULL) {
         *bad_index = 0;
     }

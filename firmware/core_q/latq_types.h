@@ -69,8 +69,14 @@
 #define LATQ_VX2_FRAC 16
 #define LATQ_ANGLE_FRAC 28
 
+/** 1.0 in the formats used as constants (written out: MISRA C 10.1 wants no shift of a signed
+ *  value; test_fixed.c checks each against 2^FRAC) */
+#define LATQ_ONE_Q24 16777216   /**< LATQ_GAIN_FRAC, LATQ_DELTA_FRAC, LATQ_RATE_FRAC */
+#define LATQ_ONE_Q29 536870912  /**< LATQ_RAD_FRAC */
+#define LATQ_ONE_Q30 1073741824 /**< LATQ_UNIT_FRAC */
+
 /** |local-frame position| < 2^30 in Q16 (16 384 m): any two differ by less than 2^31. */
-#define LATQ_POS_LIMIT ((int32_t)1 << 30)
+#define LATQ_POS_LIMIT LATQ_ONE_Q30
 
 /** A heading as a binary angle: 2^32 units per turn, so sums and differences wrap for free. */
 typedef uint32_t latq_bam_t;

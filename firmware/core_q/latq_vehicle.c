@@ -2,8 +2,6 @@
 #include "latq_vehicle.h"
 
 #include <math.h>
-#include <string.h>
-
 #include "lat_vehicle.h"
 #include "latq_fixed.h"
 
@@ -21,7 +19,7 @@ static bool fb_lat_error_q16(float e_max_m, int32_t *out)
 
 bool latq_vehicle_init(const lat_vehicle_t *veh, latq_vehicle_t *out)
 {
-    memset(out, 0, sizeof *out);
+    *out = (latq_vehicle_t){ 0 };
     if (veh == NULL || !lat_vehicle_valid(veh)) {
         return false;
     }
@@ -40,7 +38,7 @@ bool latq_vehicle_init(const lat_vehicle_t *veh, latq_vehicle_t *out)
                           &q.us_b_cf_q34) &&
         latq_from_f32_i32(mass_per_length * (veh->a_m / veh->cr_n_rad), LATQ_US_FRAC,
                           &q.us_a_cr_q34) &&
-        q.max_steer_q24 < ((int32_t)1 << (31 - LATQ_ANGLE_FRAC + LATQ_DELTA_FRAC)) &&
+        q.max_steer_q24 < 8 * LATQ_ONE_Q24 && /* |δ| < 8 rad: the Q28 command history */
         fb_lat_error_q16(veh->max_feedback_lat_error_m, &q.max_fb_lat_error_q16);
     if (!fits) {
         return false;

@@ -2,26 +2,29 @@
 #include "safety_envelope.h"
 
 #include <math.h>
-#include <string.h>
 
-static bool positive(float x)
+/* the raw bounds' cap: ±INT32_MAX / 4 keeps prev ± step inside int32 */
+static const int32_t RAW_CAP = INT32_MAX / 4;
+
+static bool finite_positive(float x)
 {
     return isfinite(x) && x > 0.0f;
 }
 
-static bool negative(float x)
+static bool finite_negative(float x)
 {
     return isfinite(x) && x < 0.0f;
 }
 
 bool safety_limits_init(safety_limits_t *out, const safety_vehicle_t *v)
 {
-    memset(out, 0, sizeof *out);
-    if (!positive(v->a_m) || !positive(v->b_m) || !negative(v->cf_n_rad) ||
-        !negative(v->cr_n_rad) || !positive(v->m_kg) || !positive(v->max_lat_accel_m_s2) ||
-        !positive(v->max_lat_jerk_m_s3) || !positive(v->max_steer_rad) ||
-        !positive(v->max_steer_rate_rad_s) || !positive(v->cycle_s) ||
-        !positive(v->angle_lsb_rad)) {
+    *out = (safety_limits_t){ 0 };
+    if (!finite_positive(v->a_m) || !finite_positive(v->b_m) ||
+        !finite_negative(v->cf_n_rad) || !finite_negative(v->cr_n_rad) ||
+        !finite_positive(v->m_kg) || !finite_positive(v->max_lat_accel_m_s2) ||
+        !finite_positive(v->max_lat_jerk_m_s3) || !finite_positive(v->max_steer_rad) ||
+        !finite_positive(v->max_steer_rate_rad_s) || !finite_positive(v->cycle_s) ||
+        !finite_positive(v->angle_lsb_rad)) {
         return false;
     }
     const double l = (double)v->a_m + (double)v->b_m;
@@ -60,11 +63,11 @@ float safety_rad_per_lat_accel(const safety_limits_t *lim, float vx_m_s)
 static int32_t raw_floor(float bound_rad, float lsb_rad)
 {
     const float steps = floorf(bound_rad / lsb_rad + SAFETY_RAW_SLACK);
-    const float cap = (float)(INT32_MAX / 4);
+    const float cap = (float)RAW_CAP;
     if (!(steps > 0.0f)) {
         return 0;
     }
-    return steps >= cap ? INT32_MAX / 4 : (int32_t)steps;
+    return steps >= cap ? RAW_CAP : (int32_t)steps;
 }
 
 static int32_t clamp_i32(int32_t x, int32_t lo, int32_t hi)
@@ -84,7 +87,7 @@ int32_t safety_envelope_check_raw(const safety_limits_t *lim, float vx_m_s, int3
         raw_floor(lim->max_lat_jerk_m_s3 * lim->cycle_s * g, lim->angle_lsb_rad);
     const int32_t s_raw = rate_raw < jerk_raw ? rate_raw : jerk_raw;
     /* the raw values are 16-bit CAN fields: the sums below cannot overflow int32 */
-    const int32_t prev = clamp_i32(prev_raw, -(INT32_MAX / 4), INT32_MAX / 4);
+    const int32_t prev = clamp_i32(prev_raw, -RAW_CAP, RAW_CAP);
     int32_t out = clamp_i32(raw, prev - s_raw, prev + s_raw);
     out = clamp_i32(out, -a_raw, a_raw);
     *clamped = out != raw;

@@ -61,10 +61,17 @@ static void errors_match_the_equations_and_guard_tight_curves(void **state)
     assert_true(guarded > 1000 && free_ > 1000); /* both sides of the guard were driven */
 }
 
+static void the_guard_is_the_float_cores(void **state)
+{
+    (void)state;
+    assert_true(LATQ_ERRORS_MIN_DENOM_Q30 == llround(ldexp(LAT_ERRORS_MIN_DENOM, LATQ_UNIT_FRAC)));
+}
+
 int run_errors_q_tests(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(errors_match_the_equations_and_guard_tight_curves),
+        cmocka_unit_test(the_guard_is_the_float_cores),
     };
     return cmocka_run_group_tests_name("errors_q", tests, NULL, NULL);
 }

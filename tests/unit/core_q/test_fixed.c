@@ -153,6 +153,17 @@ static void bam_from_rad_wraps_exactly(void **state)
     assert_int_equal(latq_bam_from_rad_q29(0), 0);
 }
 
+/* the written-out constants of latq_types.h are 1.0 in their formats */
+static void unit_constants_are_powers_of_their_fracs(void **state)
+{
+    (void)state;
+    assert_true(LATQ_ONE_Q24 == (int64_t)ldexp(1.0, LATQ_GAIN_FRAC));
+    assert_true(LATQ_GAIN_FRAC == LATQ_DELTA_FRAC && LATQ_GAIN_FRAC == LATQ_RATE_FRAC);
+    assert_true(LATQ_ONE_Q29 == (int64_t)ldexp(1.0, LATQ_RAD_FRAC));
+    assert_true(LATQ_ONE_Q30 == (int64_t)ldexp(1.0, LATQ_UNIT_FRAC));
+    assert_true(LATQ_POS_LIMIT == (int64_t)ldexp(16384.0, LATQ_POS_FRAC));
+}
+
 static void bam_to_rad_is_signed_half_open(void **state)
 {
     (void)state;
@@ -174,6 +185,7 @@ int run_fixed_tests(void)
         cmocka_unit_test(from_f32_is_exact_rounding),
         cmocka_unit_test(from_f32_edges),
         cmocka_unit_test(bam_from_rad_wraps_exactly),
+        cmocka_unit_test(unit_constants_are_powers_of_their_fracs),
         cmocka_unit_test(bam_to_rad_is_signed_half_open),
     };
     return cmocka_run_group_tests_name("fixed", tests, NULL, NULL);
