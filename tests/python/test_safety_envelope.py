@@ -15,6 +15,7 @@ The oracle derives L and K itself from the vehicle parameters and checks two thi
 from __future__ import annotations
 
 import math
+import os
 import subprocess
 from pathlib import Path
 
@@ -23,7 +24,8 @@ import numpy as np
 import pytest
 
 REPO = Path(__file__).resolve().parents[2]
-CLI = REPO / "build" / "tests" / "envelope_cli"
+# LATCTL_ENVELOPE_CLI runs the same tests against another build of the program (make mutation)
+CLI = Path(os.environ.get("LATCTL_ENVELOPE_CLI", REPO / "build" / "tests" / "envelope_cli"))
 N_TRIPLES = 12000
 
 SEDAN = dict(a=1.015, b=1.895, cf=-110000.0, cr=-110000.0, m=1412.0, max_lat_accel=3.0 + 9.81 * 0.06,
@@ -110,7 +112,7 @@ def random_triples(rng: np.random.Generator, n: int) -> np.ndarray:
 
 @pytest.fixture(scope="module")
 def lsb() -> float:
-    assert CLI.exists(), f"{CLI} not built (make {CLI.relative_to(REPO)})"
+    assert CLI.exists(), f"{CLI} not built (make build/tests/envelope_cli)"
     return steer_lsb()
 
 
@@ -190,12 +192,57 @@ def test_an_oversteering_car_is_bounded_kinematically_beyond_its_critical_speed(
     assert got[0].tolist() == [want, 1] and want > 0
 
 
+PARAMS = ("a", "b", "cf", "cr", "m", "max_lat_accel", "max_lat_jerk", "max_steer",
+          "max_steer_rate", "cycle")
+
+
+def run_limits(p: dict, lsb: float) -> subprocess.CompletedProcess:
+    return subprocess.run([str(CLI)] + [repr(p[k]) for k in PARAMS] + [repr(lsb)], input="",
+                          capture_output=True, text=True)
+
+
 def test_refuses_bad_limits(lsb):
-    bad = dict(SEDAN, cf=110000.0)
-    proc = subprocess.run([str(CLI)] + [repr(bad[k]) for k in ("a", "b", "cf", "cr", "m",
-                          "max_lat_accel", "max_lat_jerk", "max_steer", "max_steer_rate",
-                          "cycle")] + [repr(lsb)], input="", capture_output=True, text=True)
+    proc = run_limits(dict(SEDAN, cf=110000.0), lsb)
     assert proc.returncode == 2 and "refused" in proc.stdout
+
+
+@pytest.mark.parametrize("name", PARAMS + ("lsb",))
+def test_refuses_each_parameter_outside_its_range(lsb, name):
+    """Every parameter is checked on its own (safety_envelope.h: finite, > 0; the cornering
+    stiffnesses finite < 0): each bad value alone is refused, the sedan itself is accepted."""
+    assert run_limits(SEDAN, lsb).returncode == 0
+    sign = -1.0 if name in ("cf", "cr") else 1.0   # the valid side
+    good = lsb if name == "lsb" else SEDAN[name]
+    for bad in (math.nan, sign * math.inf, -sign * math.inf, 0.0, -good):
+        p = dict(SEDAN)
+        if name == "lsb":
+            proc = run_limits(p, bad)
+        else:
+            p[name] = bad
+            proc = run_limits(p, lsb)
+        assert proc.returncode == 2 and "refused" in proc.stdout, (name, bad)
+
+
+def understeer_gradient(p: dict) -> float:
+    a, b, cf, cr, m = (f32(p[k]) for k in ("a", "b", "cf", "cr", "m"))
+    return max(m / (a + b) * (b / -cf - a / -cr), 0.0)
+
+
+@pytest.mark.parametrize("name,p", [("sedan", SEDAN), ("oversteer", OVERSTEER)])
+def test_a_non_finite_speed_counts_as_infinitely_fast(lsb, name, p):
+    """vx = ±inf or NaN is taken as v = +inf (safety_envelope.h): g = K⁺, so the angle bound is
+    max_lat_accel·K⁺ and the step bound max_lat_jerk·cycle·K⁺; an oversteering car (K⁺ = 0)
+    may then hold no angle at all."""
+    k = understeer_gradient(p)
+    a_raw = math.floor(min(f32(p["max_steer"]), f32(p["max_lat_accel"]) * k) / lsb + SLACK)
+    s_raw = min(math.floor(f32(p["max_steer_rate"]) * f32(p["cycle"]) / lsb + SLACK) + 1,
+                math.floor(f32(p["max_lat_jerk"]) * f32(p["cycle"]) * k / lsb + SLACK))
+    assert (a_raw > 0) == (name == "sedan")
+    for v in (math.inf, -math.inf, math.nan):
+        for raw, prev in ((0, 0), (5000, 0), (-5000, 0), (3, 2), (a_raw + 50, a_raw)):
+            got = run_cli(p, lsb, np.array([[v, raw, prev]]))
+            want = clamp(clamp(raw, prev - s_raw, prev + s_raw), -a_raw, a_raw)
+            assert got[0].tolist() == [want, int(want != raw)], (v, raw, prev)
 
 
 def test_track_profile_is_the_sedan_with_a_wider_envelope():
