@@ -25,6 +25,7 @@
 #include "latq_vehicle.h"
 #include "table_source.h"
 #include "vehicle_file.h"
+#include "vehicle_file_load.h"
 
 #define N_PTS 4000u     /* 0.25 m apart: a 1 km lane change */
 #define N_STATES 2000u  /* states of one drive */

@@ -24,6 +24,7 @@
 #include "latq_vehicle.h"
 #include "table_source.h"
 #include "vehicle_file.h"
+#include "vehicle_file_load.h"
 
 #define SPACING_M 0.1
 #define STEP_M 0.1

@@ -12,15 +12,19 @@
 # test_actuator_design.py (in test-python).
 
 EIGEN_INC := -isystem /usr/include/eigen3
-CONFIG_INC := -Ifirmware/config
+CONFIG_INC := -Ifirmware/config -Iplatform/linux/config
 CONFIG_LIB := $(BUILD)/lib/liblatconfig.a
-CONFIG_HDRS := firmware/config/vehicle_file.h firmware/core/lat_table.h firmware/core/lat_types.h
+CONFIG_HDRS := firmware/config/vehicle_file.h platform/linux/config/vehicle_file_load.h firmware/core/lat_table.h firmware/core/lat_types.h
 
 $(OBJ)/config/%.o: firmware/config/%.c $(CONFIG_HDRS)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(CORE_INC) $(CONFIG_INC) -c $< -o $@
 
-$(CONFIG_LIB): $(OBJ)/config/vehicle_file.o
+$(OBJ)/config/%.o: platform/linux/config/%.c $(CONFIG_HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(CORE_INC) $(CONFIG_INC) -c $< -o $@
+
+$(CONFIG_LIB): $(OBJ)/config/vehicle_file.o $(OBJ)/config/vehicle_file_load.o
 	@mkdir -p $(@D)
 	rm -f $@
 	$(AR) rcs $@ $^
@@ -75,10 +79,10 @@ test-unit-config: $(CONFIG_TEST)
 
 # The same tests, parser and table lookup under ASan+UBSan (SAN_FLAGS from mk/10-core.mk).
 CONFIG_ASAN_TEST := $(BUILD)/tests/test_vehicle_file_asan
-$(CONFIG_ASAN_TEST): tests/unit/config/test_vehicle_file.c firmware/config/vehicle_file.c \
+$(CONFIG_ASAN_TEST): tests/unit/config/test_vehicle_file.c firmware/config/vehicle_file.c platform/linux/config/vehicle_file_load.c \
                      $(CORE_SRC) $(CONFIG_HDRS)
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(SAN_FLAGS) $(CORE_INC) $(CONFIG_INC) $< firmware/config/vehicle_file.c \
+	$(CC) $(CFLAGS) $(SAN_FLAGS) $(CORE_INC) $(CONFIG_INC) $< firmware/config/vehicle_file.c platform/linux/config/vehicle_file_load.c \
 	    $(CORE_SRC) -o $@ -lcmocka $(LDLIBS)
 
 test-unit-config-asan: $(CONFIG_ASAN_TEST)

@@ -1,5 +1,5 @@
 # mk/30-can.mk — the CAN layer (firmware/can/ on the codec cantools generates from dbc/latctl.dbc)
-# and the trajectory shared-memory reader/writer (firmware/shm/).
+# and the trajectory shared-memory reader/writer (platform/linux/shm/).
 #   CAN_LIB + CAN_INC: link $(CAN_LIB) -lm, compile with $(CAN_INC) (can_frames.h, can_counter.h,
 #                      crc8_j1850.h, and the generated latctl.h)
 #   SHM_LIB + SHM_INC: link $(SHM_LIB) (plain C11 + POSIX shm), compile with $(SHM_INC)
@@ -17,10 +17,10 @@ CAN_HDRS := $(wildcard firmware/can/*.h) $(CAN_GEN_HDRS)
 CAN_OBJ := $(patsubst firmware/can/%.c,$(OBJ)/can/%.o,$(CAN_SRC)) $(OBJ)/can/gen/latctl.o
 CAN_LIB := $(BUILD)/lib/liblatcan.a
 
-SHM_INC := -Ifirmware/shm
-SHM_SRC := $(sort $(wildcard firmware/shm/*.c))
-SHM_HDRS := $(wildcard firmware/shm/*.h) firmware/core/lat_types.h
-SHM_OBJ := $(patsubst firmware/shm/%.c,$(OBJ)/shm/%.o,$(SHM_SRC))
+SHM_INC := -Iplatform/linux/shm -Ifirmware/core
+SHM_SRC := $(sort $(wildcard platform/linux/shm/*.c))
+SHM_HDRS := $(wildcard platform/linux/shm/*.h) firmware/core/lat_types.h
+SHM_OBJ := $(patsubst platform/linux/shm/%.c,$(OBJ)/shm/%.o,$(SHM_SRC))
 SHM_LIB := $(BUILD)/lib/liblattrajshm.a
 
 # The codec is generated, never committed: cantools names everything latctl_* (--database-name).
@@ -45,7 +45,7 @@ $(CAN_LIB): $(CAN_OBJ)
 	rm -f $@
 	$(AR) rcs $@ $^
 
-$(OBJ)/shm/%.o: firmware/shm/%.c $(SHM_HDRS)
+$(OBJ)/shm/%.o: platform/linux/shm/%.c $(SHM_HDRS)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(SHM_INC) -c $< -o $@
 

@@ -11,7 +11,7 @@ APP_SRC := $(sort $(wildcard firmware/app/*.c)) $(SAFETY_SRC)
 APP_HDRS := $(wildcard firmware/app/*.h) $(SAFETY_HDRS) firmware/config/vehicle_file.h
 APP_OBJ := $(patsubst firmware/%.c,$(OBJ)/app/%.o,$(APP_SRC))
 APP_LIB := $(BUILD)/lib/liblatapp.a
-APP_INC := -Ifirmware/app $(SAFETY_INC) -Ifirmware/config
+APP_INC := -Ifirmware/app $(SAFETY_INC) -Ifirmware/config -Iplatform/linux/config
 
 $(OBJ)/app/%.o: firmware/%.c $(APP_HDRS) $(wildcard firmware/core/*.h) $(CAN_GEN_HDRS)
 	@mkdir -p $(@D)
@@ -22,8 +22,8 @@ $(APP_LIB): $(APP_OBJ)
 	$(AR) rcs $@ $^
 
 APP_TEST_NAMES := test_faults test_inputs test_frame_rx test_cycle test_engage test_actuator_monitor
-APP_TEST_SRC = $(APP_SRC) firmware/config/vehicle_file.c $(CAN_SRC) $(CAN_GEN_SRC) $(CORE_SRC)
-APP_TEST_INC = $(APP_INC) $(CORE_INC) $(CAN_INC) -Ifirmware/config -Itests/unit/app
+APP_TEST_SRC = $(APP_SRC) firmware/config/vehicle_file.c platform/linux/config/vehicle_file_load.c $(CAN_SRC) $(CAN_GEN_SRC) $(CORE_SRC)
+APP_TEST_INC = $(APP_INC) $(CORE_INC) $(CAN_INC) -Ifirmware/config -Iplatform/linux/config -Itests/unit/app
 APP_TEST_DIR := $(BUILD)/tests/app
 APP_ASAN_DIR := $(BUILD)/tests/app-asan
 APP_TEST_DEPS = $(wildcard tests/unit/app/*.h) $(APP_TEST_SRC) $(APP_HDRS) $(CAN_GEN_HDRS)

@@ -1,4 +1,4 @@
-# mk/40-daemon.mk — latctld, the SocketCAN daemon (firmware/daemon/), and its cmocka tests.
+# mk/40-daemon.mk — latctld, the SocketCAN daemon (platform/linux/daemon/), and its cmocka tests.
 #   $(LATCTLD)                 the daemon: daemon objects + vehicle_file + the app (per-cycle
 #                              logic), CAN, shm, flash (table sources), core libraries
 #   test-unit-daemon           tests/unit/daemon/: trajectory input on real shm
@@ -11,13 +11,13 @@
 .SECONDEXPANSION:
 
 LATCTLD := $(BIN)/latctld
-DAEMON_SRC := $(sort $(wildcard firmware/daemon/*.c))
-DAEMON_HDRS := $(wildcard firmware/daemon/*.h) $(wildcard firmware/core/*.h) \
+DAEMON_SRC := $(sort $(wildcard platform/linux/daemon/*.c))
+DAEMON_HDRS := $(wildcard platform/linux/daemon/*.h) $(wildcard firmware/core/*.h) \
                firmware/config/vehicle_file.h
-DAEMON_OBJ := $(patsubst firmware/daemon/%.c,$(OBJ)/daemon/%.o,$(DAEMON_SRC))
-DAEMON_INC = -Ifirmware/daemon $(APP_INC) $(TELEMETRY_INC) $(CORE_INC) -Ifirmware/config $(CAN_INC) $(SHM_INC) $(FLASH_INC)
+DAEMON_OBJ := $(patsubst platform/linux/daemon/%.c,$(OBJ)/daemon/%.o,$(DAEMON_SRC))
+DAEMON_INC = -Iplatform/linux/daemon $(APP_INC) $(TELEMETRY_INC) $(CORE_INC) -Ifirmware/config -Iplatform/linux/config $(CAN_INC) $(SHM_INC) $(FLASH_INC)
 
-$(OBJ)/daemon/%.o: firmware/daemon/%.c $(DAEMON_HDRS) $(APP_HDRS) $(CAN_GEN_HDRS) $$(LCM_GEN_C) $$(FLASH_HDRS) $(SHM_HDRS)
+$(OBJ)/daemon/%.o: platform/linux/daemon/%.c $(DAEMON_HDRS) $(APP_HDRS) $(CAN_GEN_HDRS) $$(LCM_GEN_C) $$(FLASH_HDRS) $(SHM_HDRS)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(DAEMON_INC) -c $< -o $@
 
@@ -32,8 +32,8 @@ $(LATCTLD): $(DAEMON_OBJ) $$(CONFIG_LIB) $(APP_LIB) $(CAN_LIB) $(SHM_LIB) $$(FLA
 # layers under them, so the ASan flavour instruments everything it runs. The per-cycle logic's
 # own tests are test-unit-app (mk/35-app.mk).
 DAEMON_TEST_NAMES := test_traj_input
-DAEMON_TEST_UNITS := $(addprefix firmware/daemon/,traj_input.c cycle_stats.c) $(APP_SRC)
-DAEMON_TEST_SRC = $(DAEMON_TEST_UNITS) firmware/config/vehicle_file.c $(CAN_SRC) $(CAN_GEN_SRC) $(SHM_SRC) \
+DAEMON_TEST_UNITS := $(addprefix platform/linux/daemon/,traj_input.c cycle_stats.c) $(APP_SRC)
+DAEMON_TEST_SRC = $(DAEMON_TEST_UNITS) firmware/config/vehicle_file.c platform/linux/config/vehicle_file_load.c $(CAN_SRC) $(CAN_GEN_SRC) $(SHM_SRC) \
                   $(CORE_SRC)
 DAEMON_TEST_DIR := $(BUILD)/tests/daemon
 DAEMON_ASAN_DIR := $(BUILD)/tests/daemon-asan

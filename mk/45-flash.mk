@@ -1,5 +1,5 @@
-# mk/45-flash.mk — gain tables in flash (firmware/flash/): A/B slots, the MTD/image backend, the
-# table source the daemon loads from, the built-in table section, and the latctl-flash CLI.
+# mk/45-flash.mk — gain tables in flash: A/B slots (firmware/flash/, portable), the MTD/image
+# backend and the table source the daemon loads from (platform/linux/flash/), the built-in table section, and the latctl-flash CLI.
 #   FLASH_LIB + FLASH_INC: link $(FLASH_LIB) $(FLASH_BUILTIN_OBJ) $(CORE_LIB) -lm, compile with
 #                          $(FLASH_INC) $(CORE_INC) (table_source.h, flash_slots.h, ...)
 #   FLASH_BUILTIN_OBJ:     tables/sedan.bin in section .latctl_gain_table (builtin_table.h)
@@ -8,17 +8,22 @@
 # test-flash-arm (Cortex-M4F build); test-hil-flash (latctl-flash and latctld on a real MTD
 # partition, mtdram in the vcan VM).
 
-FLASH_INC := -Ifirmware/flash
-FLASH_HDRS := $(wildcard firmware/flash/*.h) firmware/core/lat_table.h firmware/core/lat_crc32.h
-FLASH_SRC := firmware/flash/flash_slots.c firmware/flash/flash_posix_dev.c \
-             firmware/flash/table_source.c
-FLASH_OBJ := $(patsubst firmware/flash/%.c,$(OBJ)/flash/%.o,$(FLASH_SRC))
+FLASH_INC := -Ifirmware/flash -Iplatform/linux/flash
+FLASH_HDRS := $(wildcard firmware/flash/*.h platform/linux/flash/*.h) firmware/core/lat_table.h \
+              firmware/core/lat_crc32.h
+FLASH_SRC := firmware/flash/flash_slots.c platform/linux/flash/flash_posix_dev.c \
+             platform/linux/flash/table_source.c
+FLASH_OBJ := $(patsubst %.c,$(OBJ)/flash/%.o,$(notdir $(FLASH_SRC)))
 FLASH_LIB := $(BUILD)/lib/liblatflash.a
 FLASH_BUILTIN_TABLE := tables/sedan.bin
 FLASH_BUILTIN_OBJ := $(OBJ)/flash/builtin_table.o
 LATCTL_FLASH := $(BIN)/latctl-flash
 
 $(OBJ)/flash/%.o: firmware/flash/%.c $(FLASH_HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(FLASH_INC) $(CORE_INC) -c $< -o $@
+
+$(OBJ)/flash/%.o: platform/linux/flash/%.c $(FLASH_HDRS)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(FLASH_INC) $(CORE_INC) -c $< -o $@
 

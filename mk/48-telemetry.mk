@@ -1,15 +1,15 @@
-# Telemetry: LCM message types (firmware/telemetry/*.lcm) → C by Debian's lcm-gen into $(GEN)/lcm/,
+# Telemetry: LCM message types (platform/linux/telemetry/*.lcm) → C by Debian's lcm-gen into $(GEN)/lcm/,
 # Python by the PyPI lcm package's lcm-gen into host_tools/python/latctl/lcmtypes/ (git-ignored),
 # and the non-blocking publisher library the daemon links.
 
-LCM_TYPES   := $(wildcard firmware/telemetry/*.lcm)
+LCM_TYPES   := $(wildcard platform/linux/telemetry/*.lcm)
 LCM_GEN_DIR := $(GEN)/lcm
 LCM_GEN_C   := $(LCM_GEN_DIR)/latctl_lcm_cycle_t.c $(LCM_GEN_DIR)/latctl_lcm_traj_event_t.c
 LCM_PY_DIR  := host_tools/python/latctl/lcmtypes
 LCM_PY_STAMP := $(LCM_PY_DIR)/latctl_lcm/__init__.py
 
 TELEMETRY_LIB := $(BUILD)/lib/liblattelemetry.a
-TELEMETRY_INC := -Ifirmware/telemetry -I$(LCM_GEN_DIR)
+TELEMETRY_INC := -Iplatform/linux/telemetry -I$(LCM_GEN_DIR)
 TELEMETRY_LDLIBS := -llcm -lpthread
 
 $(LCM_GEN_C) &: $(LCM_TYPES)
@@ -18,7 +18,7 @@ $(LCM_GEN_C) &: $(LCM_TYPES)
 
 $(LCM_PY_STAMP): $(LCM_TYPES) $(DEPS_STAMP)
 	@mkdir -p $(LCM_PY_DIR)
-	@echo '"""LCM message types generated at build time by lcm-gen from firmware/telemetry/*.lcm."""' > $(LCM_PY_DIR)/__init__.py
+	@echo '"""LCM message types generated at build time by lcm-gen from platform/linux/telemetry/*.lcm."""' > $(LCM_PY_DIR)/__init__.py
 	$(VENV)/bin/lcm-gen -p --ppath $(LCM_PY_DIR) $(LCM_TYPES)
 
 # The generated C is not ours to warn about; our module builds with the strict flags.
@@ -26,7 +26,7 @@ $(OBJ)/telemetry/gen/%.o: $(LCM_GEN_DIR)/%.c
 	@mkdir -p $(dir $@)
 	$(CC) -std=c11 -O2 -g -I$(LCM_GEN_DIR) -c $< -o $@
 
-$(OBJ)/telemetry/%.o: firmware/telemetry/%.c firmware/telemetry/telemetry.h $(LCM_GEN_C)
+$(OBJ)/telemetry/%.o: platform/linux/telemetry/%.c platform/linux/telemetry/telemetry.h $(LCM_GEN_C)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) $(TELEMETRY_INC) -c $< -o $@
 
@@ -38,7 +38,7 @@ $(TELEMETRY_LIB): $(TELEMETRY_OBJS)
 	$(AR) rcs $@ $^
 
 BINS += $(TELEMETRY_LIB) $(LCM_PY_STAMP)
-HELP_LINES += telemetry:LCM-types-and-publisher-(firmware/telemetry)
+HELP_LINES += telemetry:LCM-types-and-publisher-(platform/linux/telemetry)
 
 TELEMETRY_WRITER := $(BUILD)/tests/telemetry_writer
 $(TELEMETRY_WRITER): tests/unit/telemetry/telemetry_writer.c $(TELEMETRY_LIB)

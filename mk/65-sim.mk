@@ -7,11 +7,11 @@
 
 SIM_LIB := $(BUILD)/lib/liblatctl_sim.so
 SIM_SRC := host_tools/sim/latctl_sim.c $(APP_SRC) $(CAN_SRC) $(CORE_SRC) \
-           firmware/config/vehicle_file.c firmware/shm/traj_shm_check.c
+           firmware/config/vehicle_file.c platform/linux/config/vehicle_file_load.c platform/linux/shm/traj_shm_check.c
 SIM_PIC_OBJ := $(patsubst %.c,$(OBJ)/pic/%.o,$(SIM_SRC)) $(OBJ)/pic/gen/latctl.o
 SIM_INC := -Ihost_tools/sim $(APP_INC) $(CORE_INC) $(CAN_INC) $(CONFIG_INC) $(SHM_INC)
 SIM_HDRS := host_tools/sim/latctl_sim.h $(APP_HDRS) $(CAN_HDRS) $(wildcard firmware/core/*.h) \
-            $(CONFIG_HDRS) $(wildcard firmware/shm/*.h)
+            $(CONFIG_HDRS) $(wildcard platform/linux/shm/*.h)
 
 $(OBJ)/pic/%.o: %.c $(SIM_HDRS)
 	@mkdir -p $(@D)

@@ -4,7 +4,7 @@
 LATCTL_REPLAY := $(BIN)/latctl-replay
 REPLAY_SRC := host_tools/replay/latctl_replay.c host_tools/replay/candump_log.c \
               host_tools/common/traj_csv.c
-REPLAY_INC := -Ihost_tools/replay -Ihost_tools/common $(APP_INC) $(CORE_INC) -Ifirmware/config \
+REPLAY_INC := -Ihost_tools/replay -Ihost_tools/common $(APP_INC) $(CORE_INC) -Ifirmware/config -Iplatform/linux/config \
               $(CAN_INC) $(FLASH_INC)
 
 $(LATCTL_REPLAY): $(REPLAY_SRC) $(wildcard host_tools/replay/*.h host_tools/common/*.h) \

@@ -23,12 +23,12 @@ fuzz_traj_shm_INC := $(SHM_INC) $(CORE_INC)
 fuzz_table_SRC := $(CORE_SRC)
 fuzz_table_INC := $(CORE_INC)
 fuzz_vehicle_file_SRC := firmware/config/vehicle_file.c $(CORE_SRC)
-fuzz_vehicle_file_INC := $(CORE_INC) -Ifirmware/config
+fuzz_vehicle_file_INC := $(CORE_INC) -Ifirmware/config -Iplatform/linux/config
 fuzz_core_cycle_SRC := $(CORE_SRC) $(FLASH_BUILTIN_OBJ)
 fuzz_core_cycle_INC := $(CORE_INC) -Ifirmware/flash
 # the whole app cycle (engage, override, EPS, actuator monitor, envelope) on a hostile bus; it
 # reads tables/sedan.toml and build/tables/sedan.bin at start
-fuzz_app_cycle_SRC := $(APP_SRC) $(CAN_SRC) $(CAN_GEN_SRC) $(CORE_SRC) firmware/config/vehicle_file.c
+fuzz_app_cycle_SRC := $(APP_SRC) $(CAN_SRC) $(CAN_GEN_SRC) $(CORE_SRC) firmware/config/vehicle_file.c platform/linux/config/vehicle_file_load.c
 fuzz_app_cycle_INC := $(APP_INC) $(CAN_INC) $(CORE_INC)
 
 .SECONDEXPANSION:

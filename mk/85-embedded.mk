@@ -73,7 +73,7 @@ TESTS += test-unit-core-q
 HELP_LINES += test-unit-core-q:cmocka-tests-of-the-fixed-point-core-under-ASan+UBSan
 
 # --- Cortex-M builds: the float and fixed cores for a Cortex-M4F (mps2-an386), the fixed core
-# for a Cortex-M0 (microbit: no FPU), each linked with firmware/arm/ (vectors, reset, semihosting)
+# for a Cortex-M0 (microbit: no FPU), each linked with platform/cortex-m/rt/ (vectors, reset, semihosting)
 # and the test vectors (tests/arm/, expected values from the float64 reference), run under
 # qemu-system-arm. The vector runner also builds for the host: the fixed core's results CRC must
 # be the same on all three. Objects mirror their source paths under $(OBJ)/m4f and $(OBJ)/m0.
@@ -83,12 +83,12 @@ QEMU_ARM := qemu-system-arm -nographic -monitor none -serial none -chardev stdio
 M4F_FLAGS := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
 M0_FLAGS := -mcpu=cortex-m0 -mthumb -mfloat-abi=soft
 ARM_CFLAGS := $(CFLAGS) -ffunction-sections -fdata-sections
-ARM_INC := $(CORE_INC) $(COREQ_INC) -Ifirmware/arm -Itests/arm
-ARM_LDFLAGS := -nostartfiles --specs=nano.specs -Wl,--gc-sections -Lfirmware/arm
+ARM_INC := $(CORE_INC) $(COREQ_INC) -Iplatform/cortex-m/rt -Itests/arm
+ARM_LDFLAGS := -nostartfiles --specs=nano.specs -Wl,--gc-sections -Lplatform/cortex-m/rt
 ARM_VECTORS_C := $(GEN)/arm_vectors.c
 ARM_RUNNER_SRC := tests/arm/run_vectors.c $(ARM_VECTORS_C)
-ARM_RT_SRC := $(sort $(wildcard firmware/arm/*.c)) tests/arm/report_semihost.c
-ARM_HDRS := $(COREQ_HDRS) $(wildcard firmware/arm/*.h) $(wildcard tests/arm/*.h)
+ARM_RT_SRC := $(sort $(wildcard platform/cortex-m/rt/*.c)) tests/arm/report_semihost.c
+ARM_HDRS := $(COREQ_HDRS) $(wildcard platform/cortex-m/rt/*.h) $(wildcard tests/arm/*.h)
 
 $(ARM_VECTORS_C): tests/arm/make_vectors.py host_tools/python/latctl/fixed_vectors.py \
                   $(BUILD)/tables/sedan.bin tables/sedan.toml $(DEPS_STAMP)
@@ -114,14 +114,14 @@ ARM_HOST_RUNNER := $(BIN)/arm-vectors-host
 # The M0 image links the float core only for lat_table_open, lat_crc32 and lat_vehicle_valid
 # (start-up); --gc-sections drops the float cycle.
 $(M4F_ELF): $(patsubst %.c,$(OBJ)/m4f/%.o,$(ARM_RUNNER_SRC) $(ARM_RT_SRC)) $(M4F_COREQ_OBJ) \
-            $(M4F_CORE_OBJ) firmware/arm/mps2-an386.ld firmware/arm/sections.ld
+            $(M4F_CORE_OBJ) platform/cortex-m/rt/mps2-an386.ld platform/cortex-m/rt/sections.ld
 	@mkdir -p $(@D)
-	$(ARM_CC) $(M4F_FLAGS) $(ARM_LDFLAGS) -T firmware/arm/mps2-an386.ld $(filter %.o,$^) -o $@ -lm
+	$(ARM_CC) $(M4F_FLAGS) $(ARM_LDFLAGS) -T platform/cortex-m/rt/mps2-an386.ld $(filter %.o,$^) -o $@ -lm
 
 $(M0_ELF): $(patsubst %.c,$(OBJ)/m0/%.o,$(ARM_RUNNER_SRC) $(ARM_RT_SRC)) $(M0_COREQ_OBJ) \
-           $(M0_CORE_OBJ) firmware/arm/microbit.ld firmware/arm/sections.ld
+           $(M0_CORE_OBJ) platform/cortex-m/rt/microbit.ld platform/cortex-m/rt/sections.ld
 	@mkdir -p $(@D)
-	$(ARM_CC) $(M0_FLAGS) $(ARM_LDFLAGS) -T firmware/arm/microbit.ld $(filter %.o,$^) -o $@ -lm
+	$(ARM_CC) $(M0_FLAGS) $(ARM_LDFLAGS) -T platform/cortex-m/rt/microbit.ld $(filter %.o,$^) -o $@ -lm
 
 $(ARM_HOST_RUNNER): $(ARM_RUNNER_SRC) tests/arm/report_host.c $(COREQ_LIB) $(CORE_LIB) $(ARM_HDRS)
 	@mkdir -p $(@D)
@@ -139,8 +139,8 @@ M0_INT_OBJ := $(filter-out %/latq_vehicle.o,$(M0_COREQ_OBJ))
 # Minimal images (tests/arm/size_main.c: start-up conversion + one cycle, inputs unknown to the
 # compiler) per core and target: what a firmware pays including the library code each core
 # pulls in (newlib's sinf/cosf for the float core, libgcc's helpers, soft-float on the M0).
-SIZE_RT_M4F := $(patsubst %.c,$(OBJ)/m4f/%.o,$(sort $(wildcard firmware/arm/*.c)))
-SIZE_RT_M0 := $(patsubst %.c,$(OBJ)/m0/%.o,$(sort $(wildcard firmware/arm/*.c)))
+SIZE_RT_M4F := $(patsubst %.c,$(OBJ)/m4f/%.o,$(sort $(wildcard platform/cortex-m/rt/*.c)))
+SIZE_RT_M0 := $(patsubst %.c,$(OBJ)/m0/%.o,$(sort $(wildcard platform/cortex-m/rt/*.c)))
 
 $(OBJ)/m4f/size-%.o: tests/arm/size_main.c $(ARM_HDRS)
 	@mkdir -p $(@D)
@@ -152,11 +152,11 @@ $(OBJ)/m0/size-%.o: tests/arm/size_main.c $(ARM_HDRS)
 
 $(BUILD)/arm/size-%-m4f.elf: $(OBJ)/m4f/size-%.o $(SIZE_RT_M4F) $(M4F_COREQ_OBJ) $(M4F_CORE_OBJ)
 	@mkdir -p $(@D)
-	$(ARM_CC) $(M4F_FLAGS) $(ARM_LDFLAGS) -T firmware/arm/mps2-an386.ld $^ -o $@ -lm
+	$(ARM_CC) $(M4F_FLAGS) $(ARM_LDFLAGS) -T platform/cortex-m/rt/mps2-an386.ld $^ -o $@ -lm
 
 $(BUILD)/arm/size-%-m0.elf: $(OBJ)/m0/size-%.o $(SIZE_RT_M0) $(M0_COREQ_OBJ) $(M0_CORE_OBJ)
 	@mkdir -p $(@D)
-	$(ARM_CC) $(M0_FLAGS) $(ARM_LDFLAGS) -T firmware/arm/microbit.ld $^ -o $@ -lm
+	$(ARM_CC) $(M0_FLAGS) $(ARM_LDFLAGS) -T platform/cortex-m/rt/microbit.ld $^ -o $@ -lm
 
 SIZE_ELFS := $(foreach c,float fixed,$(foreach t,m4f m0,$(BUILD)/arm/size-$(c)-$(t).elf))
 

@@ -8,17 +8,15 @@
 #   test-mcu-replay            tests/mcu/test_mcu_replay.py: one VM boot records HIL sessions
 #                              through latctld, the M4F image replays them, STEERING_CMD,
 #                              LATCTL_STATUS and LATCTL_ENGAGE_STATUS equal bit for bit
-# Phase 1 of the physical boundary: the app still includes <linux/can.h>, which the ARM build
-# takes from platform/cortex-m/compat/ (struct can_frame only).
 
 MCU_DIR := platform/cortex-m
 MCU_FLASH_IMG := $(BUILD)/mcu/flash.img
 MCU_PORTABLE_SRC := $(APP_SRC) $(CAN_SRC) firmware/config/vehicle_file.c firmware/flash/flash_slots.c \
                     $(CORE_SRC) $(MCU_DIR)/mcu_app.c $(MCU_DIR)/flash_mem_dev.c
 MCU_ARM_SRC := $(MCU_DIR)/mcu_main.c $(MCU_DIR)/semihost_file.c $(MCU_DIR)/mcu_sbrk.c $(MCU_DIR)/systick_meter.c \
-               $(sort $(wildcard firmware/arm/*.c))
-MCU_INC := -I$(MCU_DIR) $(APP_INC) $(CORE_INC) $(CAN_INC) $(CONFIG_INC) $(FLASH_INC) -Ifirmware/arm
-MCU_HDRS := $(wildcard $(MCU_DIR)/*.h $(MCU_DIR)/compat/linux/*.h firmware/app/*.h firmware/can/*.h \
+               $(sort $(wildcard platform/cortex-m/rt/*.c))
+MCU_INC := -I$(MCU_DIR) $(APP_INC) $(CORE_INC) $(CAN_INC) $(CONFIG_INC) $(FLASH_INC) -Iplatform/cortex-m/rt
+MCU_HDRS := $(wildcard $(MCU_DIR)/*.h firmware/app/*.h firmware/can/*.h \
               firmware/core/*.h firmware/flash/*.h firmware/safety/*.h firmware/config/*.h) $(CAN_GEN_HDRS)
 
 # the slot image: the default table written twice, so slot B (sequence 2) is the active one
@@ -30,7 +28,7 @@ $(MCU_FLASH_IMG): $(BUILD)/tables/sedan.bin tables/sedan.toml $(LATCTL_FLASH)
 
 $(OBJ)/mcu-m4f/%.o: %.c $(MCU_HDRS)
 	@mkdir -p $(@D)
-	$(ARM_CC) $(ARM_CFLAGS) $(M4F_FLAGS) -I$(MCU_DIR)/compat $(MCU_INC) -c $< -o $@
+	$(ARM_CC) $(ARM_CFLAGS) $(M4F_FLAGS) $(MCU_INC) -c $< -o $@
 
 $(OBJ)/mcu-m4f/gen/latctl.o: $(CAN_GEN_SRC) $(GEN)/latctl.h
 	@mkdir -p $(@D)
@@ -44,9 +42,9 @@ MCU_M4F_ELF := $(BUILD)/mcu/mcu-m4f.elf
 MCU_M4F_OBJ := $(patsubst %.c,$(OBJ)/mcu-m4f/%.o,$(MCU_PORTABLE_SRC) $(MCU_ARM_SRC)) \
                $(OBJ)/mcu-m4f/gen/latctl.o $(OBJ)/mcu-m4f/flash_region.o
 
-$(MCU_M4F_ELF): $(MCU_M4F_OBJ) firmware/arm/mps2-an386.ld firmware/arm/sections.ld
+$(MCU_M4F_ELF): $(MCU_M4F_OBJ) platform/cortex-m/rt/mps2-an386.ld platform/cortex-m/rt/sections.ld
 	@mkdir -p $(@D)
-	$(ARM_CC) $(M4F_FLAGS) $(ARM_LDFLAGS) --specs=nosys.specs -T firmware/arm/mps2-an386.ld $(filter %.o,$^) -o $@ -lm
+	$(ARM_CC) $(M4F_FLAGS) $(ARM_LDFLAGS) --specs=nosys.specs -T platform/cortex-m/rt/mps2-an386.ld $(filter %.o,$^) -o $@ -lm
 
 # The Cortex-M0 image: the same sources with the fixed-point core (-DAPP_CORE_FIXED=1, app_core.h),
 # Cortex-M0 code (ARMv6-M, soft-float for the app's float parts). It runs on qemu's mps2-an385
@@ -57,7 +55,7 @@ MCU_FIXED_DEF := -DAPP_CORE_FIXED=1 $(COREQ_INC)
 
 $(OBJ)/mcu-m0/%.o: %.c $(MCU_HDRS) $(wildcard firmware/core_q/*.h)
 	@mkdir -p $(@D)
-	$(ARM_CC) $(ARM_CFLAGS) $(M0_FLAGS) $(MCU_FIXED_DEF) -I$(MCU_DIR)/compat $(MCU_INC) -c $< -o $@
+	$(ARM_CC) $(ARM_CFLAGS) $(M0_FLAGS) $(MCU_FIXED_DEF) $(MCU_INC) -c $< -o $@
 
 $(OBJ)/mcu-m0/gen/latctl.o: $(CAN_GEN_SRC) $(GEN)/latctl.h
 	@mkdir -p $(@D)
@@ -71,9 +69,9 @@ MCU_M0_ELF := $(BUILD)/mcu/mcu-m0.elf
 MCU_M0_OBJ := $(patsubst %.c,$(OBJ)/mcu-m0/%.o,$(MCU_PORTABLE_SRC) $(COREQ_SRC) $(MCU_ARM_SRC)) \
               $(OBJ)/mcu-m0/gen/latctl.o $(OBJ)/mcu-m0/flash_region.o
 
-$(MCU_M0_ELF): $(MCU_M0_OBJ) firmware/arm/mps2-an386.ld firmware/arm/sections.ld
+$(MCU_M0_ELF): $(MCU_M0_OBJ) platform/cortex-m/rt/mps2-an386.ld platform/cortex-m/rt/sections.ld
 	@mkdir -p $(@D)
-	$(ARM_CC) $(M0_FLAGS) $(ARM_LDFLAGS) --specs=nosys.specs -T firmware/arm/mps2-an386.ld $(filter %.o,$^) -o $@ -lm
+	$(ARM_CC) $(M0_FLAGS) $(ARM_LDFLAGS) --specs=nosys.specs -T platform/cortex-m/rt/mps2-an386.ld $(filter %.o,$^) -o $@ -lm
 
 # the host's build of the fixed-core app: the same main loop and sources, -DAPP_CORE_FIXED=1
 MCU_APP_HOST_FIXED := $(BIN)/mcu-app-host-fixed

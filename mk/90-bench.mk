@@ -76,13 +76,13 @@ ARM_COUNT_OBJ_M0 := $(patsubst %.c,$(OBJ)/m0/%.o,bench/arm_cycle_count.c $(ARM_V
 ARM_COUNT_M4F := $(BUILD)/arm/cycles-m4f.elf
 ARM_COUNT_M0 := $(BUILD)/arm/cycles-m0.elf
 
-$(ARM_COUNT_M4F): $(ARM_COUNT_OBJ_M4F) firmware/arm/mps2-an386.ld firmware/arm/sections.ld
+$(ARM_COUNT_M4F): $(ARM_COUNT_OBJ_M4F) platform/cortex-m/rt/mps2-an386.ld platform/cortex-m/rt/sections.ld
 	@mkdir -p $(@D)
-	$(ARM_CC) $(M4F_FLAGS) $(ARM_LDFLAGS) -T firmware/arm/mps2-an386.ld $(filter %.o,$^) -o $@ -lm
+	$(ARM_CC) $(M4F_FLAGS) $(ARM_LDFLAGS) -T platform/cortex-m/rt/mps2-an386.ld $(filter %.o,$^) -o $@ -lm
 
-$(ARM_COUNT_M0): $(ARM_COUNT_OBJ_M0) firmware/arm/microbit.ld firmware/arm/sections.ld
+$(ARM_COUNT_M0): $(ARM_COUNT_OBJ_M0) platform/cortex-m/rt/microbit.ld platform/cortex-m/rt/sections.ld
 	@mkdir -p $(@D)
-	$(ARM_CC) $(M0_FLAGS) $(ARM_LDFLAGS) -T firmware/arm/microbit.ld $(filter %.o,$^) -o $@ -lm
+	$(ARM_CC) $(M0_FLAGS) $(ARM_LDFLAGS) -T platform/cortex-m/rt/microbit.ld $(filter %.o,$^) -o $@ -lm
 
 .PHONY: bench-arm
 bench-arm: $(ARM_COUNT_M4F) $(ARM_COUNT_M0) $(DEPS_STAMP)

@@ -17,11 +17,15 @@
 # them as arguments), so moving a folder is a one-line change here.
 VERIFY_SAFETY_DIRS  := firmware/core firmware/core_q firmware/can firmware/app firmware/safety
 VERIFY_SAFETY_FILES := firmware/flash/flash_slots.c
-VERIFY_PORTABLE_DIRS := $(VERIFY_SAFETY_DIRS) firmware/config firmware/flash firmware/shm \
-                        firmware/telemetry
-VERIFY_HOST_DIRS    := firmware/daemon
+# MISRA-checked: the portable folders and the Linux platform's libraries (all but the daemon)
+VERIFY_PORTABLE_DIRS := $(VERIFY_SAFETY_DIRS) firmware/config firmware/flash platform/linux/shm \
+                        platform/linux/telemetry platform/linux/flash platform/linux/config
+VERIFY_HOST_DIRS    := platform/linux/daemon
 VERIFY_FIRMWARE_ROOT := firmware
-VERIFY_COVERAGE_EXCLUDE := firmware/arm  # runs only on the Cortex-M targets (qemu), no gcov there
+VERIFY_PLATFORM_ROOT := platform
+# every folder under these meets a coverage gate (platform/cortex-m runs only on the Cortex-M
+# targets, under qemu: no gcov there)
+VERIFY_COVERAGE_ROOTS := $(VERIFY_FIRMWARE_ROOT) $(VERIFY_PLATFORM_ROOT)/linux
 VERIFY_GEN_SRC      := $(GEN)/latctl.c
 
 VERIFY_DIR := $(BUILD)/verify
@@ -47,7 +51,7 @@ TIDY_SUPPRESSIONS := $(VERIFY_DATA)/tidy-suppressions.txt
 
 test-tidy: $(CAN_GEN_SRC) $(CAN_GEN_HDRS) $(LCM_GEN_C) .clang-tidy
 	nice -n 10 python3 $(VERIFY_TOOLS)/static_gate.py tidy --deviations $(TIDY_SUPPRESSIONS) \
-	    --report $(VERIFY_DIR)/tidy.txt --header-filter='^($(CURDIR)/)?$(VERIFY_FIRMWARE_ROOT)/' \
+	    --report $(VERIFY_DIR)/tidy.txt --header-filter='^($(CURDIR)/)?($(VERIFY_FIRMWARE_ROOT)|$(VERIFY_PLATFORM_ROOT))/' \
 	    $(addprefix -I ,$(VERIFY_INC)) -D _DEFAULT_SOURCE --jobs 2 -- $(TIDY_SRC)
 
 TESTS += test-misra test-tidy
@@ -77,7 +81,8 @@ COVERAGE_MAKE = env PYTHONPATH=$(CURDIR)/$(COVERAGE_TREE)/host_tools/python \
                 -C $(COVERAGE_TREE) CFLAGS='$(COVERAGE_CFLAGS)' CXXFLAGS='$(COVERAGE_CXXFLAGS)' \
                 LDLIBS='$(LDLIBS) --coverage'
 GCOVR := gcovr
-GCOVR_FLAGS = --root $(CURDIR)/$(COVERAGE_TREE) --filter $(CURDIR)/$(COVERAGE_TREE)/$(VERIFY_FIRMWARE_ROOT)/ \
+GCOVR_FLAGS = --root $(CURDIR)/$(COVERAGE_TREE) \
+              $(foreach r,$(VERIFY_COVERAGE_ROOTS),--filter $(CURDIR)/$(COVERAGE_TREE)/$(r)/) \
               --exclude-unreachable-branches --exclude-throw-branches -j 2
 
 .PHONY: coverage-tree coverage-run coverage-gate test-coverage coverage-report
@@ -105,8 +110,7 @@ coverage-run: $(DEPS_STAMP) coverage-tree
 # The gate logic and thresholds: host_tools/verify/coverage_gate.py. COVERAGE_GATE=0 reports only.
 coverage-gate:
 	python3 $(VERIFY_TOOLS)/coverage_gate.py $(COVERAGE_DIR)/coverage.json --root $(COVERAGE_TREE) \
-	    --safety $(VERIFY_SAFETY_DIRS) $(VERIFY_SAFETY_FILES) --firmware $(VERIFY_FIRMWARE_ROOT) \
-	    --exclude $(VERIFY_COVERAGE_EXCLUDE) \
+	    --safety $(VERIFY_SAFETY_DIRS) $(VERIFY_SAFETY_FILES) --roots $(VERIFY_COVERAGE_ROOTS) \
 	    --report $(COVERAGE_DIR)/summary.txt $(if $(filter 0,$(COVERAGE_GATE)),--no-gate)
 
 coverage-report:

@@ -4,8 +4,8 @@
 #include <math.h>
 #include <string.h>
 
-bool actuator_monitor_init(actuator_monitor_t *m, float delay_s, float lag_s, float cycle_s,
-                           float tolerance_rad, float mismatch_time_s)
+bool app_actuator_monitor_init(app_actuator_monitor_t *m, float delay_s, float lag_s, float cycle_s,
+                               float tolerance_rad, float mismatch_time_s)
 {
     memset(m, 0, sizeof *m);
     if (!(delay_s >= 0.0f && delay_s <= 0.16f) || !(lag_s > 0.0f) || !isfinite(lag_s) ||
@@ -33,8 +33,8 @@ bool actuator_monitor_init(actuator_monitor_t *m, float delay_s, float lag_s, fl
     return true;
 }
 
-bool actuator_monitor_check(actuator_monitor_t *m, bool fresh, float measured_rad,
-                            int64_t now_ns)
+bool app_actuator_monitor_check(app_actuator_monitor_t *m, bool fresh, float measured_rad,
+                                int64_t now_ns)
 {
     if (!m->tracking) {
         m->residual_rad = 0.0f;
@@ -63,7 +63,7 @@ bool actuator_monitor_check(actuator_monitor_t *m, bool fresh, float measured_ra
     return false;
 }
 
-void actuator_monitor_follow(actuator_monitor_t *m, float sent_rad)
+void app_actuator_monitor_follow(app_actuator_monitor_t *m, float sent_rad)
 {
     if (!m->anchored) { /* steering without a measured angle yet: start from the command */
         m->est_rad = sent_rad;
@@ -77,7 +77,7 @@ void actuator_monitor_follow(actuator_monitor_t *m, float sent_rad)
     m->tracking = true;
 }
 
-void actuator_monitor_restart(actuator_monitor_t *m)
+void app_actuator_monitor_restart(app_actuator_monitor_t *m)
 {
     m->tracking = false;
     m->anchored = false;

@@ -11,14 +11,14 @@
  * follows the commands only, so a stuck, slowed or wrong-way actuator shows as the full gap.
  * A delay longer than LAT_MAX_DELAY_STATES periods is modelled as that many (its g1 as 0).
  *
- * Per cycle: actuator_monitor_check at the start (residual = measured − δ̂ of this cycle; true
+ * Per cycle: app_actuator_monitor_check at the start (residual = measured − δ̂ of this cycle; true
  * once |residual| > tolerance has lasted mismatch_time: the ACTUATOR_MISMATCH fault), then
- * actuator_monitor_follow(sent angle) when the cycle sent ACTIVE = 1, or
- * actuator_monitor_restart when it did not (the monitor sleeps until steering begins).
+ * app_actuator_monitor_follow(sent angle) when the cycle sent ACTIVE = 1, or
+ * app_actuator_monitor_restart when it did not (the monitor sleeps until steering begins).
  * Pure, O(LAT_MAX_DELAY_STATES) per cycle, no allocation.
  */
-#ifndef ACTUATOR_MONITOR_H
-#define ACTUATOR_MONITOR_H
+#ifndef APP_ACTUATOR_MONITOR_H
+#define APP_ACTUATOR_MONITOR_H
 
 #include <stdbool.h>
 #include <stdint.h>
@@ -36,26 +36,26 @@ typedef struct {
     float residual_rad;    /**< of the last check; 0 while not tracking */
     bool over;             /**< |residual| > tolerance in the current run */
     int64_t over_since_ns;
-} actuator_monitor_t;
+} app_actuator_monitor_t;
 
 /**
  * Set up from delay_s ∈ [0, 0.16], lag_s > 0, cycle_s > 0, tolerance_rad > 0,
  * mismatch_time_s > 0. Returns false (m zeroed) for values outside those ranges.
  */
-bool actuator_monitor_init(actuator_monitor_t *m, float delay_s, float lag_s, float cycle_s,
-                           float tolerance_rad, float mismatch_time_s);
+bool app_actuator_monitor_init(app_actuator_monitor_t *m, float delay_s, float lag_s, float cycle_s,
+                               float tolerance_rad, float mismatch_time_s);
 
 /**
  * Start of a cycle at now_ns: `fresh` says a new STEERING_STATUS came since the last cycle and
  * `measured_rad` is its angle. Returns true when the mismatch has lasted mismatch_time.
  */
-bool actuator_monitor_check(actuator_monitor_t *m, bool fresh, float measured_rad,
-                            int64_t now_ns);
+bool app_actuator_monitor_check(app_actuator_monitor_t *m, bool fresh, float measured_rad,
+                                int64_t now_ns);
 
 /** End of an ACTIVE cycle: `sent_rad` is the STEER_ANGLE of its frame (as encoded). */
-void actuator_monitor_follow(actuator_monitor_t *m, float sent_rad);
+void app_actuator_monitor_follow(app_actuator_monitor_t *m, float sent_rad);
 
 /** End of a cycle that did not steer: sleep; the next steering starts from the measurement. */
-void actuator_monitor_restart(actuator_monitor_t *m);
+void app_actuator_monitor_restart(app_actuator_monitor_t *m);
 
-#endif /* ACTUATOR_MONITOR_H */
+#endif /* APP_ACTUATOR_MONITOR_H */

@@ -18,18 +18,18 @@ static int64_t seconds_to_ns(float s)
     return (int64_t)llround((double)s * 1e6) * 1000;
 }
 
-bool cycle_init(cycle_t *c, const vehicle_file_t *vf, const lat_table_t *table, int64_t cycle_ns,
-                int64_t hold_ns)
+bool app_cycle_init(app_cycle_t *c, const vehicle_file_t *vf, const lat_table_t *table,
+                    int64_t cycle_ns, int64_t hold_ns)
 {
     memset(c, 0, sizeof *c);
     c->vehicle = &vf->vehicle;
     c->table = table;
     c->dt_s = (float)((double)cycle_ns * 1e-9);
-    inputs_init(&c->inputs, TIMEOUT_CYCLES * cycle_ns);
-    frame_rx_init(&c->rx);
-    faults_init(&c->faults, hold_ns);
+    app_inputs_init(&c->inputs, TIMEOUT_CYCLES * cycle_ns);
+    app_frame_rx_init(&c->rx);
+    app_faults_init(&c->faults, hold_ns);
     const vehicle_integration_t *vi = &vf->integration;
-    const engage_params_t ep = {
+    const app_engage_params_t ep = {
         .blend_time_s = vi->engage_blend_time_s,
         .max_lat_error_m = vi->engage_max_lat_error_m,
         .max_heading_error_rad = vi->engage_max_heading_error_rad,
@@ -37,9 +37,9 @@ bool cycle_init(cycle_t *c, const vehicle_file_t *vf, const lat_table_t *table, 
         .override_ns = seconds_to_ns(vi->driver_override_time_s),
         .release_ns = seconds_to_ns(vi->driver_release_time_s),
     };
-    engage_init(&c->engage, &ep);
+    app_engage_init(&c->engage, &ep);
     app_core_reset(&c->core);
-    output_init(&c->out);
+    app_output_init(&c->out);
     const lat_vehicle_t *v = &vf->vehicle;
     const safety_vehicle_t sv = {
         .a_m = v->a_m, .b_m = v->b_m, .cf_n_rad = v->cf_n_rad, .cr_n_rad = v->cr_n_rad,
@@ -49,12 +49,12 @@ bool cycle_init(cycle_t *c, const vehicle_file_t *vf, const lat_table_t *table, 
         .angle_lsb_rad = (float)can_steer_angle_lsb_rad(),
     };
     return safety_limits_init(&c->limits, &sv) &&
-           actuator_monitor_init(&c->monitor, vf->actuator_delay_s, vf->actuator_lag_s, c->dt_s,
-                                 vi->actuator_mismatch_tolerance_rad,
-                                 vi->actuator_mismatch_time_s);
+           app_actuator_monitor_init(&c->monitor, vf->actuator_delay_s, vf->actuator_lag_s, c->dt_s,
+                                     vi->actuator_mismatch_tolerance_rad,
+                                     vi->actuator_mismatch_time_s);
 }
 
-void cycle_set_table(cycle_t *c, const lat_table_t *table)
+void app_cycle_set_table(app_cycle_t *c, const lat_table_t *table)
 {
     c->table = table;
     /* forget the search state (the match belongs to the old table's run), but keep the
@@ -64,12 +64,12 @@ void cycle_set_table(cycle_t *c, const lat_table_t *table)
     app_core_forget_search(&c->core);
 }
 
-void cycle_run(cycle_t *c, int64_t now_ns, const lat_traj_t *traj, uint16_t loop_faults,
-               cycle_output_t *out)
+void app_cycle_run(app_cycle_t *c, int64_t now_ns, const lat_traj_t *traj, uint16_t loop_faults,
+                   app_cycle_output_t *out)
 {
-    const inputs_t *in = &c->inputs;
-    const uint16_t timeouts = inputs_timeout_faults(in, now_ns);
-    uint16_t bits = (uint16_t)(timeouts | frame_rx_take_faults(&c->rx, timeouts) | loop_faults |
+    const app_inputs_t *in = &c->inputs;
+    const uint16_t timeouts = app_inputs_timeout_faults(in, now_ns);
+    uint16_t bits = (uint16_t)(timeouts | app_frame_rx_take_faults(&c->rx, timeouts) | loop_faults |
                                c->carried_faults);
     c->carried_faults = 0;
     if (c->table == NULL) {
@@ -80,21 +80,21 @@ void cycle_run(cycle_t *c, int64_t now_ns, const lat_traj_t *traj, uint16_t loop
     const bool steering_live =
         in->seen[INPUT_STREAM_STEERING] && now_ns - in->last_ns[INPUT_STREAM_STEERING] <= in->timeout_ns;
     const float measured_rad = in->steering.road_wheel_angle_rad;
-    const float hold_rad = steering_live ? measured_rad : output_last_angle_rad(&c->out);
+    const float hold_rad = steering_live ? measured_rad : app_output_last_angle_rad(&c->out);
     const bool was_active = c->faults.state == CAN_STATE_ACTIVE;
 
-    if (actuator_monitor_check(&c->monitor, fresh, measured_rad, now_ns)) {
-        engage_latch_actuator_fault(&c->engage);
+    if (app_actuator_monitor_check(&c->monitor, fresh, measured_rad, now_ns)) {
+        app_engage_latch_actuator_fault(&c->engage);
     }
-    engage_inputs_t ei = {
+    app_engage_inputs_t ei = {
         .engage = in->engage,
         .eps_state = in->steering.eps_state,
         .driver_torque_nm = in->steering.driver_torque_nm,
     };
-    bits |= engage_update(&c->engage, &ei, now_ns);
+    bits |= app_engage_update(&c->engage, &ei, now_ns);
 
     out->core_ran = c->table != NULL && traj != NULL && (timeouts & CORE_TIMEOUTS) == 0;
-    out->blend = engage_blend_factor(&c->engage, now_ns);
+    out->blend = app_engage_blend_factor(&c->engage, now_ns);
     if (out->core_ran) {
         if (!was_active) {
             /* not steering: the core starts from where the wheel is, so the first active
@@ -102,7 +102,7 @@ void cycle_run(cycle_t *c, int64_t now_ns, const lat_traj_t *traj, uint16_t loop
             app_core_hold(&c->core, hold_rad);
         }
         const app_core_inputs_t ci = {out->blend, fresh, measured_rad};
-        app_core_run(&c->core, c->vehicle, c->table, traj, inputs_sample(in), c->dt_s, &ci,
+        app_core_run(&c->core, c->vehicle, c->table, traj, app_inputs_sample(in), c->dt_s, &ci,
                      &out->result);
         if ((out->result.flags & (LAT_FLAG_REVERSE | LAT_FLAG_BAD_INPUT)) != 0) {
             bits |= FAULT_BAD_STATE;
@@ -114,13 +114,13 @@ void cycle_run(cycle_t *c, int64_t now_ns, const lat_traj_t *traj, uint16_t loop
         memset(&out->result, 0, sizeof out->result);
     }
     const bool speed_ok = out->core_ran && (out->result.flags & LAT_FLAG_BELOW_ENGAGE) == 0;
-    const bool allowed = speed_ok && engage_allowed(&c->engage, &ei, was_active);
-    out->state = faults_step(&c->faults, bits, allowed, now_ns);
+    const bool allowed = speed_ok && app_engage_allowed(&c->engage, &ei, was_active);
+    out->state = app_faults_step(&c->faults, bits, allowed, now_ns);
     out->faults = bits;
-    engage_note_state(&c->engage, out->state, now_ns);
-    const engage_situation_t situation = {out->state, bits, faults_hold_done(&c->faults, now_ns),
-                                          speed_ok};
-    out->reason = engage_reason(&c->engage, &ei, &situation);
+    app_engage_note_state(&c->engage, out->state, now_ns);
+    const app_engage_situation_t situation = {out->state, bits,
+                                              app_faults_hold_done(&c->faults, now_ns), speed_ok};
+    out->reason = app_engage_reason(&c->engage, &ei, &situation);
     out->actuator_residual_rad = c->monitor.residual_rad;
 
     const bool active = out->state == CAN_STATE_ACTIVE;
@@ -135,10 +135,11 @@ void cycle_run(cycle_t *c, int64_t now_ns, const lat_traj_t *traj, uint16_t loop
         .engage_blend = active ? out->blend : 0.0f,
         .actuator_residual_rad = out->actuator_residual_rad,
     };
-    const output_cmd_t cmd = {active, out->result.delta_rad, hold_rad,
-                              inputs_sample(in)->vx_m_s};
-    const output_sent_t sent = output_build(&c->out, &c->limits, &cmd, &status, &engage_status,
-                                            &out->steering, &out->status, &out->engage_status);
+    const app_output_cmd_t cmd = {active, out->result.delta_rad, hold_rad,
+                                  app_inputs_sample(in)->vx_m_s};
+    const app_output_sent_t sent = app_output_build(&c->out, &c->limits, &cmd, &status,
+                                                    &engage_status, &out->steering, &out->status,
+                                                    &out->engage_status);
     out->envelope_clamp = sent.clamped;
     out->sent_angle_rad = sent.sent_rad;
     if (sent.refused) {
@@ -150,8 +151,8 @@ void cycle_run(cycle_t *c, int64_t now_ns, const lat_traj_t *traj, uint16_t loop
              * its next increment would start from an angle never sent */
             app_core_take_sent(&c->core, c->table, sent.sent_rad);
         }
-        actuator_monitor_follow(&c->monitor, sent.sent_rad);
+        app_actuator_monitor_follow(&c->monitor, sent.sent_rad);
     } else {
-        actuator_monitor_restart(&c->monitor);
+        app_actuator_monitor_restart(&c->monitor);
     }
 }

@@ -15,20 +15,21 @@
  *   STEERING_STATUS is fresh, else the last STEER_ANGLE — and runs with blend α = 0; once
  *   ACTIVE, α ramps to 1 over engage_blend_time (bumpless engage); a fresh measured angle feeds
  *   the core's actuator state
- *   state = faults_step(bits, vx ≥ engage speed && engage_allowed)  →  ACTIVE = (state == ACTIVE)
+ *   state = app_faults_step(bits, vx ≥ engage speed && app_engage_allowed)  →  ACTIVE = (state ==
+ *     ACTIVE)
  *   STEERING_CMD (through the envelope), LATCTL_STATUS and LATCTL_ENGAGE_STATUS are built
  *   (output.h says what STEER_ANGLE holds); a clamped command is what the core's history keeps
  * No I/O and no clock: the loop owns time, sockets and shm. O(core cycle).
  */
-#ifndef CYCLE_H
-#define CYCLE_H
+#ifndef APP_CYCLE_H
+#define APP_CYCLE_H
 
-#include <linux/can.h>
 #include <stdbool.h>
 #include <stdint.h>
 
 #include "actuator_monitor.h"
 #include "app_core.h"
+#include "app_frame.h"
 #include "engage.h"
 #include "faults.h"
 #include "frame_rx.h"
@@ -44,16 +45,16 @@ typedef struct {
     const lat_table_t *table;     /**< not owned; NULL means TABLE_INVALID */
     float dt_s;                   /**< nominal cycle time handed to the core */
     safety_limits_t limits;       /**< the envelope's, from the vehicle file; read-only */
-    inputs_t inputs;
-    frame_rx_t rx;
-    faults_t faults;
-    engage_t engage;
-    actuator_monitor_t monitor;
+    app_inputs_t inputs;
+    app_frame_rx_t rx;
+    app_faults_t faults;
+    app_engage_t engage;
+    app_actuator_monitor_t monitor;
     app_core_t core;              /**< the float or fixed core (app_core.h: APP_CORE_FIXED) */
-    output_t out;
+    app_output_t out;
     uint32_t steering_seen;       /**< inputs.updates[STEERING] at the last cycle */
     uint16_t carried_faults;      /**< raised by this cycle, reported by the next */
-} cycle_t;
+} app_cycle_t;
 
 typedef struct {
     can_latctl_state_t state;
@@ -65,33 +66,33 @@ typedef struct {
     float actuator_residual_rad;
     bool core_ran;
     lat_result_t result;       /**< valid when core_ran */
-    struct can_frame steering; /**< STEERING_CMD to send */
-    struct can_frame status;   /**< LATCTL_STATUS to send */
-    struct can_frame engage_status; /**< LATCTL_ENGAGE_STATUS to send */
-} cycle_output_t;
+    app_frame_t steering; /**< STEERING_CMD to send */
+    app_frame_t status;   /**< LATCTL_STATUS to send */
+    app_frame_t engage_status; /**< LATCTL_ENGAGE_STATUS to send */
+} app_cycle_output_t;
 
 /**
  * Set up: state INIT, inputs unseen (timeout 3 × cycle_ns), counters reset, core reset, the
  * engage, override and monitor figures and the envelope's limits from `vf` (its vehicle and
  * integration parts, actuator_delay/lag). `vf` and `table` must outlive the cycle
- * (cycle_set_table swaps the table). Returns false when the figures cannot make an envelope or
+ * (app_cycle_set_table swaps the table). Returns false when the figures cannot make an envelope or
  * a monitor (a parsed vehicle file always can).
  */
-bool cycle_init(cycle_t *c, const vehicle_file_t *vf, const lat_table_t *table, int64_t cycle_ns,
-                int64_t hold_ns);
+bool app_cycle_init(app_cycle_t *c, const vehicle_file_t *vf, const lat_table_t *table,
+                    int64_t cycle_ns, int64_t hold_ns);
 
 /**
  * Use another table from the next cycle on (NULL: TABLE_INVALID). The core's search state is
  * reset; its actuator state (last output, command history, road-wheel estimate) is kept, so
  * the rate limit and the augmented state carry on across the swap.
  */
-void cycle_set_table(cycle_t *c, const lat_table_t *table);
+void app_cycle_set_table(app_cycle_t *c, const lat_table_t *table);
 
 /**
  * Run one cycle at now_ns (daemon clock). `traj` is the trajectory to follow (NULL: none);
  * `loop_faults` the bits the loop found (TRAJ_*, NO_TRAJ, BUS_ERROR, CYCLE_OVERRUN, TX_ERROR).
  */
-void cycle_run(cycle_t *c, int64_t now_ns, const lat_traj_t *traj, uint16_t loop_faults,
-               cycle_output_t *out);
+void app_cycle_run(app_cycle_t *c, int64_t now_ns, const lat_traj_t *traj, uint16_t loop_faults,
+                   app_cycle_output_t *out);
 
-#endif /* CYCLE_H */
+#endif /* APP_CYCLE_H */

@@ -6,13 +6,13 @@
 
 #include "fault_bits.h"
 
-void engage_init(engage_t *e, const engage_params_t *p)
+void app_engage_init(app_engage_t *e, const app_engage_params_t *p)
 {
     memset(e, 0, sizeof *e);
     e->p = *p;
 }
 
-uint16_t engage_update(engage_t *e, const engage_inputs_t *in, int64_t now_ns)
+uint16_t app_engage_update(app_engage_t *e, const app_engage_inputs_t *in, int64_t now_ns)
 {
     if (e->engage_last && !in->engage) {
         e->actuator_fault = false; /* the driver switched off: a new engagement may try again */
@@ -37,17 +37,17 @@ uint16_t engage_update(engage_t *e, const engage_inputs_t *in, int64_t now_ns)
     return eps_fault || e->actuator_fault ? (uint16_t)FAULT_EPS_FAULT : 0u;
 }
 
-void engage_latch_actuator_fault(engage_t *e)
+void app_engage_latch_actuator_fault(app_engage_t *e)
 {
     e->actuator_fault = true;
 }
 
-bool engage_overridden(const engage_t *e)
+bool app_engage_overridden(const app_engage_t *e)
 {
     return e->overriding;
 }
 
-static bool errors_small(const engage_t *e, const engage_inputs_t *in)
+static bool errors_small(const app_engage_t *e, const app_engage_inputs_t *in)
 {
     return in->errors_known && fabsf(in->e_d_m) <= e->p.max_lat_error_m &&
            fabsf(in->e_phi_rad) <= e->p.max_heading_error_rad;
@@ -58,13 +58,13 @@ static bool eps_ready(can_eps_state_t s)
     return s == CAN_EPS_READY || s == CAN_EPS_ACTIVE;
 }
 
-bool engage_allowed(const engage_t *e, const engage_inputs_t *in, bool was_active)
+bool app_engage_allowed(const app_engage_t *e, const app_engage_inputs_t *in, bool was_active)
 {
     return in->engage && eps_ready(in->eps_state) && !e->overriding &&
            (was_active || errors_small(e, in));
 }
 
-float engage_blend_factor(const engage_t *e, int64_t now_ns)
+float app_engage_blend_factor(const app_engage_t *e, int64_t now_ns)
 {
     if (!e->active) {
         return 0.0f; /* if this cycle engages, its first command carries no error feedback */
@@ -76,7 +76,7 @@ float engage_blend_factor(const engage_t *e, int64_t now_ns)
     return alpha > 1.0f ? 1.0f : (alpha < 0.0f ? 0.0f : alpha);
 }
 
-void engage_note_state(engage_t *e, can_latctl_state_t state, int64_t now_ns)
+void app_engage_note_state(app_engage_t *e, can_latctl_state_t state, int64_t now_ns)
 {
     const bool active = state == CAN_STATE_ACTIVE;
     if (active && !e->active) {
@@ -85,8 +85,8 @@ void engage_note_state(engage_t *e, can_latctl_state_t state, int64_t now_ns)
     e->active = active;
 }
 
-can_inactive_reason_t engage_reason(const engage_t *e, const engage_inputs_t *in,
-                                    const engage_situation_t *s)
+can_inactive_reason_t app_engage_reason(const app_engage_t *e, const app_engage_inputs_t *in,
+                                        const app_engage_situation_t *s)
 {
     if (s->state == CAN_STATE_ACTIVE) {
         return CAN_REASON_NONE;
@@ -124,7 +124,7 @@ can_inactive_reason_t engage_reason(const engage_t *e, const engage_inputs_t *in
     return CAN_REASON_ERROR_TOO_LARGE;
 }
 
-const char *engage_reason_name(can_inactive_reason_t reason)
+const char *app_engage_reason_name(can_inactive_reason_t reason)
 {
     switch (reason) {
     case CAN_REASON_NONE:

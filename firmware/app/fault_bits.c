@@ -10,12 +10,12 @@ static const char *const fault_names[FAULT_N_BITS] = {
     "INTEGRATION_TIMEOUT",
 };
 
-const char *fault_bit_name(unsigned bit)
+const char *app_fault_bit_name(unsigned bit)
 {
     return bit < FAULT_N_BITS ? fault_names[bit] : "?";
 }
 
-char *fault_bits_format(uint16_t mask, char *buf, size_t len)
+char *app_fault_bits_format(uint16_t mask, char *buf, size_t len)
 {
     if (len == 0) {
         return buf;
@@ -30,7 +30,7 @@ char *fault_bits_format(uint16_t mask, char *buf, size_t len)
         if ((mask & (1u << bit)) == 0) {
             continue;
         }
-        int n = snprintf(buf + used, len - used, "%s%s", used ? "|" : "", fault_bit_name(bit));
+        int n = snprintf(buf + used, len - used, "%s%s", used ? "|" : "", app_fault_bit_name(bit));
         if (n < 0) {
             break;
         }

@@ -5,8 +5,8 @@
  * A set bit in a cycle means STEERING_CMD.ACTIVE = 0 in that same cycle, except the advisory
  * bits in FAULT_ADVISORY_MASK (see faults.h).
  */
-#ifndef FAULT_BITS_H
-#define FAULT_BITS_H
+#ifndef APP_FAULT_BITS_H
+#define APP_FAULT_BITS_H
 
 #include <stddef.h>
 #include <stdint.h>
@@ -35,12 +35,12 @@ enum {
 #define FAULT_N_BITS 16u
 
 /** The DBC VAL_ name of bit `bit` (0..15), or "?" for an unused bit. */
-const char *fault_bit_name(unsigned bit);
+const char *app_fault_bit_name(unsigned bit);
 
 /**
  * Write the names of the set bits of `mask`, '|'-separated ("none" when 0), into buf (always
  * NUL-terminated, truncated to len). Returns buf. O(FAULT_N_BITS).
  */
-char *fault_bits_format(uint16_t mask, char *buf, size_t len);
+char *app_fault_bits_format(uint16_t mask, char *buf, size_t len);
 
-#endif /* FAULT_BITS_H */
+#endif /* APP_FAULT_BITS_H */

@@ -1,7 +1,7 @@
 /* faults.c — the engagement state machine (see faults.h for the diagram and policy). */
 #include "faults.h"
 
-void faults_init(faults_t *fm, int64_t hold_ns)
+void app_faults_init(app_faults_t *fm, int64_t hold_ns)
 {
     fm->hold_ns = hold_ns < 0 ? 0 : hold_ns;
     fm->state = CAN_STATE_INIT;
@@ -9,7 +9,8 @@ void faults_init(faults_t *fm, int64_t hold_ns)
     fm->good_since_ns = 0;
 }
 
-can_latctl_state_t faults_step(faults_t *fm, uint16_t bits, bool engage_speed_ok, int64_t now_ns)
+can_latctl_state_t app_faults_step(app_faults_t *fm, uint16_t bits, bool engage_speed_ok,
+                                   int64_t now_ns)
 {
     const uint16_t blocking = (uint16_t)(bits & (uint16_t)~FAULT_ADVISORY_MASK);
     if (blocking != 0) {
@@ -26,12 +27,12 @@ can_latctl_state_t faults_step(faults_t *fm, uint16_t bits, bool engage_speed_ok
     }
     /* The hold counts from the first good cycle, so "good for hold_ns" means hold_ns have
      * elapsed between that cycle's time and this one's. */
-    const bool held = faults_hold_done(fm, now_ns);
+    const bool held = app_faults_hold_done(fm, now_ns);
     fm->state = held && engage_speed_ok ? CAN_STATE_ACTIVE : CAN_STATE_READY;
     return fm->state;
 }
 
-bool faults_hold_done(const faults_t *fm, int64_t now_ns)
+bool app_faults_hold_done(const app_faults_t *fm, int64_t now_ns)
 {
     return fm->good_since_valid && now_ns - fm->good_since_ns >= fm->hold_ns;
 }

@@ -22,8 +22,8 @@
  *
  * Pure logic: no clock, no I/O. Time is whatever the caller counts in (the daemon clock).
  */
-#ifndef FAULTS_H
-#define FAULTS_H
+#ifndef APP_FAULTS_H
+#define APP_FAULTS_H
 
 #include <stdbool.h>
 #include <stdint.h>
@@ -40,7 +40,8 @@
 /** Bits reported in FAULTS that do not by themselves stop steering. */
 #define FAULT_ADVISORY_MASK ((uint16_t)FAULT_TRAJ_INVALID)
 
-/** Default good-input time before (re-)engaging, ns (documented in firmware/daemon/README.md). */
+/** Default good-input time before (re-)engaging, ns (documented in
+ *  platform/linux/daemon/README.md). */
 #define FAULTS_DEFAULT_HOLD_NS 500000000ll
 
 typedef struct {
@@ -48,10 +49,10 @@ typedef struct {
     can_latctl_state_t state;
     bool good_since_valid; /**< false while faulted (or before the first fault-free cycle) */
     int64_t good_since_ns; /**< time of the first fault-free cycle of the current good run */
-} faults_t;
+} app_faults_t;
 
 /** Start in INIT. hold_ns ≥ 0. */
-void faults_init(faults_t *fm, int64_t hold_ns);
+void app_faults_init(app_faults_t *fm, int64_t hold_ns);
 
 /**
  * Advance one cycle. `bits` are all FAULTS bits of this cycle, `engage_speed_ok` whether
@@ -59,12 +60,13 @@ void faults_init(faults_t *fm, int64_t hold_ns);
  * `now_ns` the cycle's time (non-decreasing). Returns the new state;
  * ACTIVE=1 exactly when it returns CAN_STATE_ACTIVE. O(1).
  */
-can_latctl_state_t faults_step(faults_t *fm, uint16_t bits, bool engage_speed_ok, int64_t now_ns);
+can_latctl_state_t app_faults_step(app_faults_t *fm, uint16_t bits, bool engage_speed_ok,
+                                   int64_t now_ns);
 
 /** True once the fault-free inputs have lasted hold_ns at now_ns (READY may become ACTIVE). */
-bool faults_hold_done(const faults_t *fm, int64_t now_ns);
+bool app_faults_hold_done(const app_faults_t *fm, int64_t now_ns);
 
 /** "INIT", "READY", "ACTIVE", "FAULT". */
 const char *latctl_state_name(can_latctl_state_t state);
 
-#endif /* FAULTS_H */
+#endif /* APP_FAULTS_H */

@@ -6,7 +6,7 @@
 
 #include "fault_bits.h"
 
-void frame_rx_init(frame_rx_t *rx)
+void app_frame_rx_init(app_frame_rx_t *rx)
 {
     memset(rx, 0, sizeof *rx);
     for (unsigned k = 0; k < CAN_INPUT_KINDS; k++) {
@@ -14,7 +14,7 @@ void frame_rx_init(frame_rx_t *rx)
     }
 }
 
-static void reject(frame_rx_t *rx, uint16_t fault, const char *msg, const char *what,
+static void reject(app_frame_rx_t *rx, uint16_t fault, const char *msg, const char *what,
                    const char *detail)
 {
     rx->event_faults |= fault;
@@ -23,34 +23,34 @@ static void reject(frame_rx_t *rx, uint16_t fault, const char *msg, const char *
              detail[0] ? " " : "", detail);
 }
 
-static void use_frame(inputs_t *in, const can_input_frame_t *f, int64_t t_ns)
+static void use_frame(app_inputs_t *in, const can_input_frame_t *f, int64_t t_ns)
 {
     switch (f->kind) {
     case CAN_INPUT_VEHICLE_SPEED:
-        inputs_on_speed(in, f->u.vehicle_speed.vx_m_s, f->u.vehicle_speed.vy_m_s, t_ns);
+        app_inputs_on_speed(in, f->u.vehicle_speed.vx_m_s, f->u.vehicle_speed.vy_m_s, t_ns);
         break;
     case CAN_INPUT_YAW_RATE:
-        inputs_on_yaw_rate(in, f->u.yaw_rate.yaw_rate_rad_s, t_ns);
+        app_inputs_on_yaw_rate(in, f->u.yaw_rate.yaw_rate_rad_s, t_ns);
         break;
     case CAN_INPUT_POSE_XY:
-        inputs_on_pose_xy(in, f->u.pose_xy.x_mm, f->u.pose_xy.y_mm, f->counter);
+        app_inputs_on_pose_xy(in, f->u.pose_xy.x_mm, f->u.pose_xy.y_mm, f->counter);
         break;
     case CAN_INPUT_POSE_HEADING:
-        inputs_on_pose_heading(in, f->u.pose_heading.heading_rad, f->counter, t_ns);
+        app_inputs_on_pose_heading(in, f->u.pose_heading.heading_rad, f->counter, t_ns);
         break;
     case CAN_INPUT_STEERING_STATUS:
-        inputs_on_steering_status(in, &f->u.steering_status, t_ns);
+        app_inputs_on_steering_status(in, &f->u.steering_status, t_ns);
         break;
     case CAN_INPUT_ADAS_REQUEST:
-        inputs_on_adas_request(in, f->u.adas_request.engage, t_ns);
+        app_inputs_on_adas_request(in, f->u.adas_request.engage, t_ns);
         break;
     case CAN_INPUT_KINDS:
         break;
     }
 }
 
-bool frame_rx_handle(frame_rx_t *rx, inputs_t *in, uint32_t can_id, const uint8_t *data,
-                     size_t len, int64_t t_ns)
+bool app_frame_rx_handle(app_frame_rx_t *rx, app_inputs_t *in, uint32_t can_id, const uint8_t *data,
+                         size_t len, int64_t t_ns)
 {
     can_input_frame_t f;
     const can_frame_status_t st = can_frame_decode_input(can_id, data, len, &f);
@@ -103,7 +103,7 @@ static uint16_t stream_timeout_bit(can_input_kind_t kind)
     return 0;
 }
 
-uint16_t frame_rx_take_faults(frame_rx_t *rx, uint16_t timeouts)
+uint16_t app_frame_rx_take_faults(app_frame_rx_t *rx, uint16_t timeouts)
 {
     uint16_t faults = rx->event_faults;
     rx->event_faults = 0;

@@ -10,8 +10,8 @@
  *   COUNTER_ERROR   while any stream's counter checker is faulted
  * Pure logic over bytes: no sockets, so it is unit-tested with frames packed from the DBC.
  */
-#ifndef FRAME_RX_H
-#define FRAME_RX_H
+#ifndef APP_FRAME_RX_H
+#define APP_FRAME_RX_H
 
 #include <stdbool.h>
 #include <stddef.h>
@@ -23,27 +23,27 @@
 
 typedef struct {
     can_counter_rx_t counter[CAN_INPUT_KINDS];
-    uint16_t event_faults;     /**< CHECKSUM/RANGE bits since the last frame_rx_take_faults */
+    uint16_t event_faults;     /**< CHECKSUM/RANGE bits since the last app_frame_rx_take_faults */
     uint32_t frames_ok;        /**< frames whose data was used */
     uint32_t frames_rejected;  /**< checksum, range, DLC or counter-repeat rejections */
     char last_problem[96];     /**< the latest rejection, for the log ("" if none) */
-} frame_rx_t;
+} app_frame_rx_t;
 
-void frame_rx_init(frame_rx_t *rx);
+void app_frame_rx_init(app_frame_rx_t *rx);
 
 /**
  * Handle one data frame received at t_ns (daemon clock). Returns true when the frame is a
  * POSE_HEADING — valid or not — i.e. it closes the sample (frame trigger runs the cycle).
  * O(1).
  */
-bool frame_rx_handle(frame_rx_t *rx, inputs_t *in, uint32_t can_id, const uint8_t *data,
-                     size_t len, int64_t t_ns);
+bool app_frame_rx_handle(app_frame_rx_t *rx, app_inputs_t *in, uint32_t can_id, const uint8_t *data,
+                         size_t len, int64_t t_ns);
 
 /**
  * The fault bits for this cycle: the checksum/range events since the last call (then cleared)
  * and COUNTER_ERROR while a stream is faulted. `timeouts` (FAULT_*_TIMEOUT bits from inputs) lets
  * the counter of a timed-out stream resync, so the frame ending a gap is not called a skip.
  */
-uint16_t frame_rx_take_faults(frame_rx_t *rx, uint16_t timeouts);
+uint16_t app_frame_rx_take_faults(app_frame_rx_t *rx, uint16_t timeouts);
 
-#endif /* FRAME_RX_H */
+#endif /* APP_FRAME_RX_H */

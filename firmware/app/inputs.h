@@ -16,8 +16,8 @@
  * Time is the daemon clock in ns (CLOCK_MONOTONIC in timer mode, closed samples × cycle time in
  * frame mode). Pure logic: no I/O. Every call O(1).
  */
-#ifndef INPUTS_H
-#define INPUTS_H
+#ifndef APP_INPUTS_H
+#define APP_INPUTS_H
 
 #include <stdbool.h>
 #include <stdint.h>
@@ -32,7 +32,7 @@ typedef enum {
     INPUT_STREAM_STEERING = 3, /**< STEERING_STATUS */
     INPUT_STREAM_ADAS = 4,     /**< ADAS_REQUEST */
     INPUT_N_STREAMS = 5,
-} input_stream_t;
+} app_input_stream_t;
 
 typedef struct {
     int64_t timeout_ns;               /**< a stream older than this is a timeout */
@@ -46,37 +46,37 @@ typedef struct {
     uint8_t xy_counter;
     int32_t xy_x_mm, xy_y_mm;
     uint32_t unpaired_halves;         /**< pose halves dropped for want of a partner */
-} inputs_t;
+} app_inputs_t;
 
 /** Forget everything; every stream unseen. timeout_ns > 0. */
-void inputs_init(inputs_t *in, int64_t timeout_ns);
+void app_inputs_init(app_inputs_t *in, int64_t timeout_ns);
 
 /** A valid VEHICLE_SPEED frame received at t_ns. */
-void inputs_on_speed(inputs_t *in, float vx_m_s, float vy_m_s, int64_t t_ns);
+void app_inputs_on_speed(app_inputs_t *in, float vx_m_s, float vy_m_s, int64_t t_ns);
 
 /** A valid YAW_RATE frame received at t_ns. */
-void inputs_on_yaw_rate(inputs_t *in, float yaw_rate_rad_s, int64_t t_ns);
+void app_inputs_on_yaw_rate(app_inputs_t *in, float yaw_rate_rad_s, int64_t t_ns);
 
 /** A valid POSE_XY frame (map position in mm, its 4-bit COUNTER); waits for its heading. */
-void inputs_on_pose_xy(inputs_t *in, int32_t x_mm, int32_t y_mm, uint8_t counter);
+void app_inputs_on_pose_xy(app_inputs_t *in, int32_t x_mm, int32_t y_mm, uint8_t counter);
 
 /**
  * A valid POSE_HEADING frame received at t_ns. When the pending POSE_XY carries the same counter
  * the pose is updated and true returned; otherwise the halves are dropped (counted in
  * unpaired_halves) and false returned.
  */
-bool inputs_on_pose_heading(inputs_t *in, float heading_rad, uint8_t counter, int64_t t_ns);
+bool app_inputs_on_pose_heading(app_inputs_t *in, float heading_rad, uint8_t counter, int64_t t_ns);
 
 /** A valid STEERING_STATUS frame received at t_ns. */
-void inputs_on_steering_status(inputs_t *in, const can_steering_status_t *st, int64_t t_ns);
+void app_inputs_on_steering_status(app_inputs_t *in, const can_steering_status_t *st, int64_t t_ns);
 
 /** A valid ADAS_REQUEST frame received at t_ns. */
-void inputs_on_adas_request(inputs_t *in, bool engage, int64_t t_ns);
+void app_inputs_on_adas_request(app_inputs_t *in, bool engage, int64_t t_ns);
 
 /** FAULT_*_TIMEOUT bits of the streams older than timeout_ns (or never seen) at now_ns. */
-uint16_t inputs_timeout_faults(const inputs_t *in, int64_t now_ns);
+uint16_t app_inputs_timeout_faults(const app_inputs_t *in, int64_t now_ns);
 
 /** The latest sample; meaningful only for streams without a timeout. */
-const lat_state_t *inputs_sample(const inputs_t *in);
+const lat_state_t *app_inputs_sample(const app_inputs_t *in);
 
-#endif /* INPUTS_H */
+#endif /* APP_INPUTS_H */

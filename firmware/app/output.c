@@ -6,20 +6,20 @@
 
 #include "can_counter.h"
 
-void output_init(output_t *o)
+void app_output_init(app_output_t *o)
 {
     memset(o, 0, sizeof *o);
 }
 
-static void frame_header(struct can_frame *f, uint32_t id)
+static void frame_header(app_frame_t *f, uint32_t id)
 {
     memset(f, 0, sizeof *f);
-    f->can_id = id;
+    f->id = id;
     f->len = CAN_FRAME_DLC;
 }
 
 /** One STEERING_CMD with a raw angle already known to be in range. */
-static void build_steering(output_t *o, int32_t raw, bool active, struct can_frame *steering)
+static void build_steering(app_output_t *o, int32_t raw, bool active, app_frame_t *steering)
 {
     frame_header(steering, can_steering_cmd_frame_id);
     /* raw is the last frame's or came from can_steer_angle_to_raw / the envelope (which only
@@ -29,12 +29,12 @@ static void build_steering(output_t *o, int32_t raw, bool active, struct can_fra
     o->last_raw = raw;
 }
 
-output_sent_t output_build(output_t *o, const safety_limits_t *limits, const output_cmd_t *cmd,
-                           const can_latctl_status_t *status, can_latctl_engage_status_t *engage,
-                           struct can_frame *steering, struct can_frame *status_frame,
-                           struct can_frame *engage_frame)
+app_output_sent_t app_output_build(app_output_t *o, const safety_limits_t *limits,
+                                   const app_output_cmd_t *cmd, const can_latctl_status_t *status,
+                                   can_latctl_engage_status_t *engage, app_frame_t *steering,
+                                   app_frame_t *status_frame, app_frame_t *engage_frame)
 {
-    output_sent_t sent = {false, false, 0.0f};
+    app_output_sent_t sent = {false, false, 0.0f};
     int32_t raw = o->last_raw;
     bool active = cmd->active;
     if (active) {
@@ -59,26 +59,26 @@ output_sent_t output_build(output_t *o, const safety_limits_t *limits, const out
     sent.sent_rad = (float)can_steer_angle_from_raw(raw);
 
     frame_header(status_frame, can_latctl_status_frame_id);
-    /* state comes from faults_step, always inside the VAL_ table: the encoder cannot refuse */
+    /* state comes from app_faults_step, always inside the VAL_ table: the encoder cannot refuse */
     (void)can_frame_encode_latctl_status(status, o->status_counter, status_frame->data);
     o->status_counter = can_counter_next(o->status_counter);
 
     engage->envelope_clamp = sent.clamped;
     engage->envelope_clamp_count = o->clamp_count;
     frame_header(engage_frame, can_latctl_engage_status_frame_id);
-    /* the reason comes from engage_reason, always inside the VAL_ table */
+    /* the reason comes from app_engage_reason, always inside the VAL_ table */
     (void)can_frame_encode_latctl_engage_status(engage, o->engage_status_counter,
                                                 engage_frame->data);
     o->engage_status_counter = can_counter_next(o->engage_status_counter);
     return sent;
 }
 
-void output_build_final(output_t *o, struct can_frame *steering)
+void app_output_build_final(app_output_t *o, app_frame_t *steering)
 {
     build_steering(o, o->last_raw, false, steering);
 }
 
-float output_last_angle_rad(const output_t *o)
+float app_output_last_angle_rad(const app_output_t *o)
 {
     return (float)can_steer_angle_from_raw(o->last_raw);
 }

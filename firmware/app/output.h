@@ -13,16 +13,16 @@
  *               the angle of the previous frame (0 rad before the first). Not to be applied.
  * If the encoder refuses δ (non-finite or outside the DBC range: never with a vehicle file
  * whose max_steer fits the DBC, which start-up checks), the command goes out with ACTIVE = 0
- * and output_build reports it so the next cycle carries BAD_STATE.
- * Pure: fills struct can_frame values; the loop sends them. O(1).
+ * and app_output_build reports it so the next cycle carries BAD_STATE.
+ * Pure: fills app_frame_t values; the loop sends them. O(1).
  */
-#ifndef OUTPUT_H
-#define OUTPUT_H
+#ifndef APP_OUTPUT_H
+#define APP_OUTPUT_H
 
-#include <linux/can.h>
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "app_frame.h"
 #include "can_frames.h"
 #include "safety_envelope.h"
 
@@ -32,7 +32,7 @@ typedef struct {
     uint8_t engage_status_counter;
     int32_t last_raw;           /**< STEER_ANGLE (raw steps) of the last STEERING_CMD built */
     uint32_t clamp_count;       /**< ACTIVE frames the envelope clamped since init */
-} output_t;
+} app_output_t;
 
 /** This cycle's command as the cycle decided it. */
 typedef struct {
@@ -40,31 +40,31 @@ typedef struct {
     float delta_rad;      /**< the controller's δ (used when active) */
     float hold_rad;       /**< STEER_ANGLE while inactive; NaN: the previous frame's angle */
     float vx_m_s;         /**< the latest measured speed, for the envelope */
-} output_cmd_t;
+} app_output_cmd_t;
 
-/** What output_build did with the command. */
+/** What app_output_build did with the command. */
 typedef struct {
     bool refused;         /**< δ could not be encoded: ACTIVE = 0 sent instead */
     bool clamped;         /**< the envelope changed the active angle */
     float sent_rad;       /**< STEER_ANGLE as encoded */
-} output_sent_t;
+} app_output_sent_t;
 
-void output_init(output_t *o);
+void app_output_init(app_output_t *o);
 
 /**
  * Build this cycle's STEERING_CMD from `cmd` (the envelope `limits` applied when active),
  * LATCTL_STATUS from `status` and LATCTL_ENGAGE_STATUS from `engage` (its envelope fields are
  * filled here). Returns what was sent.
  */
-output_sent_t output_build(output_t *o, const safety_limits_t *limits, const output_cmd_t *cmd,
-                           const can_latctl_status_t *status, can_latctl_engage_status_t *engage,
-                           struct can_frame *steering, struct can_frame *status_frame,
-                           struct can_frame *engage_frame);
+app_output_sent_t app_output_build(app_output_t *o, const safety_limits_t *limits,
+                                   const app_output_cmd_t *cmd, const can_latctl_status_t *status,
+                                   can_latctl_engage_status_t *engage, app_frame_t *steering,
+                                   app_frame_t *status_frame, app_frame_t *engage_frame);
 
 /** The STEERING_CMD sent at shutdown: ACTIVE = 0, the angle of the last frame. */
-void output_build_final(output_t *o, struct can_frame *steering);
+void app_output_build_final(app_output_t *o, app_frame_t *steering);
 
 /** STEER_ANGLE of the last STEERING_CMD built, rad. */
-float output_last_angle_rad(const output_t *o);
+float app_output_last_angle_rad(const app_output_t *o);
 
-#endif /* OUTPUT_H */
+#endif /* APP_OUTPUT_H */

@@ -9,7 +9,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define MAX_FILE_BYTES (64u * 1024u)
 #define MAX_CHOICES 3
 #define MAX_VALUES (LAT_TABLE_MAX_WEIGHTS * LAT_N_STATES)
 /* Longest number token accepted; strtod needs a terminated copy of it. */
@@ -683,37 +682,6 @@ bool vehicle_file_parse(const char *text, size_t len, const char *name, vehicle_
     }
     fill(&ps, out);
     return true;
-}
-
-bool vehicle_file_load(const char *path, vehicle_file_t *out, char *err, size_t err_len)
-{
-    memset(out, 0, sizeof *out);
-    FILE *f = fopen(path, "rb");
-    if (f == NULL) {
-        report(err, err_len, "%s: cannot open: %s", path, strerror(errno));
-        return false;
-    }
-    /* one byte more than allowed, so an oversized file is told apart from a full one */
-    char *buf = malloc(MAX_FILE_BYTES + 1u);
-    if (buf == NULL) {
-        (void)fclose(f);
-        report(err, err_len, "%s: out of memory", path);
-        return false;
-    }
-    const size_t n = fread(buf, 1, MAX_FILE_BYTES + 1u, f);
-    const bool read_error = ferror(f) != 0;
-    const int saved_errno = errno;
-    (void)fclose(f);
-    bool ok = false;
-    if (read_error) {
-        report(err, err_len, "%s: cannot read: %s", path, strerror(saved_errno));
-    } else if (n > MAX_FILE_BYTES) {
-        report(err, err_len, "%s: larger than %u bytes", path, MAX_FILE_BYTES);
-    } else {
-        ok = vehicle_file_parse(buf, n, path, out, err, err_len);
-    }
-    free(buf);
-    return ok;
 }
 
 static bool same_float(float x, float y) { return memcmp(&x, &y, sizeof x) == 0; }

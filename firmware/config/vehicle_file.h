@@ -119,12 +119,6 @@ bool vehicle_file_parse(const char *text, size_t len, const char *name, vehicle_
                         char *err, size_t err_len);
 
 /**
- * Read the file at `path` (at most 64 KiB) and parse it as vehicle_file_parse does; I/O errors
- * are reported the same way ("PATH: cannot open: No such file or directory").
- */
-bool vehicle_file_load(const char *path, vehicle_file_t *out, char *err, size_t err_len);
-
-/**
  * True when table `t` was solved for this file: a, b, cf, cr, m, iz, ts, method, v_min, v_max,
  * actuator_delay, actuator_lag and the weight schedule (n_weights, weight_speeds, q, r) all
  * equal bit for bit (both are float32). Otherwise false, and `why` names the first field that

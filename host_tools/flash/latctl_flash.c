@@ -17,6 +17,7 @@
 #include "flash_slots.h"
 #include "table_source.h"
 #include "vehicle_file.h"
+#include "vehicle_file_load.h"
 
 enum {
     EXIT_USAGE = 1,

@@ -25,6 +25,7 @@
 #include "table_source.h"
 #include "traj_csv.h"
 #include "vehicle_file.h"
+#include "vehicle_file_load.h"
 
 enum { EXIT_OK = 0, EXIT_USAGE = 1, EXIT_INPUT = 2, EXIT_MISMATCH = 3 };
 
@@ -189,8 +190,8 @@ static int replay(const replay_args_t *a, const vehicle_file_t *vf, const lat_ta
                   const frame_list_t *steering)
 {
     const int64_t cycle_ns = (1000000000ll + a->rate_hz / 2u) / (int64_t)a->rate_hz;
-    static cycle_t cycle; /* large (the core context and counters): keep it off the stack */
-    if (!cycle_init(&cycle, vf, table, cycle_ns, (int64_t)a->engage_hold_ms * 1000000ll)) {
+    static app_cycle_t cycle; /* large (the core context and counters): keep it off the stack */
+    if (!app_cycle_init(&cycle, vf, table, cycle_ns, (int64_t)a->engage_hold_ms * 1000000ll)) {
         fprintf(stderr, "latctl-replay: the vehicle file's figures make no safety envelope or "
                         "actuator monitor\n");
         return EXIT_INPUT;
@@ -199,11 +200,11 @@ static int replay(const replay_args_t *a, const vehicle_file_t *vf, const lat_ta
     for (size_t i = first_input; i < inputs->count; i++) {
         const candump_frame_t *fr = &inputs->frames[i];
         const int64_t t_ns = (int64_t)cycles * cycle_ns;
-        if (!frame_rx_handle(&cycle.rx, &cycle.inputs, fr->id, fr->data, fr->len, t_ns)) {
+        if (!app_frame_rx_handle(&cycle.rx, &cycle.inputs, fr->id, fr->data, fr->len, t_ns)) {
             continue;
         }
-        cycle_output_t out;
-        cycle_run(&cycle, t_ns, traj, 0, &out);
+        app_cycle_output_t out;
+        app_cycle_run(&cycle, t_ns, traj, 0, &out);
         if (cycles >= steering->count) {
             fprintf(stderr, "latctl-replay: cycle %zu: the log ends before its STEERING_CMD\n",
                     cycles);
@@ -223,8 +224,8 @@ static int replay(const replay_args_t *a, const vehicle_file_t *vf, const lat_ta
         cycles++;
     }
     /* latctld's last frame is its shutdown command (ACTIVE = 0, the held angle). */
-    struct can_frame final_frame;
-    output_build_final(&cycle.out, &final_frame);
+    app_frame_t final_frame;
+    app_output_build_final(&cycle.out, &final_frame);
     const size_t extra = steering->count - cycles;
     if (extra > 1u || (extra == 1u && memcmp(steering->frames[cycles].data, final_frame.data,
                                              CAN_FRAME_DLC) != 0)) {

@@ -11,6 +11,7 @@
 #include "lat_table.h"
 #include "traj_shm_check.h"
 #include "vehicle_file.h"
+#include "vehicle_file_load.h"
 
 /* A gain table is a few KiB; anything this large is not one. */
 #define SIM_TABLE_MAX_BYTES (1u << 20)
@@ -21,7 +22,7 @@ struct latctl_sim {
     lat_table_t table;
     int64_t cycle_ns;
     uint64_t samples;  /* closed samples: frame mode's clock */
-    cycle_t cycle;
+    app_cycle_t cycle;
     lat_traj_point_t *points; /* owned; NULL until a trajectory is set */
     lat_traj_t traj;
 };
@@ -81,8 +82,8 @@ latctl_sim_t *latctl_sim_create(const char *vehicle_path, const char *table_path
     } else {
         /* latctld's own rounding of the period (daemon_cycle_ns) */
         sim->cycle_ns = (1000000000ll + rate_hz / 2u) / (int64_t)rate_hz;
-        if (cycle_init(&sim->cycle, &sim->vf, &sim->table, sim->cycle_ns,
-                       (int64_t)engage_hold_ms * 1000000ll)) {
+        if (app_cycle_init(&sim->cycle, &sim->vf, &sim->table, sim->cycle_ns,
+                           (int64_t)engage_hold_ms * 1000000ll)) {
             return sim;
         }
         snprintf(err, err_len, "vehicle file %s: no safety envelope or actuator monitor from its "
@@ -117,9 +118,9 @@ bool latctl_sim_set_trajectory(latctl_sim_t *sim, int32_t origin_x_mm, int32_t o
     return true;
 }
 
-static void copy_frame(latctl_sim_frame_t *dst, const struct can_frame *src)
+static void copy_frame(latctl_sim_frame_t *dst, const app_frame_t *src)
 {
-    dst->can_id = src->can_id;
+    dst->can_id = src->id;
     dst->len = src->len;
     memcpy(dst->data, src->data, sizeof dst->data);
 }
@@ -128,13 +129,13 @@ bool latctl_sim_frame(latctl_sim_t *sim, uint32_t can_id, const uint8_t *data, s
                       latctl_sim_output_t *out)
 {
     const int64_t t_ns = (int64_t)sim->samples * sim->cycle_ns;
-    if (!frame_rx_handle(&sim->cycle.rx, &sim->cycle.inputs, can_id, data, len, t_ns)) {
+    if (!app_frame_rx_handle(&sim->cycle.rx, &sim->cycle.inputs, can_id, data, len, t_ns)) {
         return false;
     }
-    cycle_output_t co; /* cycle_run zeroes the result when the core did not run */
+    app_cycle_output_t co; /* app_cycle_run zeroes the result when the core did not run */
     const bool have_traj = sim->points != NULL;
-    cycle_run(&sim->cycle, t_ns, have_traj ? &sim->traj : NULL,
-              have_traj ? 0u : (uint16_t)FAULT_NO_TRAJ, &co);
+    app_cycle_run(&sim->cycle, t_ns, have_traj ? &sim->traj : NULL,
+                  have_traj ? 0u : (uint16_t)FAULT_NO_TRAJ, &co);
     sim->samples++;
     copy_frame(&out->steering, &co.steering);
     copy_frame(&out->status, &co.status);

@@ -6,8 +6,8 @@
  * It mirrors `latctld --trigger frame` and nothing more: the vehicle file and the table are read
  * and checked as the daemon checks them (vehicle_file_load, lat_table_open,
  * vehicle_file_matches_table); the trajectory is handed in already in the shm's local form and
- * checked with traj_shm_check_points; every input frame goes through frame_rx_handle at the
- * daemon's frame-mode time (closed samples × cycle time); a POSE_HEADING runs cycle_run with no
+ * checked with traj_shm_check_points; every input frame goes through app_frame_rx_handle at the
+ * daemon's frame-mode time (closed samples × cycle time); a POSE_HEADING runs app_cycle_run with no
  * loop faults (no shm, no socket, no clock: a trajectory here is never stale). What it does not
  * have is latctld's I/O: sockets, shm polling, timers, trace, telemetry, SIGHUP reloads.
  *

@@ -23,6 +23,7 @@
 #include "table_source.h"
 #include "traj_csv.h"
 #include "vehicle_file.h"
+#include "vehicle_file_load.h"
 
 enum { EXIT_USAGE = 1, EXIT_INPUT = 2, MAX_LINE = 1024 };
 

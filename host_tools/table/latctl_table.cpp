@@ -21,6 +21,9 @@
 
 #include "actuator_model.hpp"
 #include "grid_design.hpp"
+extern "C" {
+#include "vehicle_file_load.h"
+}
 
 namespace {
 

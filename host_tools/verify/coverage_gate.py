@@ -2,11 +2,12 @@
 """Coverage gate: per-folder line and branch coverage from a gcovr JSON report.
 
     coverage_gate.py build/coverage/coverage.json --root build/coverage/tree \
-        --safety firmware/core firmware/flash/flash_slots.c ... --firmware firmware [--no-gate]
+        --safety firmware/core firmware/flash/flash_slots.c ... --roots firmware platform/linux \
+        [--no-gate]
 
 The thresholds live here and nowhere else:
   safety path (every --safety folder or file): 100 % of lines and >= 95 % of branches, per folder
-  everything else under --firmware:            >= 90 % of lines, per folder
+  every other folder under a --roots folder:   >= 90 % of lines, per folder
 A line that cannot be reached carries `GCOVR_EXCL_LINE: <reason>` (or a START/STOP pair with a
 reason on the START): an exclusion marker without a reason fails the gate as well.
 
@@ -61,13 +62,17 @@ def ranges(nums: list[int]) -> str:
     return ",".join(out)
 
 
-def group_of(path: str, safety: list[str], firmware: str) -> tuple[str, bool] | None:
+def group_of(path: str, safety: list[str], roots: list[str]) -> tuple[str, bool] | None:
+    """The gate a file counts towards: its safety folder or file, else the folder right under
+    its root (ROOT/x/file.c -> ROOT/x; ROOT/file.c -> ROOT), else none."""
     for s in safety:
         if path == s or path.startswith(s.rstrip("/") + "/"):
             return s, True
-    if path.startswith(firmware.rstrip("/") + "/"):
-        parts = path.split("/")
-        return "/".join(parts[:2]) if len(parts) > 2 else firmware, False
+    for root in roots:
+        root = root.rstrip("/")
+        if path.startswith(root + "/"):
+            below = path[len(root) + 1:].split("/")
+            return (f"{root}/{below[0]}" if len(below) > 1 else root), False
     return None
 
 
@@ -91,9 +96,11 @@ def main() -> int:
     ap.add_argument("json", type=Path, help="gcovr --json output")
     ap.add_argument("--root", type=Path, required=True, help="the tree the paths are relative to")
     ap.add_argument("--safety", nargs="+", default=[], help="safety-path folders and files")
-    ap.add_argument("--firmware", default="firmware", help="the folder every other gate covers")
+    ap.add_argument("--roots", nargs="+", required=True,
+                    help="folders whose every folder meets a gate (the 90 %% lines gate unless "
+                         "it is on the safety path)")
     ap.add_argument("--exclude", nargs="*", default=[],
-                    help="folders or files under --firmware that no gate covers (code that only "
+                    help="folders or files under --roots that no gate covers (code that only "
                          "runs on the target, under qemu, where gcov cannot count)")
     ap.add_argument("--no-gate", action="store_true", help="report only, never fail")
     ap.add_argument("--all-lines", action="store_true", help="list uncovered lines of every file")
@@ -108,7 +115,7 @@ def main() -> int:
         path = f["file"]
         if any(path == e or path.startswith(e.rstrip("/") + "/") for e in args.exclude):
             continue
-        g = group_of(path, args.safety, args.firmware)
+        g = group_of(path, args.safety, args.roots)
         if g is None:
             continue
         name, safe = g
@@ -131,7 +138,7 @@ def main() -> int:
                     t.missed_branches.setdefault(path, []).append(ln["line_number"])
 
     out = []
-    failed = [] if groups else ["(no coverage data for any file under " + args.firmware + ")"]
+    failed = [] if groups else [f"(no coverage data for any file under {' '.join(args.roots)})"]
     out.append(f"{'folder':<32} {'lines':>16} {'branches':>16}  gate")
     for name in sorted(groups, key=lambda n: (not is_safety[n], n)):
         t = groups[name]

@@ -24,7 +24,7 @@ static vehicle_file_t vehicle;
 static uint32_t table_words[MCU_TABLE_MAX_BYTES / 4u]; /* lat_table_open wants 4-byte alignment */
 static lat_table_t table;
 static lat_traj_point_t points[MCU_MAX_POINTS];
-static cycle_t cycle;
+static app_cycle_t cycle;
 
 static void set_err(char *err, uint32_t err_len, const char *what)
 {
@@ -57,11 +57,11 @@ static bool load_table(const uint8_t *flash, uint32_t flash_bytes, mcu_app_repor
     return false;
 }
 
-static bool send(const frame_port_t *out, const struct can_frame *f)
+static bool send(const frame_port_t *out, const app_frame_t *f)
 {
     mcu_stream_frame_t r;
     memset(&r, 0, sizeof r);
-    r.id = f->can_id;
+    r.id = f->id;
     r.len = f->len;
     memcpy(r.data, f->data, sizeof r.data);
     return out->write(out->ctx, &r, sizeof r);
@@ -93,7 +93,7 @@ mcu_app_status_t mcu_app_run(const frame_port_t *in, const frame_port_t *out,
         set_err(err, err_len, "no flash slot holds a table for this vehicle file");
         return MCU_APP_NO_TABLE;
     }
-    if (!cycle_init(&cycle, &vehicle, &table, h.cycle_ns, h.hold_ns)) {
+    if (!app_cycle_init(&cycle, &vehicle, &table, h.cycle_ns, h.hold_ns)) {
         set_err(err, err_len, "vehicle file: no envelope or actuator monitor");
         return MCU_APP_BAD_VEHICLE;
     }
@@ -110,10 +110,11 @@ mcu_app_status_t mcu_app_run(const frame_port_t *in, const frame_port_t *out,
         report->frames_in++;
         const int64_t t_ns = (int64_t)report->cycles * h.cycle_ns;
         const uint32_t t0 = clock != NULL ? clock->now() : 0u;
-        const bool closes = frame_rx_handle(&cycle.rx, &cycle.inputs, f.id, f.data, f.len, t_ns);
-        static cycle_output_t co;
+        const bool closes = app_frame_rx_handle(&cycle.rx, &cycle.inputs, f.id, f.data, f.len,
+                                                t_ns);
+        static app_cycle_output_t co;
         if (closes) {
-            cycle_run(&cycle, t_ns, &traj, 0u, &co);
+            app_cycle_run(&cycle, t_ns, &traj, 0u, &co);
         }
         if (clock != NULL) {
             sample_ticks += clock->since(t0);
@@ -134,8 +135,8 @@ mcu_app_status_t mcu_app_run(const frame_port_t *in, const frame_port_t *out,
             return MCU_APP_WRITE_FAILED;
         }
     }
-    struct can_frame final_frame;
-    output_build_final(&cycle.out, &final_frame);
+    app_frame_t final_frame;
+    app_output_build_final(&cycle.out, &final_frame);
     if (!send(out, &final_frame)) {
         set_err(err, err_len, "output write");
         return MCU_APP_WRITE_FAILED;

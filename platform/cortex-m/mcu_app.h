@@ -3,10 +3,10 @@
  *   start-up: the vehicle file parsed (vehicle_file_parse), the gain table from the newest valid
  *             A/B slot of the flash region (flash_slots_scan/read_payload over flash_mem_dev,
  *             lat_table_open, vehicle_file_matches_table; the other valid slot if the newest
- *             does not open), cycle_init
- *   per input frame: frame_rx_handle at t = closed samples × cycle period; on a closing
- *             POSE_HEADING cycle_run, and its three frames go out
- *   at the end of the stream: the shutdown STEERING_CMD (output_build_final)
+ *             does not open), app_cycle_init
+ *   per input frame: app_frame_rx_handle at t = closed samples × cycle period; on a closing
+ *             POSE_HEADING app_cycle_run, and its three frames go out
+ *   at the end of the stream: the shutdown STEERING_CMD (app_output_build_final)
  * Everything it owns is static (no heap); the frames come and go through a frame_port_t.
  */
 #ifndef MCU_APP_H
@@ -36,7 +36,7 @@ typedef struct {
     uint32_t cycles;
     uint32_t table_slot;      /**< 0 = A, 1 = B */
     uint32_t table_sequence;
-    uint64_t app_ticks;       /**< clock ticks in the app (frame_rx_handle + cycle_run), the
+    uint64_t app_ticks;       /**< clock ticks in the app (app_frame_rx_handle + app_cycle_run), the
                                    ports' I/O excluded */
     uint32_t first_cycle_ticks; /**< the first sample (the fixed core converts the table
                                      and trajectory there) */

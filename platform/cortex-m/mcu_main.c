@@ -1,5 +1,6 @@
 /*
- * mcu_main.c — the Cortex-M image's entry (firmware/arm/startup.c calls main): the app replays
+ * mcu_main.c — the Cortex-M image's entry (platform/cortex-m/rt/startup.c calls main): the app
+ * replays
  * the frame stream mcu-in.bin and writes its frames to mcu-out.bin (semihosting files in the
  * directory qemu runs in), reports on the console and exits with the run's status. The app's
  * share of every sample (its frames and its cycle, not the semihosting I/O) is counted with

@@ -1,4 +1,4 @@
-/* report_semihost.c — report.h over ARM semihosting (firmware/arm/semihost.h). */
+/* report_semihost.c — report.h over ARM semihosting (platform/cortex-m/rt/semihost.h). */
 #include "report.h"
 
 #include "semihost.h"

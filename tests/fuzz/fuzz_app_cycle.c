@@ -1,7 +1,7 @@
 /*
  * fuzz_app_cycle — latctld's whole per-cycle app on a hostile bus: every input frame, the two
- * vehicle-integration frames (STEERING_STATUS, ADAS_REQUEST) included, through frame_rx_handle,
- * and a cycle (cycle_run: engage, override, EPS states, actuator monitor, core, envelope, the
+ * vehicle-integration frames (STEERING_STATUS, ADAS_REQUEST) included, through app_frame_rx_handle,
+ * and a cycle (app_cycle_run: engage, override, EPS states, actuator monitor, core, envelope, the
  * three output frames) whenever a POSE_HEADING closes a sample.
  *
  * Setup (once): tables/sedan.toml and build/tables/sedan.bin (run from the repository root, as
@@ -27,6 +27,7 @@
 #include "fuzz_check.h"
 #include "latctl.h"
 #include "vehicle_file.h"
+#include "vehicle_file_load.h"
 
 #define PATH_POINTS 4001u
 #define CYCLE_NS 10000000ll
@@ -63,11 +64,11 @@ static int32_t raw_angle(const uint8_t data[8])
     return m.steer_angle;
 }
 
-static void check_cycle(const cycle_t *c, const cycle_output_t *o, int32_t prev_raw)
+static void check_cycle(const app_cycle_t *c, const app_cycle_output_t *o, int32_t prev_raw)
 {
-    FUZZ_CHECK(can_checksum_matches(o->steering.can_id, o->steering.data));
-    FUZZ_CHECK(can_checksum_matches(o->status.can_id, o->status.data));
-    FUZZ_CHECK(can_checksum_matches(o->engage_status.can_id, o->engage_status.data));
+    FUZZ_CHECK(can_checksum_matches(o->steering.id, o->steering.data));
+    FUZZ_CHECK(can_checksum_matches(o->status.id, o->status.data));
+    FUZZ_CHECK(can_checksum_matches(o->engage_status.id, o->engage_status.data));
     struct latctl_steering_cmd_t m;
     FUZZ_CHECK(latctl_steering_cmd_unpack(&m, o->steering.data, 8) == 0);
     FUZZ_CHECK(latctl_steering_cmd_steer_angle_is_in_range(m.steer_angle));
@@ -79,7 +80,7 @@ static void check_cycle(const cycle_t *c, const cycle_output_t *o, int32_t prev_
     FUZZ_CHECK(c->inputs.engage);
     FUZZ_CHECK(c->inputs.steering.eps_state == CAN_EPS_READY ||
                c->inputs.steering.eps_state == CAN_EPS_ACTIVE);
-    FUZZ_CHECK(!engage_overridden(&c->engage));
+    FUZZ_CHECK(!app_engage_overridden(&c->engage));
     FUZZ_CHECK(o->reason == CAN_REASON_NONE);
     const float vx = c->inputs.state.vx_m_s;
     bool again = false;
@@ -98,12 +99,12 @@ static void check_cycle(const cycle_t *c, const cycle_output_t *o, int32_t prev_
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     static bool ready;
-    static cycle_t c;
+    static app_cycle_t c;
     if (!ready) {
         setup();
         ready = true;
     }
-    FUZZ_CHECK(cycle_init(&c, &vf, &table, CYCLE_NS, 100000000ll));
+    FUZZ_CHECK(app_cycle_init(&c, &vf, &table, CYCLE_NS, 100000000ll));
     int64_t samples = 0;
     for (size_t off = 0; off + 11u <= size; off += 11u) {
         const uint8_t hi = data[off + 1];
@@ -116,10 +117,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             payload[CAN_CHECKSUM_BYTE] = can_checksum_compute(id, payload);
         }
         const int64_t t_ns = samples * CYCLE_NS;
-        if (frame_rx_handle(&c.rx, &c.inputs, id, payload, len, t_ns)) {
+        if (app_frame_rx_handle(&c.rx, &c.inputs, id, payload, len, t_ns)) {
             const int32_t prev_raw = c.out.last_raw;
-            cycle_output_t o;
-            cycle_run(&c, t_ns, (samples % 97) == 50 ? NULL : &traj, 0, &o);
+            app_cycle_output_t o;
+            app_cycle_run(&c, t_ns, (samples % 97) == 50 ? NULL : &traj, 0, &o);
             check_cycle(&c, &o, prev_raw);
             (void)raw_angle(o.steering.data);
             samples++;

@@ -2,7 +2,7 @@
  * fuzz_can_rx — every input frame decoder, the counter/CRC layer and the sample assembly.
  *
  * The input is a stream of records [id_lo, id_hi&7, len, 8 data bytes]: frames as they could
- * arrive on a hostile bus. Each goes through frame_rx_handle, latctld's one entry for received
+ * arrive on a hostile bus. Each goes through app_frame_rx_handle, latctld's one entry for received
  * frames. Invariants: no crash or UB (ASan/UBSan), a frame the decoder accepts carries finite
  * values inside the DBC ranges, a rejected frame leaves the assembled sample unchanged, and the
  * sample is always finite.
@@ -60,10 +60,10 @@ static bool sample_finite(const lat_state_t *s)
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    static frame_rx_t rx;
-    static inputs_t in;
-    frame_rx_init(&rx);
-    inputs_init(&in, 30000000);
+    static app_frame_rx_t rx;
+    static app_inputs_t in;
+    app_frame_rx_init(&rx);
+    app_inputs_init(&in, 30000000);
     int64_t t_ns = 0;
     for (size_t off = 0; off + 11u <= size; off += 11u) {
         const uint32_t id = (uint32_t)data[off] | ((uint32_t)(data[off + 1] & 7u) << 8);
@@ -76,12 +76,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             check_decoded(&dec);
         }
         const lat_state_t before = in.state;
-        (void)frame_rx_handle(&rx, &in, id, payload, len, t_ns);
+        (void)app_frame_rx_handle(&rx, &in, id, payload, len, t_ns);
         if (st != CAN_FRAME_OK) {
             FUZZ_CHECK(memcmp(&before, &in.state, sizeof before) == 0);
         }
         FUZZ_CHECK(sample_finite(&in.state));
-        (void)frame_rx_take_faults(&rx, inputs_timeout_faults(&in, t_ns));
+        (void)app_frame_rx_take_faults(&rx, app_inputs_timeout_faults(&in, t_ns));
         t_ns += 2500000;
     }
     return 0;

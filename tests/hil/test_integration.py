@@ -4,7 +4,7 @@ on the bus as cantools decodes them (the emulator's per-cycle record, NAME.csv),
 jump at 30 m/s every STEERING_CMD of the run's CAN log (NAME.can.log) decoded here with cantools
 and checked against the ISO 11270 envelope of the vehicle file's bicycle model.
 
-The numbers are restated from the documentation (firmware/daemon/README.md, "Engage, override
+The numbers are restated from the documentation (platform/linux/daemon/README.md, "Engage, override
 and the EPS"; tables/sedan.toml's issue-12 figures), so loosening a scenario cannot pass them.
 Every run must also pass its own criteria and latctl/scenarios/faultcheck.py (never ACTIVE with
 a fault bit, no STEERING_CMD step beyond the rate limit, STEER_ANGLE while ACTIVE = 0 held or

@@ -2,7 +2,7 @@
 and one session on real vcan inside `build/bin/vcan-run`: frames in packed by cantools from
 the DBC, frames out decoded by cantools, CRC-8 checked with crccheck (not the project's code).
 
-Exit codes (firmware/daemon/cli.h): 1 usage, 2 vehicle file / gain table / config, 3 system/CAN.
+Exit codes (platform/linux/daemon/cli.h): 1 usage, 2 vehicle file / gain table / config, 3 system/CAN.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The C trajectory shm reader/writer (firmware/shm/, via build/tests/traj_shm_cli) and the
+"""The C trajectory shm reader/writer (platform/linux/shm/, via build/tests/traj_shm_cli) and the
 Python ones (latctl.traj_shm) speak the same object: each reads what the other writes, bit for
 bit, and the C reader rejects bad content a Python writer offers with the status naming it."""
 

@@ -1,5 +1,5 @@
 """The Python trajectory shm writer and reader: layout (checked against the offsets written in
-firmware/shm/traj_shm.h, parsed here by hand), round trip, and the seqlock under a writer
+platform/linux/shm/traj_shm.h, parsed here by hand), round trip, and the seqlock under a writer
 process that rewrites the object as fast as it can."""
 
 import os

@@ -11,7 +11,7 @@ emulated CPUs that the emulator (Python) also needs; it still sends in every idl
 around each of our frames. The rate reached is in the figures.
 
 The run is lock-step (`--trigger frame`): in the TCG VM timer mode measures the host's
-scheduling, not the daemon (firmware/daemon/README.md, "Measured"). The deadline is the time
+scheduling, not the daemon (platform/linux/daemon/README.md, "Measured"). The deadline is the time
 from a sample's POSE_HEADING to its STEERING_CMD, both stamped by the kernel (rig.ReactionProbe):
 it must stay under one cycle time (10 ms). Figures go to $ROBUSTNESS_OUT/bus_load.json.
 """

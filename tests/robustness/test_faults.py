@@ -1,5 +1,5 @@
 """Every fault latctld reports, provoked on vcan: its bit in LATCTL_STATUS, STEERING_CMD.ACTIVE=0
-in the cycle the fault is due (firmware/daemon/README.md "Fault policy"), no wild steering frame
+in the cycle the fault is due (platform/linux/daemon/README.md "Fault policy"), no wild steering frame
 at any time (rig.OutputChecker), and re-engagement once the inputs are good again for the hold.
 
 Lock-step (`--trigger frame`) wherever the fault does not need the wall clock, so the cycle a

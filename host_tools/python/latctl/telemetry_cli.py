@@ -1,7 +1,7 @@
 """latctl-telemetry: watch a running latctld's LCM telemetry live, or summarise a recorded log.
 
 latctld --lcm URL publishes LATCTL_CYCLE (every cycle) and LATCTL_TRAJ (trajectory events);
-the types are firmware/telemetry/*.lcm, generated for Python at build time.
+the types are platform/linux/telemetry/*.lcm, generated for Python at build time.
 """
 from __future__ import annotations
 

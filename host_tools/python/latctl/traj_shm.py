@@ -1,4 +1,4 @@
-"""Python writer and reader of the trajectory shared memory (layout: firmware/shm/traj_shm.h).
+"""Python writer and reader of the trajectory shared memory (layout: platform/linux/shm/traj_shm.h).
 
 The object is the file /dev/shm/NAME (what shm_open("/NAME") opens), memory-mapped. The
 sequence counter is a seqlock: the writer makes it odd, writes the content, makes it even; a

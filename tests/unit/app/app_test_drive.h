@@ -1,5 +1,5 @@
 /*
- * app_test_drive.h — drive cycle_t (firmware/app/cycle.h) sample by sample, as the loop
+ * app_test_drive.h — drive app_cycle_t (firmware/app/cycle.h) sample by sample, as the loop
  * does in frame mode, with the default vehicle and table and a straight trajectory along +x;
  * the car runs 0.5 m left of it at 10 m/s. The EPS is ideal unless told otherwise: its measured
  * angle is the last STEER_ANGLE sent with ACTIVE = 1, its state ACTIVE, no driver torque, and
@@ -15,6 +15,7 @@
 #include "cycle.h"
 #include "app_test_frames.h"
 #include "vehicle_file.h"
+#include "vehicle_file_load.h"
 
 #define DRIVE_T_NS 10000000ll
 #define DRIVE_HOLD_NS 500000000ll
@@ -44,14 +45,14 @@ typedef struct {
     uint32_t *table_bytes;
     lat_traj_point_t points[DRIVE_POINTS];
     lat_traj_t traj;
-    cycle_t cycle;
+    app_cycle_t cycle;
     int64_t k;
     uint8_t speed_counter;
     double wheel_rad;        /* the EPS's road-wheel angle */
 } drive_t;
 
 typedef struct {
-    cycle_output_t out;
+    app_cycle_output_t out;
     test_steering_t cmd;
     test_status_t status;
     test_engage_status_t engage;
@@ -79,7 +80,7 @@ static inline bool drive_setup(drive_t *d)
         d->points[i] = (lat_traj_point_t){0.5f * (float)i, 0.0f, 0.0f, 0.0f};
     }
     d->traj = (lat_traj_t){d->points, DRIVE_POINTS, 0, 0, 2};
-    return cycle_init(&d->cycle, &d->vf, &d->table, DRIVE_T_NS, DRIVE_HOLD_NS);
+    return app_cycle_init(&d->cycle, &d->vf, &d->table, DRIVE_T_NS, DRIVE_HOLD_NS);
 }
 
 static inline void drive_teardown(drive_t *d)
@@ -89,7 +90,7 @@ static inline void drive_teardown(drive_t *d)
 
 static inline void drive_frame(drive_t *d, test_frame_t f, int64_t t)
 {
-    (void)frame_rx_handle(&d->cycle.rx, &d->cycle.inputs, f.id, f.data, f.len, t);
+    (void)app_frame_rx_handle(&d->cycle.rx, &d->cycle.inputs, f.id, f.data, f.len, t);
 }
 
 /** One sample: the frames (as injected), then the cycle. */
@@ -117,7 +118,7 @@ static inline drive_result_t drive_step(drive_t *d, const drive_injection_t *inj
         drive_frame(d, test_pose_heading(0.0, c, false), t);
     }
     drive_result_t r;
-    cycle_run(&d->cycle, t, inj->no_traj ? NULL : &d->traj, inj->loop_faults, &r.out);
+    app_cycle_run(&d->cycle, t, inj->no_traj ? NULL : &d->traj, inj->loop_faults, &r.out);
     r.cmd = test_unpack_steering(r.out.steering.data);
     r.status = test_unpack_status(r.out.status.data);
     r.engage = test_unpack_engage_status(r.out.engage_status.data);

@@ -40,17 +40,17 @@ static void test_a_healthy_eps_stays_within_a_milliradian(void **state)
     (void)state;
     static const float delays[] = {0.0f, 0.03f, 0.045f, 0.08f};
     for (size_t c = 0; c < 4; c++) {
-        actuator_monitor_t m;
-        assert_true(actuator_monitor_init(&m, delays[c], 0.1f, 0.01f, 0.05f, 0.3f));
+        app_actuator_monitor_t m;
+        assert_true(app_actuator_monitor_init(&m, delays[c], 0.1f, 0.01f, 0.05f, 0.3f));
         static eps_t e;
         e = (eps_t){.delay_s = delays[c], .lag_s = 0.1, .delta = 0.0};
         double worst = 0.0;
         for (int k = 0; k < 400; k++) {
-            assert_false(actuator_monitor_check(&m, true, (float)e.delta, k * T_NS));
+            assert_false(app_actuator_monitor_check(&m, true, (float)e.delta, k * T_NS));
             worst = fmax(worst, fabs((double)m.residual_rad));
             const double u = 0.2 * sin(0.02 * k) + (k % 100 < 50 ? 0.05 : -0.05);
             e.cmds[k] = u;
-            actuator_monitor_follow(&m, (float)u);
+            app_actuator_monitor_follow(&m, (float)u);
             eps_run_cycle(&e, k);
         }
         print_message("delay %.3f s: worst residual %.2e rad\n", (double)delays[c], worst);
@@ -61,18 +61,18 @@ static void test_a_healthy_eps_stays_within_a_milliradian(void **state)
 static void test_a_stuck_wheel_is_a_fault_after_the_mismatch_time(void **state)
 {
     (void)state;
-    actuator_monitor_t m;
-    assert_true(actuator_monitor_init(&m, 0.03f, 0.1f, 0.01f, 0.05f, 0.3f));
-    assert_false(actuator_monitor_check(&m, true, 0.0f, 0));
+    app_actuator_monitor_t m;
+    assert_true(app_actuator_monitor_init(&m, 0.03f, 0.1f, 0.01f, 0.05f, 0.3f));
+    assert_false(app_actuator_monitor_check(&m, true, 0.0f, 0));
     int first_fault = -1, first_over = -1;
     for (int k = 0; k < 200 && first_fault < 0; k++) {
-        if (k > 0 && actuator_monitor_check(&m, true, 0.0f, k * T_NS)) {
+        if (k > 0 && app_actuator_monitor_check(&m, true, 0.0f, k * T_NS)) {
             first_fault = k;
         }
         if (first_over < 0 && fabsf(m.residual_rad) > 0.05f) {
             first_over = k;
         }
-        actuator_monitor_follow(&m, 0.2f); /* commanded 0.2 rad, the wheel stays at 0 */
+        app_actuator_monitor_follow(&m, 0.2f); /* commanded 0.2 rad, the wheel stays at 0 */
     }
     /* the model passes 0.05 rad after the 30 ms delay and 0.1·ln(4/3) = 29 ms of lag, i.e.
      * between 59 and 70 ms; the fault exactly 0.3 s (30 cycles) after the first cycle over */
@@ -83,41 +83,41 @@ static void test_a_stuck_wheel_is_a_fault_after_the_mismatch_time(void **state)
 static void test_a_short_mismatch_or_a_missing_frame_is_no_fault(void **state)
 {
     (void)state;
-    actuator_monitor_t m;
-    assert_true(actuator_monitor_init(&m, 0.0f, 0.1f, 0.01f, 0.05f, 0.3f));
-    assert_false(actuator_monitor_check(&m, true, 0.0f, 0));
+    app_actuator_monitor_t m;
+    assert_true(app_actuator_monitor_init(&m, 0.0f, 0.1f, 0.01f, 0.05f, 0.3f));
+    assert_false(app_actuator_monitor_check(&m, true, 0.0f, 0));
     for (int k = 1; k < 200; k++) {
         const float measured = (k / 20) % 2 == 0 ? 0.0f : 0.08f; /* 0.2 s out, 0.2 s in */
-        assert_false(actuator_monitor_check(&m, k % 7 != 0, measured, k * T_NS));
-        actuator_monitor_follow(&m, 0.0f);
+        assert_false(app_actuator_monitor_check(&m, k % 7 != 0, measured, k * T_NS));
+        app_actuator_monitor_follow(&m, 0.0f);
     }
 }
 
 static void test_restart_starts_again_from_the_measured_angle(void **state)
 {
     (void)state;
-    actuator_monitor_t m;
-    assert_true(actuator_monitor_init(&m, 0.03f, 0.1f, 0.01f, 0.05f, 0.3f));
-    actuator_monitor_restart(&m);
-    assert_false(actuator_monitor_check(&m, true, 0.3f, 0)); /* not steering: no judgment */
+    app_actuator_monitor_t m;
+    assert_true(app_actuator_monitor_init(&m, 0.03f, 0.1f, 0.01f, 0.05f, 0.3f));
+    app_actuator_monitor_restart(&m);
+    assert_false(app_actuator_monitor_check(&m, true, 0.3f, 0)); /* not steering: no judgment */
     assert_float_equal(m.est_rad, 0.3f, 0.0f);
-    actuator_monitor_follow(&m, 0.3f);
-    assert_false(actuator_monitor_check(&m, true, 0.3f, T_NS));
+    app_actuator_monitor_follow(&m, 0.3f);
+    assert_false(app_actuator_monitor_check(&m, true, 0.3f, T_NS));
     assert_float_equal(m.residual_rad, 0.0f, 1e-6f);
 }
 
 static void test_bad_figures_are_refused(void **state)
 {
     (void)state;
-    actuator_monitor_t m;
-    assert_false(actuator_monitor_init(&m, -0.01f, 0.1f, 0.01f, 0.05f, 0.3f));
-    assert_false(actuator_monitor_init(&m, 0.2f, 0.1f, 0.01f, 0.05f, 0.3f));
-    assert_false(actuator_monitor_init(&m, 0.03f, 0.0f, 0.01f, 0.05f, 0.3f));
-    assert_false(actuator_monitor_init(&m, 0.03f, 0.1f, 0.0f, 0.05f, 0.3f));
-    assert_false(actuator_monitor_init(&m, 0.03f, 0.1f, 0.01f, NAN, 0.3f));
-    assert_false(actuator_monitor_init(&m, 0.03f, 0.1f, 0.01f, 0.05f, 0.0f));
+    app_actuator_monitor_t m;
+    assert_false(app_actuator_monitor_init(&m, -0.01f, 0.1f, 0.01f, 0.05f, 0.3f));
+    assert_false(app_actuator_monitor_init(&m, 0.2f, 0.1f, 0.01f, 0.05f, 0.3f));
+    assert_false(app_actuator_monitor_init(&m, 0.03f, 0.0f, 0.01f, 0.05f, 0.3f));
+    assert_false(app_actuator_monitor_init(&m, 0.03f, 0.1f, 0.0f, 0.05f, 0.3f));
+    assert_false(app_actuator_monitor_init(&m, 0.03f, 0.1f, 0.01f, NAN, 0.3f));
+    assert_false(app_actuator_monitor_init(&m, 0.03f, 0.1f, 0.01f, 0.05f, 0.0f));
     /* a delay beyond 16 periods is modelled as 16 (here 0.16 s at 5 ms) */
-    assert_true(actuator_monitor_init(&m, 0.16f, 0.1f, 0.005f, 0.05f, 0.3f));
+    assert_true(app_actuator_monitor_init(&m, 0.16f, 0.1f, 0.005f, 0.05f, 0.3f));
     assert_int_equal(m.model.m, LAT_MAX_DELAY_STATES);
 }
 

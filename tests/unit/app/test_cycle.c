@@ -3,7 +3,7 @@
  * fault gives the documented outputs. Frames in are packed by the DBC-generated codec, frames
  * out unpacked by it.
  *
- * Documented outputs (firmware/daemon/README.md, "Fault policy"): in the cycle a fault is
+ * Documented outputs (platform/linux/daemon/README.md, "Fault policy"): in the cycle a fault is
  * detected STATE = FAULT, its FAULTS bit set, ACTIVE = 0 and STEER_ANGLE = the last angle sent
  * with ACTIVE = 1; once every bit is clear, READY for exactly the hold (50 cycles at 100 Hz),
  * then ACTIVE again.
@@ -150,7 +150,7 @@ static void run_fault_case(drive_t *d, const fault_case_t *fc)
     const drive_result_t before = engage(d, 5);
     double held = before.cmd.angle_rad;
     if (fc->table_gone) {
-        cycle_set_table(&d->cycle, NULL);
+        app_cycle_set_table(&d->cycle, NULL);
     }
     drive_result_t r;
     for (int i = 0; i < fc->inject_for; i++) {
@@ -168,7 +168,7 @@ static void run_fault_case(drive_t *d, const fault_case_t *fc)
         }
     }
     if (fc->table_gone) {
-        cycle_set_table(&d->cycle, &d->table);
+        app_cycle_set_table(&d->cycle, &d->table);
     }
     /* clear: the bit may need a few good samples to go (counter score), then the hold */
     int k = 0;
@@ -219,7 +219,7 @@ static void test_counter_repeat_is_discarded_and_ages_the_stream(void **state)
 static void test_status_names_every_fault_at_once(void **state)
 {
     drive_t *d = *state;
-    cycle_set_table(&d->cycle, NULL);
+    app_cycle_set_table(&d->cycle, NULL);
     drive_injection_t inj = {.drop_speed = true, .drop_yaw = true, .drop_pose = true,
                              .no_traj = true, .loop_faults = FAULT_NO_TRAJ | FAULT_BUS_ERROR};
     const drive_result_t r = drive_step(d, &inj);

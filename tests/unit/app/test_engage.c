@@ -2,7 +2,7 @@
  * test_engage.c — the vehicle-integration reactions of one cycle (firmware/app/cycle.h with
  * engage.h, actuator_monitor.h and the envelope), driven frame by frame as latctld's loop does;
  * frames packed and unpacked by the DBC-generated codec. Each reaction of the DBC comments and
- * firmware/daemon/README.md ("Engage, override and the EPS"): ENGAGE, driver override, EPS
+ * platform/linux/daemon/README.md ("Engage, override and the EPS"): ENGAGE, driver override, EPS
  * states, the actuator monitor, the engage bounds, the two new timeouts, the envelope.
  */
 #include <math.h>

@@ -12,6 +12,7 @@
 #include <cmocka.h>
 
 #include "vehicle_file.h"
+#include "vehicle_file_load.h"
 
 /* A valid file, one key per line (line numbers below are 1-based indices into this). */
 static const char *const BASE[] = {

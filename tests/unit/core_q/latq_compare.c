@@ -28,6 +28,7 @@
 #include "table_source.h"
 #include "traj_csv.h"
 #include "vehicle_file.h"
+#include "vehicle_file_load.h"
 
 #define BASE_COLUMNS \
     "delta,delta_ff,e_d,e_d_dot,e_phi,e_phi_dot,k_r,k1,k2,k3,k4,index,flags,delta_unlimited," \

@@ -1,7 +1,7 @@
 /*
  * test_traj_input.c — the trajectory from shm: last good kept, bad content rejected, staleness,
- * a replaced object (firmware/daemon/traj_input.h). Uses a real POSIX shm object written by the
- * C writer (firmware/shm/traj_shm_writer.h), named after the test's pid.
+ * a replaced object (platform/linux/daemon/traj_input.h). Uses a real POSIX shm object written by
+ * the C writer (platform/linux/shm/traj_shm_writer.h), named after the test's pid.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -24,7 +24,7 @@
 typedef struct {
     char name[64];
     traj_shm_writer_t w;
-    traj_input_t ti;
+    daemon_traj_input_t ti;
     lat_traj_point_t pts[N];
 } fixture_t;
 

@@ -29,7 +29,7 @@ def latctld_args(iface: str, *, vehicle: Path | None = None, table: Path | None 
                  trace: Path | None = None, lcm: str | None = None,
                  engage_hold_ms: int | None = None, traj_stale_ms: int | None = None,
                  extra: tuple = ()) -> list[str]:
-    """latctld's options; None leaves latctld's default (firmware/daemon/cli.c's usage)."""
+    """latctld's options; None leaves latctld's default (platform/linux/daemon/cli.c's usage)."""
     opts = {"--can": iface, "--vehicle": vehicle, "--table": table, "--traj": traj,
             "--trigger": trigger, "--rate": None if rate_hz is None else f"{rate_hz:g}",
             "--trace": trace, "--lcm": lcm, "--engage-hold-ms": engage_hold_ms,

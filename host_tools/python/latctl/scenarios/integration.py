@@ -1,7 +1,7 @@
 """What the vehicle-integration scenarios share (issue 12: ENGAGE, the driver, the EPS, the
 actuator monitor, the two integration timeouts, the safety envelope). Not a scenario itself.
 
-Their reactions, as latctld documents them (firmware/daemon/README.md, "Engage, override and
+Their reactions, as latctld documents them (platform/linux/daemon/README.md, "Engage, override and
 the EPS") and tests/hil/test_integration.py checks cycle by cycle from the cantools-decoded
 frames: ENGAGE 0 → ACTIVE = 0 in that cycle; driver torque above 1.5 N·m for 0.1 s →
 suspended, back 1.0 s after the torque is gone, without a step; EPS TEMP_FAULT → EPS_FAULT in

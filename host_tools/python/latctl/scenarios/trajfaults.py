@@ -3,7 +3,7 @@
 Run as `python -m latctl.scenarios.trajfaults NAME`: it maps the shm object, makes the seqlock
 sequence odd (write in progress), scribbles NaN over the first half of the points, prints
 "torn" and waits to be SIGKILLed — exactly the state a planner crashing mid-publish leaves.
-Only the documented layout (firmware/shm/traj_shm.h) is used, not the writer class, so the
+Only the documented layout (platform/linux/shm/traj_shm.h) is used, not the writer class, so the
 scribbling cannot be "fixed" by the writer's own code.
 """
 from __future__ import annotations
