@@ -32,6 +32,8 @@ float lat_angle_wrap(float angle_rad)
         r += LAT_TWO_PI_F;
     } else if (r > LAT_PI_F) {
         r -= LAT_TWO_PI_F;
+    } else {
+        /* within (−π, π] already */
     }
     return r;
 }

@@ -8,6 +8,7 @@
 #include "lat_angle.h"
 #include "lat_errors.h"
 #include "lat_feedforward.h"
+#include "lat_finite.h"
 #include "lat_nearest.h"
 #include "lat_output.h"
 #include "lat_predict.h"
@@ -19,14 +20,14 @@
 
 void lat_cycle_reset(lat_ctx_t *ctx)
 {
-    memset(ctx, 0, sizeof *ctx);
+    (void)memset(ctx, 0, sizeof *ctx);
     ctx->blend = 1.0f;
 }
 
 void lat_cycle_hold(lat_ctx_t *ctx, float angle_rad)
 {
     ctx->last_delta_rad = angle_rad;
-    for (uint32_t i = 0; i < LAT_MAX_DELAY_STATES; i++) {
+    for (uint32_t i = 0; i < (uint32_t)LAT_MAX_DELAY_STATES; i++) {
         ctx->cmd_hist_rad[i] = angle_rad;
     }
     ctx->act_delta_rad = angle_rad;
@@ -53,16 +54,6 @@ static float local_m(int32_t map_mm, int32_t origin_mm)
     return (float)diff_mm / 1000.0f;
 }
 
-static bool all_finite(const float *v, size_t n)
-{
-    for (size_t i = 0; i < n; i++) {
-        if (!isfinite(v[i])) {
-            return false;
-        }
-    }
-    return true;
-}
-
 void lat_cycle_take_sent(lat_ctx_t *ctx, const lat_table_t *table, float sent_rad)
 {
     ctx->last_delta_rad = sent_rad;
@@ -74,10 +65,12 @@ void lat_cycle_take_sent(lat_ctx_t *ctx, const lat_table_t *table, float sent_ra
          * (only its first entry, u[k−1], is read at m = 0) */
         const lat_actuator_model_t model = { table->act_phi, table->act_g0, table->act_g1, 0u };
         float before[LAT_MAX_DELAY_STATES];
-        for (uint32_t i = 0; i < LAT_MAX_DELAY_STATES; i++) {
-            before[i] = i + 1u < LAT_MAX_DELAY_STATES ? ctx->cmd_hist_rad[i + 1u] : 0.0f;
+        for (uint32_t i = 0; i < (uint32_t)LAT_MAX_DELAY_STATES; i++) {
+            before[i] = i + 1u < (uint32_t)LAT_MAX_DELAY_STATES ? ctx->cmd_hist_rad[i + 1u] : 0.0f;
         }
         ctx->act_pred_rad = lat_actuator_next_rad(&model, ctx->act_delta_rad, sent_rad, before);
+    } else {
+        /* act_m > 0: the prediction read only older commands, it stands */
     }
 }
 
@@ -91,8 +84,9 @@ static bool table_usable(const lat_table_t *t, const lat_vehicle_t *veh)
     if (t->params.method != LAT_METHOD_DARE_ACTUATOR) {
         return true;
     }
-    return t->n_delay <= LAT_MAX_DELAY_STATES && t->n_gains == LAT_X_HIST + t->n_delay &&
-           t->act_m <= LAT_MAX_DELAY_STATES && isfinite(veh->max_feedback_lat_error_m) &&
+    return t->n_delay <= (uint32_t)LAT_MAX_DELAY_STATES &&
+           t->n_gains == (uint32_t)LAT_X_HIST + t->n_delay &&
+           t->act_m <= (uint32_t)LAT_MAX_DELAY_STATES && isfinite(veh->max_feedback_lat_error_m) &&
            veh->max_feedback_lat_error_m > 0.0f;
 }
 
@@ -153,7 +147,7 @@ uint32_t lat_cycle_run(lat_ctx_t *ctx, const lat_vehicle_t *veh, const lat_table
     if (out == NULL) {
         return LAT_FLAG_BAD_INPUT;
     }
-    memset(out, 0, sizeof *out);
+    (void)memset(out, 0, sizeof *out);
     if (ctx == NULL) {
         out->flags = LAT_FLAG_BAD_INPUT;
         return out->flags;
@@ -198,7 +192,7 @@ uint32_t lat_cycle_run(lat_ctx_t *ctx, const lat_vehicle_t *veh, const lat_table
     lat_errors_compute(&traj->points[near.index], pred.x_m, pred.y_m, pred.phi_rad,
                        state->vx_m_s, state->vy_m_s, state->yaw_rate_rad_s, veh->theta_ref, &err);
     flags |= err.flags;
-    memcpy(out->e, err.e, sizeof out->e);
+    (void)memcpy(out->e, err.e, sizeof out->e);
     out->k_r_1_m = err.k_r_1_m;
 
     lat_table_gain_at(table, state->vx_m_s, out->k);
@@ -220,7 +214,7 @@ uint32_t lat_cycle_run(lat_ctx_t *ctx, const lat_vehicle_t *veh, const lat_table
 
     /* a trajectory point with NaN (the view is validated once, not per cycle) ends up here;
      * a NaN blend is named before the command it makes NaN */
-    if (!all_finite(out->e, LAT_N_STATES) || (augmented && isnan(ctx->blend)) ||
+    if (!lat_all_finite(out->e, LAT_N_STATES) || (augmented && isnan(ctx->blend)) ||
         !isfinite(out->delta_unlimited_rad) || !isfinite(dt_s) || !(dt_s > 0.0f) ||
         measured_bad) {
         flags |= LAT_FLAG_BAD_INPUT;
@@ -229,6 +223,8 @@ uint32_t lat_cycle_run(lat_ctx_t *ctx, const lat_vehicle_t *veh, const lat_table
         flags |= LAT_FLAG_REVERSE;
     } else if (state->vx_m_s < veh->engage_speed_m_s) {
         flags |= LAT_FLAG_BELOW_ENGAGE;
+    } else {
+        /* at or above the engage speed: no hold flag of its own */
     }
     if ((flags & HOLD_FLAGS) == 0u) {
         out->delta_rad =

@@ -6,7 +6,7 @@
 
 bool lat_model_at(const lat_vehicle_t *veh, float vx_m_s, lat_model_t *out)
 {
-    memset(out, 0, sizeof *out);
+    (void)memset(out, 0, sizeof *out);
     if (!isfinite(vx_m_s) || !(vx_m_s > 0.0f)) {
         return false;
     }

@@ -21,6 +21,8 @@ float lat_output_limit(float delta_rad, float last_delta_rad, float max_steer_ra
     } else if (delta < -max_steer_rad) {
         delta = -max_steer_rad;
         *flags |= LAT_FLAG_ANGLE_LIMIT;
+    } else {
+        /* within ±max_steer */
     }
     const float max_step = max_steer_rate_rad_s * dt_s;
     if (delta > last_delta_rad + max_step) {
@@ -29,6 +31,8 @@ float lat_output_limit(float delta_rad, float last_delta_rad, float max_steer_ra
     } else if (delta < last_delta_rad - max_step) {
         delta = last_delta_rad - max_step;
         *flags |= LAT_FLAG_RATE_LIMIT;
+    } else {
+        /* within one rate step of the last output */
     }
     return delta;
 }
@@ -47,7 +51,7 @@ float lat_output_increment(const float *k, const lat_output_augmented_t *in)
                      k[LAT_E_PHI_DOT] * (in->e[LAT_E_PHI_DOT] * a) +
                      k[LAT_X_DELTA] * (in->delta_hat_rad - in->delta_ss_rad);
     for (uint32_t i = 0; i < in->n_delay; i++) {
-        feedback += k[LAT_X_HIST + i] * (in->hist_rad[i] - in->delta_ss_rad);
+        feedback += k[(uint32_t)LAT_X_HIST + i] * (in->hist_rad[i] - in->delta_ss_rad);
     }
     return -feedback;
 }
@@ -63,6 +67,8 @@ float lat_output_limit_increment(float du_rad, float c0_rad, float max_steer_rad
     } else if (du < -max_step) {
         du = -max_step;
         *flags |= LAT_FLAG_RATE_LIMIT;
+    } else {
+        /* within one rate step */
     }
     const float u = c0_rad + du;
     if (u > max_steer_rad || u < -max_steer_rad) {

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "lat_crc32.h"
+#include "lat_finite.h"
 
 enum {
     OFF_MAGIC = 0,
@@ -53,7 +54,7 @@ static float read_f32(const uint8_t *p)
 {
     const uint32_t bits = read_u32(p);
     float f;
-    memcpy(&f, &bits, sizeof f);
+    (void)memcpy(&f, &bits, sizeof f);
     return f;
 }
 
@@ -74,17 +75,18 @@ static bool grid_speeds_equal(float a, float b)
 
 static float segment_end(const lat_table_segment_t *s)
 {
-    return s->v0_m_s + s->dv_m_s * (float)(s->n_points - 1u);
+    const uint32_t steps = s->n_points - 1u;
+    return s->v0_m_s + s->dv_m_s * (float)steps;
 }
 
 static bool segments_valid(lat_table_t *t, const uint8_t *raw)
 {
     uint32_t next_row = 0;
     for (uint32_t i = 0; i < LAT_TABLE_MAX_SEGMENTS; i++) {
-        const uint8_t *p = raw + OFF_SEGMENTS + i * SEGMENT_BYTES;
+        const uint8_t *p = &raw[(size_t)OFF_SEGMENTS + (size_t)i * SEGMENT_BYTES];
         const lat_table_segment_t s = {
-            .v0_m_s = read_f32(p), .dv_m_s = read_f32(p + 4),
-            .n_points = read_u32(p + 8), .first_row = read_u32(p + 12),
+            .v0_m_s = read_f32(p), .dv_m_s = read_f32(&p[4]),
+            .n_points = read_u32(&p[8]), .first_row = read_u32(&p[12]),
         };
         if (i >= t->n_segments) {
             /* unused segments are all zero bytes: a stray value means a writer disagrees */
@@ -109,23 +111,13 @@ static bool segments_valid(lat_table_t *t, const uint8_t *raw)
            grid_speeds_equal(segment_end(last), t->v_max_m_s);
 }
 
-static bool all_finite(const float *x, size_t n)
-{
-    for (size_t i = 0; i < n; i++) {
-        if (!isfinite(x[i])) {
-            return false;
-        }
-    }
-    return true;
-}
-
 static bool certificate_valid(const lat_table_certificate_t *c, uint32_t n_rows)
 {
     for (uint32_t i = 0; i < n_rows; i++) {
         const lat_table_certificate_t r = c[i];
         const float all[] = { r.spectral_radius, r.delay_margin_s, r.stiffness_factor_low,
                               r.stiffness_factor_high };
-        if (!all_finite(all, sizeof all / sizeof all[0]) ||
+        if (!lat_all_finite(all, sizeof all / sizeof all[0]) ||
             !(r.spectral_radius >= 0.0f && r.spectral_radius < 1.0f) ||
             !(r.delay_margin_s >= 0.0f) || !(r.stiffness_factor_low > 0.0f) ||
             !(r.stiffness_factor_low <= 1.0f) || !(r.stiffness_factor_high >= 1.0f)) {
@@ -137,26 +129,32 @@ static bool certificate_valid(const lat_table_certificate_t *c, uint32_t n_rows)
 
 static void read_params(lat_table_params_t *pp, const uint8_t *raw)
 {
-    const uint8_t *p = raw + OFF_PARAMS;
+    const uint8_t *p = &raw[OFF_PARAMS];
     pp->a_m = read_f32(p);
-    pp->b_m = read_f32(p + 4);
-    pp->cf_n_rad = read_f32(p + 8);
-    pp->cr_n_rad = read_f32(p + 12);
-    pp->m_kg = read_f32(p + 16);
-    pp->iz_kg_m2 = read_f32(p + 20);
-    pp->ts_s = read_f32(raw + OFF_TS);
-    pp->method = raw[OFF_METHOD] == 0u   ? LAT_METHOD_CARE
-                 : raw[OFF_METHOD] == 1u ? LAT_METHOD_DARE
-                                         : LAT_METHOD_DARE_ACTUATOR;
-    pp->actuator_delay_s = read_f32(raw + OFF_ACT_DELAY);
-    pp->actuator_lag_s = read_f32(raw + OFF_ACT_LAG);
-    pp->n_weights = read_u32(raw + OFF_N_WEIGHTS);
+    pp->b_m = read_f32(&p[4]);
+    pp->cf_n_rad = read_f32(&p[8]);
+    pp->cr_n_rad = read_f32(&p[12]);
+    pp->m_kg = read_f32(&p[16]);
+    pp->iz_kg_m2 = read_f32(&p[20]);
+    pp->ts_s = read_f32(&raw[OFF_TS]);
+    /* actuator_valid has refused any other byte than 0, 1, 2 */
+    if (raw[OFF_METHOD] == 0u) {
+        pp->method = LAT_METHOD_CARE;
+    } else if (raw[OFF_METHOD] == 1u) {
+        pp->method = LAT_METHOD_DARE;
+    } else {
+        pp->method = LAT_METHOD_DARE_ACTUATOR;
+    }
+    pp->actuator_delay_s = read_f32(&raw[OFF_ACT_DELAY]);
+    pp->actuator_lag_s = read_f32(&raw[OFF_ACT_LAG]);
+    pp->n_weights = read_u32(&raw[OFF_N_WEIGHTS]);
     for (uint32_t w = 0; w < LAT_TABLE_MAX_WEIGHTS; w++) {
-        pp->weight_speeds_m_s[w] = read_f32(raw + OFF_WEIGHT_SPEEDS + 4u * w);
-        for (uint32_t i = 0; i < LAT_N_STATES; i++) {
-            pp->q[w][i] = read_f32(raw + OFF_Q + 4u * (LAT_N_STATES * w + i));
+        pp->weight_speeds_m_s[w] = read_f32(&raw[(size_t)OFF_WEIGHT_SPEEDS + (size_t)4u * w]);
+        for (uint32_t i = 0; i < (uint32_t)LAT_N_STATES; i++) {
+            const size_t q_index = (size_t)LAT_N_STATES * w + i;
+            pp->q[w][i] = read_f32(&raw[(size_t)OFF_Q + (size_t)4u * q_index]);
         }
-        pp->r[w] = read_f32(raw + OFF_R + 4u * w);
+        pp->r[w] = read_f32(&raw[(size_t)OFF_R + (size_t)4u * w]);
     }
 }
 
@@ -167,7 +165,7 @@ static bool weights_valid(const lat_table_params_t *p, const uint8_t *raw)
         return false;
     }
     for (uint32_t w = 0; w < p->n_weights; w++) {
-        if (!isfinite(p->weight_speeds_m_s[w]) || !all_finite(p->q[w], LAT_N_STATES) ||
+        if (!isfinite(p->weight_speeds_m_s[w]) || !lat_all_finite(p->q[w], LAT_N_STATES) ||
             !isfinite(p->r[w]) || !(p->r[w] > 0.0f) ||
             (w > 0u && !(p->weight_speeds_m_s[w] > p->weight_speeds_m_s[w - 1u]))) {
             return false;
@@ -179,28 +177,29 @@ static bool weights_valid(const lat_table_params_t *p, const uint8_t *raw)
         }
     }
     const uint32_t unused = LAT_TABLE_MAX_WEIGHTS - p->n_weights;
-    return all_zero(raw + OFF_WEIGHT_SPEEDS + 4u * p->n_weights, 4u * unused) &&
-           all_zero(raw + OFF_Q + 16u * p->n_weights, 16u * unused) &&
-           all_zero(raw + OFF_R + 4u * p->n_weights, 4u * unused);
+    const size_t used = p->n_weights;
+    return all_zero(&raw[(size_t)OFF_WEIGHT_SPEEDS + 4u * used], (size_t)4u * unused) &&
+           all_zero(&raw[(size_t)OFF_Q + 16u * used], (size_t)16u * unused) &&
+           all_zero(&raw[(size_t)OFF_R + 4u * used], (size_t)4u * unused);
 }
 
 /* The gain count matches the method, and the actuator model is one a lag and a delay give. */
 static bool actuator_valid(const lat_table_t *t, const uint8_t *raw)
 {
     const uint32_t method = raw[OFF_METHOD];
-    const float ts = read_f32(raw + OFF_TS);
-    const float d = read_f32(raw + OFF_ACT_DELAY);
-    const float lag = read_f32(raw + OFF_ACT_LAG);
+    const float ts = read_f32(&raw[OFF_TS]);
+    const float d = read_f32(&raw[OFF_ACT_DELAY]);
+    const float lag = read_f32(&raw[OFF_ACT_LAG]);
     const float head[] = { ts, d, lag, t->act_phi, t->act_g0, t->act_g1 };
-    if (method > 2u || !all_finite(head, sizeof head / sizeof head[0]) || !(ts > 0.0f) ||
-        !(d >= 0.0f) || !(lag > 0.0f) || t->act_m > LAT_MAX_DELAY_STATES) {
+    if (method > 2u || !lat_all_finite(head, sizeof head / sizeof head[0]) || !(ts > 0.0f) ||
+        !(d >= 0.0f) || !(lag > 0.0f) || t->act_m > (uint32_t)LAT_MAX_DELAY_STATES) {
         return false;
     }
     const bool gains_ok = method == 2u
-        ? t->n_delay >= 1u && t->n_delay <= LAT_MAX_DELAY_STATES &&
+        ? t->n_delay >= 1u && t->n_delay <= (uint32_t)LAT_MAX_DELAY_STATES &&
               t->n_gains == 5u + t->n_delay && t->act_m <= t->n_delay &&
               (!(t->act_g1 > 0.0f) || t->act_m + 1u <= t->n_delay)
-        : t->n_delay == 0u && t->n_gains == LAT_N_STATES;
+        : t->n_delay == 0u && t->n_gains == (uint32_t)LAT_N_STATES;
     const float m = (float)t->act_m;
     return gains_ok && m * ts <= d + ACT_TOL * ts && d <= (m + 1.0f) * ts * (1.0f + ACT_TOL) &&
            t->act_phi > 0.0f && t->act_phi < 1.0f && t->act_g0 > 0.0f && t->act_g0 <= 1.0f &&
@@ -213,15 +212,15 @@ static lat_table_status_t check_layout(lat_table_t *t, const uint8_t *raw)
     const uint64_t row_bytes = 4u * (uint64_t)t->n_gains + LAT_TABLE_CERT_BYTES;
     const uint64_t expected_total =
         (uint64_t)LAT_TABLE_HEADER_BYTES + (uint64_t)t->n_rows * row_bytes + CRC_BYTES;
-    if (read_u16(raw + OFF_HEADER_BYTES) != LAT_TABLE_HEADER_BYTES ||
-        read_u32(raw + OFF_TOTAL_BYTES) != expected_total || t->n_segments < 1u ||
+    if (read_u16(&raw[OFF_HEADER_BYTES]) != LAT_TABLE_HEADER_BYTES ||
+        read_u32(&raw[OFF_TOTAL_BYTES]) != expected_total || t->n_segments < 1u ||
         t->n_segments > LAT_TABLE_MAX_SEGMENTS || !isfinite(t->v_min_m_s) ||
         !isfinite(t->v_max_m_s) || !actuator_valid(t, raw)) {
         return LAT_TABLE_ERR_LAYOUT;
     }
     read_params(&t->params, raw);
     if (!weights_valid(&t->params, raw) || !segments_valid(t, raw) ||
-        !all_finite(t->rows, (size_t)t->n_rows * t->n_gains) ||
+        !lat_all_finite(t->rows, (size_t)t->n_rows * t->n_gains) ||
         !certificate_valid(t->certificate, t->n_rows)) {
         return LAT_TABLE_ERR_LAYOUT;
     }
@@ -230,49 +229,49 @@ static lat_table_status_t check_layout(lat_table_t *t, const uint8_t *raw)
 
 lat_table_status_t lat_table_open(lat_table_t *out, const void *bytes, size_t len)
 {
-    memset(out, 0, sizeof *out);
+    (void)memset(out, 0, sizeof *out);
     const uint8_t *raw = bytes;
     if (bytes == NULL || len < (size_t)LAT_TABLE_HEADER_BYTES + CRC_BYTES) {
         return LAT_TABLE_ERR_SIZE;
     }
-    if (memcmp(raw + OFF_MAGIC, LAT_TABLE_MAGIC, 4) != 0) {
+    if (memcmp(&raw[OFF_MAGIC], LAT_TABLE_MAGIC, 4) != 0) {
         return LAT_TABLE_ERR_MAGIC;
     }
-    if (read_u16(raw + OFF_VERSION) != LAT_TABLE_VERSION) {
+    if (read_u16(&raw[OFF_VERSION]) != LAT_TABLE_VERSION) {
         return LAT_TABLE_ERR_VERSION;
     }
-    if (read_u32(raw + OFF_TOTAL_BYTES) != len) {
+    if (read_u32(&raw[OFF_TOTAL_BYTES]) != len) {
         return LAT_TABLE_ERR_SIZE;
     }
-    if (lat_crc32_update(0, raw, len - CRC_BYTES) != read_u32(raw + len - CRC_BYTES)) {
+    if (lat_crc32_update(0, raw, len - CRC_BYTES) != read_u32(&raw[len - CRC_BYTES])) {
         return LAT_TABLE_ERR_CRC;
     }
     /* rows are read in place as float32: the image must be aligned (little-endian host) */
     if (((uintptr_t)raw & 3u) != 0u) {
         return LAT_TABLE_ERR_LAYOUT;
     }
-    const uint32_t n_rows = read_u32(raw + OFF_N_ROWS);
+    const uint32_t n_rows = read_u32(&raw[OFF_N_ROWS]);
     const uint32_t n_gains = raw[OFF_N_GAINS];
     lat_table_t t = {
         .bytes = raw,
-        .rows = (const float *)(const void *)(raw + LAT_TABLE_HEADER_BYTES),
+        .rows = (const float *)(const void *)&raw[LAT_TABLE_HEADER_BYTES],
         .n_rows = n_rows,
         .n_gains = n_gains,
         .n_delay = raw[OFF_N_DELAY],
         .n_segments = raw[OFF_N_SEGMENTS],
-        .v_min_m_s = read_f32(raw + OFF_V_MIN),
-        .v_max_m_s = read_f32(raw + OFF_V_MAX),
-        .act_phi = read_f32(raw + OFF_ACT_PHI),
-        .act_g0 = read_f32(raw + OFF_ACT_G0),
-        .act_g1 = read_f32(raw + OFF_ACT_G1),
-        .act_m = read_u32(raw + OFF_ACT_M),
+        .v_min_m_s = read_f32(&raw[OFF_V_MIN]),
+        .v_max_m_s = read_f32(&raw[OFF_V_MAX]),
+        .act_phi = read_f32(&raw[OFF_ACT_PHI]),
+        .act_g0 = read_f32(&raw[OFF_ACT_G0]),
+        .act_g1 = read_f32(&raw[OFF_ACT_G1]),
+        .act_m = read_u32(&raw[OFF_ACT_M]),
     };
     /* the certificate follows the rows; only dereferenced once total_bytes has been checked */
     const uint64_t cert_offset = (uint64_t)LAT_TABLE_HEADER_BYTES + 4u * (uint64_t)n_rows * n_gains;
     if (cert_offset > len) {
         return LAT_TABLE_ERR_LAYOUT;
     }
-    t.certificate = (const lat_table_certificate_t *)(const void *)(raw + cert_offset);
+    t.certificate = (const lat_table_certificate_t *)(const void *)&raw[cert_offset];
     const lat_table_status_t st = check_layout(&t, raw);
     if (st != LAT_TABLE_OK) {
         return st;
@@ -290,8 +289,8 @@ const char *lat_table_status_name(lat_table_status_t status)
     case LAT_TABLE_ERR_VERSION: return "unsupported version";
     case LAT_TABLE_ERR_CRC: return "CRC mismatch";
     case LAT_TABLE_ERR_LAYOUT: return "inconsistent layout";
+    default: return "unknown status"; /* a value outside the enum */
     }
-    return "unknown status";
 }
 
 const char *lat_table_method_name(lat_method_t method)
@@ -300,8 +299,8 @@ const char *lat_table_method_name(lat_method_t method)
     case LAT_METHOD_CARE: return "care";
     case LAT_METHOD_DARE: return "dare";
     case LAT_METHOD_DARE_ACTUATOR: return "dare-actuator";
+    default: return "?"; /* a value outside the enum */
     }
-    return "?";
 }
 
 void lat_table_gain_at(const lat_table_t *t, float vx_m_s, float k_out[LAT_MAX_GAINS])
@@ -317,8 +316,8 @@ void lat_table_gain_at(const lat_table_t *t, float vx_m_s, float k_out[LAT_MAX_G
     const uint32_t last_cell = s->n_points - 2u;
     const uint32_t cell = u >= (float)last_cell ? last_cell : (uint32_t)u;
     const float frac = fminf(u - (float)cell, 1.0f);
-    const float *lo = t->rows + (size_t)(s->first_row + cell) * t->n_gains;
-    const float *hi = lo + t->n_gains;
+    const float *lo = &t->rows[(size_t)(s->first_row + cell) * t->n_gains];
+    const float *hi = &lo[t->n_gains];
     for (uint32_t i = 0; i < t->n_gains; i++) {
         k_out[i] = lo[i] + frac * (hi[i] - lo[i]);
     }

@@ -48,12 +48,22 @@ lat_sincos_t lat_sincos(float x_rad)
     const float z = r * r;
     const float s = sin_poly(r, z), c = cos_poly(z);
     /* |k| < 2^13 here: the conversion is exact; & 3 of the two's complement is k mod 4 */
+    lat_sincos_t out;
     switch ((uint32_t)(int32_t)k & 3u) {
-    case 0u: return (lat_sincos_t){s, c};
-    case 1u: return (lat_sincos_t){c, -s};
-    case 2u: return (lat_sincos_t){-s, -c};
-    default: return (lat_sincos_t){-c, s};
+    case 0u:
+        out = (lat_sincos_t){s, c};
+        break;
+    case 1u:
+        out = (lat_sincos_t){c, -s};
+        break;
+    case 2u:
+        out = (lat_sincos_t){-s, -c};
+        break;
+    default:
+        out = (lat_sincos_t){-c, s};
+        break;
     }
+    return out;
 }
 
 float lat_sin(float x_rad)
