@@ -1,11 +1,13 @@
 # Telemetry: LCM message types (platform/linux/telemetry/*.lcm) → C by Debian's lcm-gen into $(GEN)/lcm/,
-# Python by the PyPI lcm package's lcm-gen into host_tools/python/latctl/lcmtypes/ (git-ignored),
-# and the non-blocking publisher library the daemon links.
+# Python by the PyPI lcm package's lcm-gen into $(GEN)/lcm/python/latctl_lcm/ (generated files
+# only under build/: the tracked package latctl.lcmtypes puts that folder on its path, so the
+# types import as latctl.lcmtypes.latctl_lcm), and the non-blocking publisher library the daemon
+# links.
 
 LCM_TYPES   := $(wildcard platform/linux/telemetry/*.lcm)
 LCM_GEN_DIR := $(GEN)/lcm
 LCM_GEN_C   := $(LCM_GEN_DIR)/latctl_lcm_cycle_t.c $(LCM_GEN_DIR)/latctl_lcm_traj_event_t.c
-LCM_PY_DIR  := host_tools/python/latctl/lcmtypes
+LCM_PY_DIR  := $(LCM_GEN_DIR)/python
 LCM_PY_STAMP := $(LCM_PY_DIR)/latctl_lcm/__init__.py
 
 TELEMETRY_LIB := $(BUILD)/lib/liblattelemetry.a
@@ -18,7 +20,6 @@ $(LCM_GEN_C) &: $(LCM_TYPES)
 
 $(LCM_PY_STAMP): $(LCM_TYPES) $(DEPS_STAMP)
 	@mkdir -p $(LCM_PY_DIR)
-	@echo '"""LCM message types generated at build time by lcm-gen from platform/linux/telemetry/*.lcm."""' > $(LCM_PY_DIR)/__init__.py
 	$(VENV)/bin/lcm-gen -p --ppath $(LCM_PY_DIR) $(LCM_TYPES)
 
 # The generated C is not ours to warn about; our module builds with the strict flags.

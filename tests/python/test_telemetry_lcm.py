@@ -47,3 +47,16 @@ def test_a_bad_provider_is_a_clear_error():
     out = subprocess.run([str(WRITER), "nosuch://x", "1"], capture_output=True, text=True)
     assert out.returncode == 2
     assert "LCM could not open provider 'nosuch://x'" in out.stderr
+
+
+def test_the_types_are_the_ones_generated_under_build():
+    """Generated files live only under build/ (issue 13): the package imported is lcm-gen's
+    output in build/gen/lcm/python, nothing generated sits in the source package."""
+    import latctl.lcmtypes
+    import latctl.lcmtypes.latctl_lcm as generated
+
+    assert Path(generated.__file__).parent == ROOT / "build" / "gen" / "lcm" / "python" / \
+        "latctl_lcm"
+    source_pkg = Path(latctl.lcmtypes.__file__).parent
+    assert sorted(p.name for p in source_pkg.iterdir() if p.name != "__pycache__") == \
+        ["__init__.py"]
