@@ -10,10 +10,13 @@
 static void next_angle_for_every_delay(void **state)
 {
     (void)state;
-    float hist[LAT_MAX_DELAY_STATES];
+    /* the history is LAT_MAX_DELAY_STATES commands: the sentinel after it is never read */
+    float buf[LAT_MAX_DELAY_STATES + 1];
+    float *hist = buf;
     for (unsigned i = 0; i < LAT_MAX_DELAY_STATES; i++) {
         hist[i] = 0.01f * (float)(i + 1) * (i % 2u == 0u ? 1.0f : -1.0f);
     }
+    buf[LAT_MAX_DELAY_STATES] = 1e6f;
     const float u = 0.3f, delta = -0.07f;
     for (uint32_t m = 0; m <= LAT_MAX_DELAY_STATES; m++) {
         const lat_actuator_model_t model = { 0.9f, 0.07f, 0.03f, m };

@@ -103,6 +103,21 @@ static void curvature_guard_acts_and_flags(void **state)
     }
 }
 
+/* φ̇_e = φ̇ − κ·ṡ with ṡ = (vx·cos e_φ − vy·sin e_φ)/(1 − κ·e_d): a lateral velocity and a
+ * heading error on a curve, against the formula in double. */
+static void path_rate_with_lateral_velocity(void **state)
+{
+    (void)state;
+    const lat_traj_point_t ref = { 0.0f, 0.0f, 0.0f, 0.02f };
+    const double ed = 0.8, eph = 0.2, vx = 12.0, vy = 1.5, w = 0.3;
+    lat_errors_t e;
+    lat_errors_compute(&ref, 0.0f, (float)ed, (float)eph, (float)vx, (float)vy, (float)w,
+                       LAT_THETA_REF_APOLLO, &e);
+    const double s_dot = (vx * cos(eph) - vy * sin(eph)) / (1.0 - 0.02 * ed);
+    assert_near(e.e[LAT_E_PHI_DOT], w - 0.02 * s_dot, 1e-6);
+    assert_near(e.e[LAT_E_D_DOT], vy * cos(eph) + vx * sin(eph), 1e-5);
+}
+
 int run_errors_tests(void)
 {
     const struct CMUnitTest tests[] = {
@@ -111,6 +126,7 @@ int run_errors_tests(void)
         cmocka_unit_test(seed_and_apollo_heading_reference),
         cmocka_unit_test(heading_error_wraps),
         cmocka_unit_test(curvature_guard_acts_and_flags),
+        cmocka_unit_test(path_rate_with_lateral_velocity),
     };
     return cmocka_run_group_tests_name("errors", tests, NULL, NULL);
 }

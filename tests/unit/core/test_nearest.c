@@ -166,12 +166,49 @@ static void ties_take_the_lowest_index(void **state)
     assert_int_equal(lat_nearest_in_range(pts, 0, 5, 1.5f, 1.0f).index, 1);
 }
 
+/* The search never reads past count: points after the trajectory in the same buffer lie
+ * exactly at the query and must not be chosen. A window that spans the whole trajectory is
+ * trusted on its edges, and a last match at the last point keeps the window. */
+static void bounds_of_the_search(void **state)
+{
+    (void)state;
+    lat_traj_point_t pts[12];
+    for (unsigned i = 0; i < 12; i++) {
+        pts[i] = (lat_traj_point_t){ (float)i, 0.0f, 0.0f, 0.0f };
+    }
+    pts[10] = pts[11] = (lat_traj_point_t){ 20.0f, 5.0f, 0.0f, 0.0f };
+    const lat_traj_t traj = { pts, 10, 0, 0, 3 };
+    lat_ctx_t ctx = { 0 };
+    lat_nearest_t r = lat_nearest_find(&traj, &ctx, 20.0f, 5.0f);
+    assert_true(r.full_search);
+    assert_int_equal(r.index, 9);
+    /* 10 points, all within the window of match 2: the minimum on its first point is trusted */
+    ctx = (lat_ctx_t){ .match_index = 2, .traj_id = 3, .have_match = true };
+    r = lat_nearest_find(&traj, &ctx, -0.5f, 0.3f);
+    assert_false(r.full_search);
+    assert_int_equal(r.index, 0);
+    r = lat_nearest_find(&traj, &ctx, 20.0f, 5.0f); /* and on its last */
+    assert_false(r.full_search);
+    assert_int_equal(r.index, 9);
+    /* a long trajectory, last match on its last point, vehicle a few points back: windowed */
+    static lat_traj_point_t line[200];
+    for (unsigned i = 0; i < 200; i++) {
+        line[i] = (lat_traj_point_t){ (float)i, 0.0f, 0.0f, 0.0f };
+    }
+    const lat_traj_t long_traj = { line, 200, 0, 0, 4 };
+    ctx = (lat_ctx_t){ .match_index = 199, .traj_id = 4, .have_match = true };
+    r = lat_nearest_find(&long_traj, &ctx, 196.2f, 0.5f);
+    assert_false(r.full_search);
+    assert_int_equal(r.index, 196);
+}
+
 int run_nearest_tests(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(windowed_equals_full_on_drives),
         cmocka_unit_test(falls_back_when_it_must),
         cmocka_unit_test(ties_take_the_lowest_index),
+        cmocka_unit_test(bounds_of_the_search),
     };
     return cmocka_run_group_tests_name("nearest", tests, NULL, NULL);
 }

@@ -79,6 +79,52 @@ static void increment_limits_rate_then_angle(void **state)
     assert_int_equal(flags, 0);
 }
 
+/* A command exactly on a limit is not limited (the limits are strict: > max, < −max); the
+ * values are exact in float so equality is reached. */
+static void exactly_on_a_limit_is_not_flagged(void **state)
+{
+    (void)state;
+    uint32_t flags = 0;
+    assert_near(lat_output_limit(0.5f, 0.375f, 0.5f, 0.25f, 0.5f, &flags), 0.5, 0.0);
+    assert_near(lat_output_limit(-0.5f, -0.375f, 0.5f, 0.25f, 0.5f, &flags), -0.5, 0.0);
+    /* one rate step of 0.125 from 0.25, both ways */
+    assert_near(lat_output_limit(0.375f, 0.25f, 1.0f, 0.25f, 0.5f, &flags), 0.375, 0.0);
+    assert_near(lat_output_limit(0.125f, 0.25f, 1.0f, 0.25f, 0.5f, &flags), 0.125, 0.0);
+    assert_near(lat_output_limit_increment(-0.125f, 0.25f, 1.0f, 0.25f, 0.5f, &flags), 0.125, 0.0);
+    assert_near(lat_output_limit_increment(-0.25f, -0.25f, 0.5f, 1.0f, 0.5f, &flags), -0.5, 0.0);
+    assert_int_equal(flags, 0);
+}
+
+/* Δu = −(k_d·clamp(e_d)·α + k_ḋ·ė_d·α + k_φ·(e_φ − e_φss)·α + k_φ̇·φ̇_e·α + k_δ·(δ̂ − δ_ss)
+ *        + Σ_{i<n_delay} k_{5+i}·(c_i − δ_ss)), in double; gains beyond 5 + n_delay are set
+ * and must not enter. */
+static void increment_uses_exactly_its_gains(void **state)
+{
+    (void)state;
+    float k[LAT_MAX_GAINS];
+    for (unsigned i = 0; i < LAT_MAX_GAINS; i++) {
+        k[i] = 0.1f * (float)(i + 1);
+    }
+    float hist[LAT_MAX_DELAY_STATES];
+    for (unsigned i = 0; i < LAT_MAX_DELAY_STATES; i++) {
+        hist[i] = 0.02f * (float)i - 0.1f;
+    }
+    const float e[LAT_N_STATES] = { 0.8f, -0.3f, 0.05f, 0.02f };
+    const lat_output_augmented_t in = {
+        .e = e, .e_phi_ss_rad = 0.01f, .e_d_max_m = 0.5f,
+        .blend = 0.75f, .delta_hat_rad = 0.04f, .delta_ss_rad = 0.03f, .hist_rad = hist,
+        .n_delay = 3,
+    };
+    const double a = 0.75, ss = (double)0.03f;
+    double fb = (double)k[0] * 0.5 * a + (double)k[1] * (double)-0.3f * a +
+                (double)k[2] * ((double)0.05f - (double)0.01f) * a + (double)k[3] * (double)0.02f * a +
+                (double)k[4] * ((double)0.04f - ss);
+    for (unsigned i = 0; i < 3; i++) {
+        fb += (double)k[5 + i] * ((double)hist[i] - ss);
+    }
+    assert_near(lat_output_increment(k, &in), -fb, 1e-6);
+}
+
 int run_output_tests(void)
 {
     const struct CMUnitTest tests[] = {
@@ -87,6 +133,8 @@ int run_output_tests(void)
         cmocka_unit_test(angle_clamp_acts_and_flags),
         cmocka_unit_test(rate_limit_acts_and_flags),
         cmocka_unit_test(increment_limits_rate_then_angle),
+        cmocka_unit_test(exactly_on_a_limit_is_not_flagged),
+        cmocka_unit_test(increment_uses_exactly_its_gains),
     };
     return cmocka_run_group_tests_name("output", tests, NULL, NULL);
 }

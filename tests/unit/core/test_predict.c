@@ -14,6 +14,11 @@ static void zero_or_negative_horizon_is_identity(void **state)
         assert_near(q.y_m, p.y_m, 0.0);
         assert_near(q.phi_rad, p.phi_rad, 0.0);
     }
+    /* unchanged whatever the rates, even non-finite ones (lat_predict.h: bit-exact) */
+    for (unsigned i = 0; i < 3; i++) {
+        const lat_pose_t q = lat_predict_pose(p, INFINITY, -INFINITY, INFINITY, horizons[i]);
+        assert_memory_equal(&q, &p, sizeof q);
+    }
 }
 
 static void without_yaw_rate_moves_along_heading_in_body_axes(void **state)

@@ -4,6 +4,7 @@
 
 #include <string.h>
 
+#include "lat_angle.h"
 #include "lat_trig.h"
 
 /* |got − exact| in units of the float32 spacing at |exact| */
@@ -72,12 +73,38 @@ static void beyond_the_exact_reduction_the_error_is_bounded_by_the_argument(void
     }
 }
 
+/* lat_trig.h: beyond LAT_TRIG_EXACT_RAD the argument is first wrapped by lat_angle_wrap, so
+ * the result has the bits of the wrapped argument's; at ±LAT_TRIG_EXACT_RAD itself the
+ * reduction is still the exact one (within 2.5 ulp of float64). */
+static void beyond_the_exact_range_the_argument_is_wrapped_first(void **state)
+{
+    (void)state;
+    test_rng_t rng = { 13 };
+    for (int n = 0; n < 5000; n++) {
+        const double mag = pow(10.0, test_rng_uniform(&rng, log10(LAT_TRIG_EXACT_RAD), 7.0));
+        float x = (float)(n % 2 == 0 ? mag : -mag);
+        if (fabsf(x) <= LAT_TRIG_EXACT_RAD) {
+            x = nextafterf(x, x > 0.0f ? INFINITY : -INFINITY);
+        }
+        const lat_sincos_t r = lat_sincos(x), w = lat_sincos(lat_angle_wrap(x));
+        assert_memory_equal(&r, &w, sizeof r);
+    }
+    const float edges[] = { LAT_TRIG_EXACT_RAD, -LAT_TRIG_EXACT_RAD };
+    for (unsigned i = 0; i < 2; i++) {
+        const lat_sincos_t r = lat_sincos(edges[i]);
+        const double s = sin((double)edges[i]), c = cos((double)edges[i]);
+        assert_true(fabs((double)r.sin - s) <= 2.5 * (double)(nextafterf(fabsf((float)s), INFINITY) - fabsf((float)s)));
+        assert_true(fabs((double)r.cos - c) <= 2.5 * (double)(nextafterf(fabsf((float)c), INFINITY) - fabsf((float)c)));
+    }
+}
+
 int run_trig_tests(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(within_the_stated_ulp_bounds),
         cmocka_unit_test(quadrant_boundaries_and_special_values),
         cmocka_unit_test(beyond_the_exact_reduction_the_error_is_bounded_by_the_argument),
+        cmocka_unit_test(beyond_the_exact_range_the_argument_is_wrapped_first),
     };
     return cmocka_run_group_tests_name("trig", tests, NULL, NULL);
 }
