@@ -21,28 +21,14 @@ $(APP_LIB): $(APP_OBJ)
 	@mkdir -p $(@D)
 	$(AR) rcs $@ $^
 
-APP_TEST_NAMES := test_faults test_inputs test_frame_rx test_cycle test_engage test_actuator_monitor
-APP_TEST_SRC = $(APP_SRC) firmware/config/vehicle_file.c platform/linux/config/vehicle_file_load.c $(CAN_SRC) $(CAN_GEN_SRC) $(CORE_SRC)
-APP_TEST_INC = $(APP_INC) $(CORE_INC) $(CAN_INC) -Ifirmware/config -Iplatform/linux/config -Itests/unit/app
-APP_TEST_DIR := $(BUILD)/tests/app
-APP_ASAN_DIR := $(BUILD)/tests/app-asan
-APP_TEST_DEPS = $(wildcard tests/unit/app/*.h) $(APP_TEST_SRC) $(APP_HDRS) $(CAN_GEN_HDRS)
-
-$(APP_TEST_DIR)/test_%: tests/unit/app/test_%.c $(APP_TEST_DEPS)
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(APP_TEST_INC) $< $(APP_TEST_SRC) -lcmocka $(LDLIBS) -o $@
-$(APP_ASAN_DIR)/test_%: tests/unit/app/test_%.c $(APP_TEST_DEPS)
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer \
-	    $(APP_TEST_INC) $< $(APP_TEST_SRC) -lcmocka $(LDLIBS) -o $@
-
-APP_TEST_BINS := $(addprefix $(APP_TEST_DIR)/,$(APP_TEST_NAMES))
-
-.PHONY: test-unit-app test-unit-app-asan
-test-unit-app: $(APP_TEST_BINS) $(BUILD)/tables/sedan.bin
-	@set -e; for t in $(filter-out %.bin,$^); do echo "-- $$t"; $$t; done
-test-unit-app-asan: $(addprefix $(APP_ASAN_DIR)/,$(APP_TEST_NAMES)) $(BUILD)/tables/sedan.bin
-	@set -e; for t in $(filter-out %.bin,$^); do echo "-- $$t"; ASAN_OPTIONS=detect_leaks=1 $$t; done
+APP_TESTS := $(addprefix tests/unit/app/,test_faults.c test_inputs.c test_frame_rx.c test_cycle.c \
+                                         test_engage.c test_actuator_monitor.c)
+APP_TEST_SRC = $(APP_SRC) firmware/config/vehicle_file.c platform/linux/config/vehicle_file_load.c \
+               $(CAN_SRC) $(CAN_GEN_SRC) $(CORE_SRC)
+APP_TEST_INC = $(APP_INC) $(CORE_INC) $(CAN_INC) -Itests/unit/app
+$(eval $(call unit_tests,app,$(APP_TESTS),$(APP_TEST_SRC),$(APP_TEST_INC),-lcmocka,\
+                         $(BUILD)/tables/sedan.bin,$(CAN_GEN_HDRS)))
+APP_TEST_BINS := $(app_UNIT_BINS)
 
 BINS += $(APP_LIB)
 TESTS += test-unit-app test-unit-app-asan
