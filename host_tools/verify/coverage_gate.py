@@ -11,6 +11,11 @@ The thresholds live here and nowhere else:
 A line that cannot be reached carries `GCOVR_EXCL_LINE: <reason>` (or a START/STOP pair with a
 reason on the START): an exclusion marker without a reason fails the gate as well.
 
+--floors names a committed file of interim floors, `FOLDER LINES BRANCHES` (percent, `-` for
+none), for folders not yet at their gate: such a folder fails below its floor instead of below
+the gate, the table shows both, and a floor at or above the gate is stale (fails: delete it).
+A floor is a ratchet for work in progress, never a lowered gate: raise it as tests land.
+
 Prints a table per folder, then the uncovered lines of every file that misses its gate (and,
 with --all-lines, of every file). Writes the same text to --report. Exit status 1 when a gate
 is missed (0 with --no-gate, which only reports), 2 on a usage error.
@@ -76,6 +81,23 @@ def group_of(path: str, safety: list[str], roots: list[str]) -> tuple[str, bool]
     return None
 
 
+def read_floors(path: Path) -> dict[str, tuple[float | None, float | None]]:
+    floors = {}
+    for n, raw in enumerate(path.read_text().splitlines(), 1):
+        line = raw.split("#", 1)[0].strip()
+        if not line:
+            continue
+        parts = line.split()
+        if len(parts) != 3:
+            raise SystemExit(f"{path}:{n}: expected FOLDER LINES BRANCHES, got {raw!r}")
+        try:
+            lines, branches = (None if p == "-" else float(p) for p in parts[1:])
+        except ValueError:
+            raise SystemExit(f"{path}:{n}: LINES and BRANCHES are percentages or -, got {raw!r}")
+        floors[parts[0]] = (lines, branches)
+    return floors
+
+
 def exclusions_without_reason(root: Path, files: list[str]) -> list[str]:
     bad = []
     for f in files:
@@ -102,11 +124,13 @@ def main() -> int:
     ap.add_argument("--exclude", nargs="*", default=[],
                     help="folders or files under --roots that no gate covers (code that only "
                          "runs on the target, under qemu, where gcov cannot count)")
+    ap.add_argument("--floors", type=Path, help="interim per-folder floors (see above)")
     ap.add_argument("--no-gate", action="store_true", help="report only, never fail")
     ap.add_argument("--all-lines", action="store_true", help="list uncovered lines of every file")
     ap.add_argument("--report", type=Path)
     args = ap.parse_args()
 
+    floors = read_floors(args.floors) if args.floors else {}
     data = json.loads(args.json.read_text())
     groups: dict[str, Tally] = {}
     is_safety: dict[str, bool] = {}
@@ -139,15 +163,25 @@ def main() -> int:
 
     out = []
     failed = [] if groups else [f"(no coverage data for any file under {' '.join(args.roots)})"]
+    stale: list[str] = []
     out.append(f"{'folder':<32} {'lines':>16} {'branches':>16}  gate")
     for name in sorted(groups, key=lambda n: (not is_safety[n], n)):
         t = groups[name]
-        if is_safety[name]:
-            ok = t.line_pct() >= SAFETY_LINES_PCT and t.branch_pct() >= SAFETY_BRANCHES_PCT
-            gate = f"lines {SAFETY_LINES_PCT:.0f} %, branches {SAFETY_BRANCHES_PCT:.0f} % (safety path)"
-        else:
-            ok = t.line_pct() >= OTHER_LINES_PCT
-            gate = f"lines {OTHER_LINES_PCT:.0f} %"
+        want_lines, want_branches = ((SAFETY_LINES_PCT, SAFETY_BRANCHES_PCT) if is_safety[name]
+                                     else (OTHER_LINES_PCT, None))
+        gate = f"lines {want_lines:.0f} %" + (f", branches {want_branches:.0f} % (safety path)"
+                                              if want_branches is not None else "")
+        if name in floors:
+            floor_lines, floor_branches = floors.pop(name)
+            if ((floor_lines is None or floor_lines >= want_lines) and
+                    (want_branches is None or floor_branches is None or floor_branches >= want_branches)):
+                stale.append(name)
+            want_lines = floor_lines if floor_lines is not None else want_lines
+            want_branches = floor_branches if floor_branches is not None else want_branches
+            gate = f"FLOOR lines {want_lines:.1f} %" + (
+                f", branches {want_branches:.1f} %" if want_branches is not None else "") + \
+                f" (gate: {gate})"
+        ok = t.line_pct() >= want_lines and (want_branches is None or t.branch_pct() >= want_branches)
         if not ok:
             failed.append(name)
         out.append(f"{name:<32} {t.line_pct():6.1f} % {t.lines_hit:4d}/{t.lines:<4d} "
@@ -162,8 +196,12 @@ def main() -> int:
                        f"lines with a branch not taken {ranges(t.missed_branches.get(path, [])) or '-'}")
     bad_excl = exclusions_without_reason(args.root, files_seen)
     out.extend(bad_excl)
+    stale += sorted(floors)  # floors of folders that have no coverage data at all
+    out.extend(f"{args.floors}: the floor of {name} is stale (at the gate, or no such folder): "
+               "delete it" for name in stale)
     verdict = ("coverage gate: " + ("MISSED in " + ", ".join(failed) if failed else "met")
-               + (f"; {len(bad_excl)} exclusions without a reason" if bad_excl else ""))
+               + (f"; {len(bad_excl)} exclusions without a reason" if bad_excl else "")
+               + (f"; {len(stale)} stale floors" if stale else ""))
     out.append(verdict + (" (report only: COVERAGE_GATE=0)" if args.no_gate else ""))
     text = "\n".join(out) + "\n"
     sys.stdout.write(text)
@@ -171,7 +209,7 @@ def main() -> int:
         args.report.write_text(text)
     if args.no_gate:
         return 0
-    return 1 if failed or bad_excl else 0
+    return 1 if failed or bad_excl or stale else 0
 
 
 if __name__ == "__main__":

@@ -65,3 +65,40 @@ def test_all_gates_met_exits_zero(tmp_path):
                             "platform/linux/telemetry/t.c": lines(9, 0)})
     assert "coverage gate: met" in r.stdout
     assert r.returncode == 0, r.stdout + r.stderr
+
+
+def floors(tmp_path: Path, text: str) -> str:
+    f = tmp_path / "floors.txt"
+    f.write_text(text)
+    return str(f)
+
+
+def test_a_floor_holds_a_folder_below_its_gate_and_still_fails_below_the_floor(tmp_path):
+    files = {"firmware/core/a.c": lines(97, 3),          # safety: 97 % < 100 %
+             "platform/linux/daemon/c.c": lines(85, 15)}  # 85 % < 90 %
+    ok = run_gate(tmp_path, files, "--floors",
+                  floors(tmp_path, "# interim\nfirmware/core 96.5 -\nplatform/linux/daemon 85 -\n"))
+    assert "FLOOR lines 96.5 %" in row(ok.stdout, "firmware/core")
+    assert "gate: lines 100 %" in row(ok.stdout, "firmware/core")
+    assert ok.returncode == 0, ok.stdout
+    low = run_gate(tmp_path, files, "--floors", floors(tmp_path, "firmware/core 98 -\n"))
+    assert "MISS" in row(low.stdout, "firmware/core")
+    assert "MISSED in firmware/core, platform/linux/daemon" in low.stdout  # no floor: the gate
+    assert low.returncode == 1
+
+
+def test_a_floor_at_the_gate_or_for_no_folder_is_stale(tmp_path):
+    files = {"firmware/core/a.c": lines(10, 0)}
+    at_gate = run_gate(tmp_path, files, "--floors", floors(tmp_path, "firmware/core 100 95\n"))
+    assert "the floor of firmware/core is stale" in at_gate.stdout
+    assert at_gate.returncode == 1
+    unknown = run_gate(tmp_path, files, "--floors", floors(tmp_path, "firmware/gone 50 -\n"))
+    assert "the floor of firmware/gone is stale" in unknown.stdout
+    assert unknown.returncode == 1
+
+
+def test_a_malformed_floor_line_is_named(tmp_path):
+    r = run_gate(tmp_path, {"firmware/core/a.c": lines(10, 0)}, "--floors",
+                 floors(tmp_path, "firmware/core ninety -\n"))
+    assert "floors.txt:1" in r.stderr and "percentages" in r.stderr
+    assert r.returncode != 0
