@@ -33,21 +33,16 @@ static can_counter_result_t classify(const can_counter_rx_t *rx, uint8_t counter
 can_counter_result_t can_counter_rx_check(can_counter_rx_t *rx, uint8_t counter)
 {
     const can_counter_result_t result = classify(rx, counter);
-    switch (result) {
-    case CAN_COUNTER_FIRST:
-        break;
-    case CAN_COUNTER_OK:
+    if (result == CAN_COUNTER_OK) {
         if (rx->error_score > 0u) {
             rx->error_score--;
         }
         if (rx->error_score == 0u) {
             rx->faulted = false;
         }
-        break;
-    case CAN_COUNTER_REPEAT:
-    case CAN_COUNTER_LATE:
-    case CAN_COUNTER_SKIP:
-    case CAN_COUNTER_INVALID:
+    } else if (result != CAN_COUNTER_FIRST) {
+        /* REPEAT, LATE, SKIP or INVALID: an error. The score stops at the fault level, so a
+         * fault latched long ago clears after the same five good frames as a fresh one. */
         if (rx->error_score < CAN_COUNTER_FAULT_SCORE) {
             rx->error_score++;
         }
@@ -57,7 +52,8 @@ can_counter_result_t can_counter_rx_check(can_counter_rx_t *rx, uint8_t counter)
         if (rx->errors_total < UINT32_MAX) {
             rx->errors_total++;
         }
-        break;
+    } else {
+        /* FIRST: a stream that (re)starts is neither a good step nor an error */
     }
     /* An invalid value cannot be a reference for the next frame, nor can a late, older one. */
     if (result != CAN_COUNTER_INVALID && result != CAN_COUNTER_LATE) {
@@ -82,9 +78,9 @@ bool can_counter_result_usable(can_counter_result_t result)
     case CAN_COUNTER_REPEAT:
     case CAN_COUNTER_LATE:
     case CAN_COUNTER_INVALID:
+    default: /* not a result of can_counter_rx_check: its data is not to be trusted */
         return false;
     }
-    return false;
 }
 
 const char *can_counter_result_name(can_counter_result_t result)
@@ -102,8 +98,9 @@ const char *can_counter_result_name(can_counter_result_t result)
         return "INVALID";
     case CAN_COUNTER_LATE:
         return "LATE";
+    default: /* not a result */
+        return "?";
     }
-    return "?";
 }
 
 uint8_t can_counter_next(uint8_t counter)

@@ -11,6 +11,24 @@
 #include "latctl.h"
 #include "latctl_limits.h"
 
+/* Every latctl message is one classic CAN frame of CAN_FRAME_DLC bytes: decode checks the length
+ * once, and the generated pack/unpack, which fail only on a buffer shorter than the message,
+ * cannot fail on the CAN_FRAME_DLC-byte buffers they are given here. */
+_Static_assert(LATCTL_VEHICLE_SPEED_LENGTH == CAN_FRAME_DLC, "VEHICLE_SPEED is one 8-byte frame");
+_Static_assert(LATCTL_YAW_RATE_LENGTH == CAN_FRAME_DLC, "YAW_RATE is one 8-byte frame");
+_Static_assert(LATCTL_POSE_XY_LENGTH == CAN_FRAME_DLC, "POSE_XY is one 8-byte frame");
+_Static_assert(LATCTL_POSE_HEADING_LENGTH == CAN_FRAME_DLC, "POSE_HEADING is one 8-byte frame");
+_Static_assert(LATCTL_STEERING_STATUS_LENGTH == CAN_FRAME_DLC,
+               "STEERING_STATUS is one 8-byte frame");
+_Static_assert(LATCTL_ADAS_REQUEST_LENGTH == CAN_FRAME_DLC, "ADAS_REQUEST is one 8-byte frame");
+_Static_assert(LATCTL_STEERING_CMD_LENGTH == CAN_FRAME_DLC, "STEERING_CMD is one 8-byte frame");
+_Static_assert(LATCTL_LATCTL_STATUS_LENGTH == CAN_FRAME_DLC, "LATCTL_STATUS is one 8-byte frame");
+_Static_assert(LATCTL_LATCTL_ENGAGE_STATUS_LENGTH == CAN_FRAME_DLC,
+               "LATCTL_ENGAGE_STATUS is one 8-byte frame");
+
+/* The number of input kinds, as the type of the table index. */
+#define N_INPUTS ((size_t)CAN_INPUT_KINDS)
+
 const uint32_t can_steering_cmd_frame_id = LATCTL_STEERING_CMD_FRAME_ID;
 const uint32_t can_latctl_status_frame_id = LATCTL_LATCTL_STATUS_FRAME_ID;
 const uint32_t can_latctl_engage_status_frame_id = LATCTL_LATCTL_ENGAGE_STATUS_FRAME_ID;
@@ -31,9 +49,7 @@ static int32_t metres_to_mm(double metres)
 static can_frame_status_t decode_vehicle_speed(const uint8_t *data, can_input_frame_t *out)
 {
     struct latctl_vehicle_speed_t m;
-    if (latctl_vehicle_speed_unpack(&m, data, CAN_FRAME_DLC) != 0) {
-        return CAN_FRAME_BAD_DLC;
-    }
+    (void)latctl_vehicle_speed_unpack(&m, data, CAN_FRAME_DLC);
     out->counter = m.counter;
     out->u.vehicle_speed.vx_m_s = (float)latctl_vehicle_speed_vx_decode(m.vx);
     out->u.vehicle_speed.vy_m_s = (float)latctl_vehicle_speed_vy_decode(m.vy);
@@ -49,9 +65,7 @@ static can_frame_status_t decode_vehicle_speed(const uint8_t *data, can_input_fr
 static can_frame_status_t decode_yaw_rate(const uint8_t *data, can_input_frame_t *out)
 {
     struct latctl_yaw_rate_t m;
-    if (latctl_yaw_rate_unpack(&m, data, CAN_FRAME_DLC) != 0) {
-        return CAN_FRAME_BAD_DLC;
-    }
+    (void)latctl_yaw_rate_unpack(&m, data, CAN_FRAME_DLC);
     out->counter = m.counter;
     out->u.yaw_rate.yaw_rate_rad_s = (float)latctl_yaw_rate_yaw_rate_decode(m.yaw_rate);
     if (!latctl_yaw_rate_yaw_rate_is_in_range(m.yaw_rate)) {
@@ -63,27 +77,19 @@ static can_frame_status_t decode_yaw_rate(const uint8_t *data, can_input_frame_t
 static can_frame_status_t decode_pose_xy(const uint8_t *data, can_input_frame_t *out)
 {
     struct latctl_pose_xy_t m;
-    if (latctl_pose_xy_unpack(&m, data, CAN_FRAME_DLC) != 0) {
-        return CAN_FRAME_BAD_DLC;
-    }
+    (void)latctl_pose_xy_unpack(&m, data, CAN_FRAME_DLC);
     out->counter = m.counter;
     out->u.pose_xy.x_mm = metres_to_mm(latctl_pose_xy_x_decode(m.x));
     out->u.pose_xy.y_mm = metres_to_mm(latctl_pose_xy_y_decode(m.y));
-    if (!latctl_pose_xy_x_is_in_range(m.x)) {
-        return out_of_range(out, LATCTL_POSE_XY_X_NAME);
-    }
-    if (!latctl_pose_xy_y_is_in_range(m.y)) {
-        return out_of_range(out, LATCTL_POSE_XY_Y_NAME);
-    }
+    /* X and Y span their whole 26-bit fields in the DBC: no raw value is out of range, so there
+     * is no range check to make (tests/python/test_dbc_codec.py holds the DBC to that) */
     return CAN_FRAME_OK;
 }
 
 static can_frame_status_t decode_pose_heading(const uint8_t *data, can_input_frame_t *out)
 {
     struct latctl_pose_heading_t m;
-    if (latctl_pose_heading_unpack(&m, data, CAN_FRAME_DLC) != 0) {
-        return CAN_FRAME_BAD_DLC;
-    }
+    (void)latctl_pose_heading_unpack(&m, data, CAN_FRAME_DLC);
     out->counter = m.counter;
     out->u.pose_heading.heading_rad = (float)latctl_pose_heading_heading_decode(m.heading);
     if (!latctl_pose_heading_heading_is_in_range(m.heading)) {
@@ -95,9 +101,7 @@ static can_frame_status_t decode_pose_heading(const uint8_t *data, can_input_fra
 static can_frame_status_t decode_steering_status(const uint8_t *data, can_input_frame_t *out)
 {
     struct latctl_steering_status_t m;
-    if (latctl_steering_status_unpack(&m, data, CAN_FRAME_DLC) != 0) {
-        return CAN_FRAME_BAD_DLC;
-    }
+    (void)latctl_steering_status_unpack(&m, data, CAN_FRAME_DLC);
     out->counter = m.counter;
     can_steering_status_t *st = &out->u.steering_status;
     st->road_wheel_angle_rad =
@@ -119,49 +123,44 @@ static can_frame_status_t decode_steering_status(const uint8_t *data, can_input_
 static can_frame_status_t decode_adas_request(const uint8_t *data, can_input_frame_t *out)
 {
     struct latctl_adas_request_t m;
-    if (latctl_adas_request_unpack(&m, data, CAN_FRAME_DLC) != 0) {
-        return CAN_FRAME_BAD_DLC;
-    }
+    (void)latctl_adas_request_unpack(&m, data, CAN_FRAME_DLC);
     out->counter = m.counter;
     out->u.adas_request.engage = m.engage == LATCTL_ADAS_REQUEST_ENGAGE_ON_CHOICE;
-    /* a 1-bit field cannot leave [0|1]: no range check to make */
+    /* a 1-bit field cannot leave [0|1]: no range check to make (test_dbc_codec.py, as for X) */
     return CAN_FRAME_OK;
 }
 
 /* One row per input message, indexed by can_input_kind_t. */
 static const struct {
     uint32_t id;
-    size_t length;
     const char *name;
     can_frame_status_t (*decode)(const uint8_t *data, can_input_frame_t *out);
 } inputs[CAN_INPUT_KINDS] = {
-    [CAN_INPUT_VEHICLE_SPEED] = {LATCTL_VEHICLE_SPEED_FRAME_ID, LATCTL_VEHICLE_SPEED_LENGTH,
-                                 LATCTL_VEHICLE_SPEED_NAME, decode_vehicle_speed},
-    [CAN_INPUT_YAW_RATE] = {LATCTL_YAW_RATE_FRAME_ID, LATCTL_YAW_RATE_LENGTH,
-                            LATCTL_YAW_RATE_NAME, decode_yaw_rate},
-    [CAN_INPUT_POSE_XY] = {LATCTL_POSE_XY_FRAME_ID, LATCTL_POSE_XY_LENGTH, LATCTL_POSE_XY_NAME,
-                           decode_pose_xy},
-    [CAN_INPUT_POSE_HEADING] = {LATCTL_POSE_HEADING_FRAME_ID, LATCTL_POSE_HEADING_LENGTH,
-                                LATCTL_POSE_HEADING_NAME, decode_pose_heading},
-    [CAN_INPUT_STEERING_STATUS] = {LATCTL_STEERING_STATUS_FRAME_ID, LATCTL_STEERING_STATUS_LENGTH,
-                                   LATCTL_STEERING_STATUS_NAME, decode_steering_status},
-    [CAN_INPUT_ADAS_REQUEST] = {LATCTL_ADAS_REQUEST_FRAME_ID, LATCTL_ADAS_REQUEST_LENGTH,
-                                LATCTL_ADAS_REQUEST_NAME, decode_adas_request},
+    [CAN_INPUT_VEHICLE_SPEED] = {LATCTL_VEHICLE_SPEED_FRAME_ID, LATCTL_VEHICLE_SPEED_NAME,
+                                 decode_vehicle_speed},
+    [CAN_INPUT_YAW_RATE] = {LATCTL_YAW_RATE_FRAME_ID, LATCTL_YAW_RATE_NAME, decode_yaw_rate},
+    [CAN_INPUT_POSE_XY] = {LATCTL_POSE_XY_FRAME_ID, LATCTL_POSE_XY_NAME, decode_pose_xy},
+    [CAN_INPUT_POSE_HEADING] = {LATCTL_POSE_HEADING_FRAME_ID, LATCTL_POSE_HEADING_NAME,
+                                decode_pose_heading},
+    [CAN_INPUT_STEERING_STATUS] = {LATCTL_STEERING_STATUS_FRAME_ID, LATCTL_STEERING_STATUS_NAME,
+                                   decode_steering_status},
+    [CAN_INPUT_ADAS_REQUEST] = {LATCTL_ADAS_REQUEST_FRAME_ID, LATCTL_ADAS_REQUEST_NAME,
+                                decode_adas_request},
 };
 
 can_frame_status_t can_frame_decode_input(uint32_t can_id, const uint8_t *data, size_t len,
                                           can_input_frame_t *out)
 {
-    memset(out, 0, sizeof *out);
+    (void)memset(out, 0, sizeof *out);
     size_t kind = 0;
-    while (kind < CAN_INPUT_KINDS && inputs[kind].id != can_id) {
+    while (kind < N_INPUTS && inputs[kind].id != can_id) {
         kind++;
     }
-    if (kind == CAN_INPUT_KINDS) {
+    if (kind == N_INPUTS) {
         return CAN_FRAME_UNKNOWN_ID;
     }
     out->kind = (can_input_kind_t)kind;
-    if (len != inputs[kind].length || len != CAN_FRAME_DLC || data == NULL) {
+    if (len != CAN_FRAME_DLC || data == NULL) {
         return CAN_FRAME_BAD_DLC;
     }
     if (!can_checksum_matches(can_id, data)) {
@@ -172,12 +171,12 @@ can_frame_status_t can_frame_decode_input(uint32_t can_id, const uint8_t *data, 
 
 uint32_t can_input_frame_id(can_input_kind_t kind)
 {
-    return (unsigned)kind < CAN_INPUT_KINDS ? inputs[kind].id : 0u;
+    return (size_t)kind < N_INPUTS ? inputs[kind].id : 0u;
 }
 
 const char *can_input_name(can_input_kind_t kind)
 {
-    return (unsigned)kind < CAN_INPUT_KINDS ? inputs[kind].name : "?";
+    return (size_t)kind < N_INPUTS ? inputs[kind].name : "?";
 }
 
 const char *can_frame_status_name(can_frame_status_t status)
@@ -193,8 +192,9 @@ const char *can_frame_status_name(can_frame_status_t status)
         return "BAD_CHECKSUM";
     case CAN_FRAME_OUT_OF_RANGE:
         return "OUT_OF_RANGE";
+    default: /* not a status */
+        return "?";
     }
-    return "?";
 }
 
 /*
@@ -259,17 +259,13 @@ can_frame_status_t can_frame_encode_steering_cmd_raw(int32_t raw, bool active, u
     m.active = active ? LATCTL_STEERING_CMD_ACTIVE_ACTIVE_CHOICE
                       : LATCTL_STEERING_CMD_ACTIVE_INACTIVE_CHOICE;
     m.counter = (uint8_t)(counter & 0x0Fu);
-    m.checksum = 0u;
     uint8_t frame[CAN_FRAME_DLC];
-    if (latctl_steering_cmd_pack(frame, &m, sizeof frame) != (int)sizeof frame) {
-        return CAN_FRAME_OUT_OF_RANGE;
-    }
-    /* Pack again with the CRC of the first pass: the checksum goes wherever the DBC puts it. */
+    (void)latctl_steering_cmd_pack(frame, &m, sizeof frame);
+    /* Pack again with the CRC of the first pass (which leaves out the checksum byte, zero from
+     * the init): the checksum goes wherever the DBC puts it. */
     m.checksum = can_checksum_compute(can_steering_cmd_frame_id, frame);
-    if (latctl_steering_cmd_pack(frame, &m, sizeof frame) != (int)sizeof frame) {
-        return CAN_FRAME_OUT_OF_RANGE;
-    }
-    memcpy(out, frame, sizeof frame);
+    (void)latctl_steering_cmd_pack(frame, &m, sizeof frame);
+    (void)memcpy(out, frame, sizeof frame);
     return CAN_FRAME_OK;
 }
 
@@ -307,16 +303,11 @@ can_frame_status_t can_frame_encode_latctl_status(const can_latctl_status_t *sta
         to_nearest_step(heading_error, latctl_latctl_status_heading_error_decode(0),
                         latctl_latctl_status_heading_error_decode(1)));
     m.counter = (uint8_t)(counter & 0x0Fu);
-    m.checksum = 0u;
     uint8_t frame[CAN_FRAME_DLC];
-    if (latctl_latctl_status_pack(frame, &m, sizeof frame) != (int)sizeof frame) {
-        return CAN_FRAME_OUT_OF_RANGE;
-    }
+    (void)latctl_latctl_status_pack(frame, &m, sizeof frame);
     m.checksum = can_checksum_compute(can_latctl_status_frame_id, frame);
-    if (latctl_latctl_status_pack(frame, &m, sizeof frame) != (int)sizeof frame) {
-        return CAN_FRAME_OUT_OF_RANGE;
-    }
-    memcpy(out, frame, sizeof frame);
+    (void)latctl_latctl_status_pack(frame, &m, sizeof frame);
+    (void)memcpy(out, frame, sizeof frame);
     return CAN_FRAME_OK;
 }
 
@@ -348,15 +339,10 @@ can_frame_status_t can_frame_encode_latctl_engage_status(const can_latctl_engage
         to_nearest_step(residual, latctl_latctl_engage_status_actuator_residual_decode(0),
                         latctl_latctl_engage_status_actuator_residual_decode(1)));
     m.counter = (uint8_t)(counter & 0x0Fu);
-    m.checksum = 0u;
     uint8_t frame[CAN_FRAME_DLC];
-    if (latctl_latctl_engage_status_pack(frame, &m, sizeof frame) != (int)sizeof frame) {
-        return CAN_FRAME_OUT_OF_RANGE;
-    }
+    (void)latctl_latctl_engage_status_pack(frame, &m, sizeof frame);
     m.checksum = can_checksum_compute(can_latctl_engage_status_frame_id, frame);
-    if (latctl_latctl_engage_status_pack(frame, &m, sizeof frame) != (int)sizeof frame) {
-        return CAN_FRAME_OUT_OF_RANGE;
-    }
-    memcpy(out, frame, sizeof frame);
+    (void)latctl_latctl_engage_status_pack(frame, &m, sizeof frame);
+    (void)memcpy(out, frame, sizeof frame);
     return CAN_FRAME_OK;
 }

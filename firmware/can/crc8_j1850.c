@@ -5,18 +5,19 @@
 
 uint8_t crc8_j1850_update(uint8_t crc, const uint8_t *data, size_t len)
 {
+    uint8_t reg = crc; /* the shift register, started from the caller's value */
     for (size_t i = 0; i < len; ++i) {
-        crc = (uint8_t)(crc ^ data[i]);
+        reg = (uint8_t)(reg ^ data[i]);
         for (unsigned bit = 0; bit < 8u; ++bit) {
             /* MSB first (not reflected): shift out the top bit, fold the polynomial in if it was 1. */
-            const uint8_t top = (uint8_t)(crc & 0x80u);
-            crc = (uint8_t)(crc << 1);
+            const uint8_t top = (uint8_t)(reg & 0x80u);
+            reg = (uint8_t)(reg << 1);
             if (top != 0u) {
-                crc = (uint8_t)(crc ^ CRC8_J1850_POLY);
+                reg = (uint8_t)(reg ^ CRC8_J1850_POLY);
             }
         }
     }
-    return crc;
+    return reg;
 }
 
 uint8_t crc8_j1850(const uint8_t *data, size_t len)

@@ -192,6 +192,24 @@ def test_values_beyond_the_dbc_range_are_out_of_range_naming_the_signal(db):
         assert ans["status"] == "OUT_OF_RANGE" and ans["bad"] == sig_name, ans
 
 
+# Input signals whose DBC range is their whole raw field: no frame can carry a value outside it,
+# so the C decoder makes no range check for them (firmware/can/can_frames.c, decode_pose_xy and
+# decode_adas_request). A DBC that narrows one of them needs that check back: this test says so.
+UNCHECKED_INPUT_SIGNALS = {("POSE_XY", "X"), ("POSE_XY", "Y"), ("ADAS_REQUEST", "ENGAGE")}
+
+
+def test_only_inputs_that_fill_their_field_go_without_a_range_check(db):
+    for name, sigs in INPUTS.items():
+        msg = db.get_message_by_name(name)
+        for sig_name in sigs:
+            sig = msg.get_signal_by_name(sig_name)
+            raw_lo, raw_hi = raw_bounds(sig)
+            fills_field = (round((sig.minimum - sig.offset) / sig.scale) <= raw_lo
+                           and round((sig.maximum - sig.offset) / sig.scale) >= raw_hi)
+            assert fills_field == ((name, sig_name) in UNCHECKED_INPUT_SIGNALS), \
+                (name, sig_name, "fills its field" if fills_field else "can leave its range")
+
+
 def test_broken_frames_are_refused(db):
     msg = db.get_message_by_name("YAW_RATE")
     good = sealed(msg, {"YAW_RATE": 0.5}, 3)

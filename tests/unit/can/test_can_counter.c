@@ -1,5 +1,6 @@
 /* test_can_counter.c — the COUNTER policy of can_counter.h, case by case. */
 #include <setjmp.h>
+#include <stdbool.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -150,6 +151,66 @@ static void resync_forgets_the_value_but_keeps_the_fault_reset_clears_all(void *
     assert_int_equal(can_counter_rx_check(&rx, 9), CAN_COUNTER_FIRST);
 }
 
+static void errors_after_a_latched_fault_do_not_lengthen_it(void **state)
+{
+    (void)state;
+    /* Ten errors in a row: the stream faults at the fifth, and the five after it must not push
+     * the score past the fault level, or the five good frames of the policy would not clear it. */
+    can_counter_rx_t rx = {0};
+    (void)can_counter_rx_check(&rx, 0);
+    for (unsigned i = 0; i < 2u * CAN_COUNTER_FAULT_SCORE; ++i) {
+        assert_int_equal(can_counter_rx_check(&rx, 0), CAN_COUNTER_REPEAT);
+        assert_int_equal(can_counter_rx_faulted(&rx), i + 1u >= CAN_COUNTER_FAULT_SCORE);
+    }
+    assert_int_equal(rx.errors_total, 2u * CAN_COUNTER_FAULT_SCORE);
+    uint8_t c = 0;
+    for (unsigned i = 1; i <= CAN_COUNTER_FAULT_SCORE; ++i) {
+        c = can_counter_next(c);
+        assert_int_equal(can_counter_rx_check(&rx, c), CAN_COUNTER_OK);
+        assert_int_equal(can_counter_rx_faulted(&rx), i < CAN_COUNTER_FAULT_SCORE);
+    }
+    /* Clean again: one error is one step of the score, not a fault. */
+    assert_int_equal(can_counter_rx_check(&rx, c), CAN_COUNTER_REPEAT);
+    assert_false(can_counter_rx_faulted(&rx));
+}
+
+static void errors_total_saturates_instead_of_wrapping(void **state)
+{
+    (void)state;
+    /* The state of a stream after 2^32 - 2 errors (4.3e9 frames: years of bus time), set
+     * directly: the count must stop at its maximum, not wrap to "no errors". */
+    can_counter_rx_t rx = {0};
+    (void)can_counter_rx_check(&rx, 0);
+    rx.errors_total = UINT32_MAX - 1u;
+    assert_int_equal(can_counter_rx_check(&rx, 0), CAN_COUNTER_REPEAT);
+    assert_true(rx.errors_total == UINT32_MAX);
+    assert_int_equal(can_counter_rx_check(&rx, 7), CAN_COUNTER_SKIP);
+    assert_true(rx.errors_total == UINT32_MAX);
+    /* A good frame leaves the count alone. */
+    assert_int_equal(can_counter_rx_check(&rx, 8), CAN_COUNTER_OK);
+    assert_true(rx.errors_total == UINT32_MAX);
+}
+
+static void every_result_is_usable_or_not_an_unknown_one_is_not(void **state)
+{
+    (void)state;
+    static const struct {
+        can_counter_result_t result;
+        bool usable;
+        const char *name;
+    } results[] = {
+        {CAN_COUNTER_FIRST, true, "FIRST"},     {CAN_COUNTER_OK, true, "OK"},
+        {CAN_COUNTER_REPEAT, false, "REPEAT"},  {CAN_COUNTER_SKIP, true, "SKIP"},
+        {CAN_COUNTER_INVALID, false, "INVALID"}, {CAN_COUNTER_LATE, false, "LATE"},
+        /* not a result (a corrupted variable, say): its data must not be used */
+        {(can_counter_result_t)6, false, "?"},  {(can_counter_result_t)255, false, "?"},
+    };
+    for (size_t i = 0; i < sizeof results / sizeof results[0]; ++i) {
+        assert_int_equal(can_counter_result_usable(results[i].result), results[i].usable);
+        assert_string_equal(can_counter_result_name(results[i].result), results[i].name);
+    }
+}
+
 static void next_and_names(void **state)
 {
     (void)state;
@@ -170,6 +231,9 @@ int main(void)
         cmocka_unit_test(fault_clears_after_five_good_frames),
         cmocka_unit_test(one_error_in_two_never_faults_two_in_three_does),
         cmocka_unit_test(resync_forgets_the_value_but_keeps_the_fault_reset_clears_all),
+        cmocka_unit_test(errors_after_a_latched_fault_do_not_lengthen_it),
+        cmocka_unit_test(errors_total_saturates_instead_of_wrapping),
+        cmocka_unit_test(every_result_is_usable_or_not_an_unknown_one_is_not),
         cmocka_unit_test(next_and_names),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -15,6 +15,15 @@
 #include "can_frames.h"
 #include "latctl.h"
 
+/* cmocka has no double assertion: |got - want| <= tol, both printed on failure */
+static void assert_near(double got, double want, double tol)
+{
+    if (!(fabs(got - want) <= tol)) {
+        print_error("%.17g is not %.17g (+- %g)\n", got, want, tol);
+        fail();
+    }
+}
+
 static void seal(uint32_t id, uint8_t frame[CAN_FRAME_DLC])
 {
     frame[CAN_CHECKSUM_BYTE] = can_checksum_compute(id, frame);
@@ -84,6 +93,10 @@ static void wrong_length_is_bad_dlc(void **state)
     }
     assert_int_equal(can_frame_decode_input(LATCTL_YAW_RATE_FRAME_ID, NULL, 0, &out),
                      CAN_FRAME_BAD_DLC);
+    /* a length without the bytes is no frame either */
+    assert_int_equal(can_frame_decode_input(LATCTL_YAW_RATE_FRAME_ID, NULL, CAN_FRAME_DLC, &out),
+                     CAN_FRAME_BAD_DLC);
+    assert_int_equal(out.kind, CAN_INPUT_YAW_RATE);
 }
 
 static void every_single_bit_flip_is_a_bad_checksum(void **state)
@@ -142,11 +155,39 @@ static void out_of_range_names_the_signal(void **state)
 static void ids_and_names_of_inputs(void **state)
 {
     (void)state;
-    assert_int_equal(can_input_frame_id(CAN_INPUT_VEHICLE_SPEED), 0x100);
-    assert_int_equal(can_input_frame_id(CAN_INPUT_POSE_HEADING), 0x103);
-    assert_int_equal(can_input_frame_id(CAN_INPUT_KINDS), 0);
-    assert_string_equal(can_input_name(CAN_INPUT_POSE_XY), "POSE_XY");
-    assert_string_equal(can_frame_status_name(CAN_FRAME_BAD_CHECKSUM), "BAD_CHECKSUM");
+    /* BO_ 256..261 of dbc/latctl.dbc, in can_input_kind_t order */
+    static const struct {
+        can_input_kind_t kind;
+        uint32_t id;
+        const char *name;
+    } inputs[] = {
+        {CAN_INPUT_VEHICLE_SPEED, 0x100, "VEHICLE_SPEED"},
+        {CAN_INPUT_YAW_RATE, 0x101, "YAW_RATE"},
+        {CAN_INPUT_POSE_XY, 0x102, "POSE_XY"},
+        {CAN_INPUT_POSE_HEADING, 0x103, "POSE_HEADING"},
+        {CAN_INPUT_STEERING_STATUS, 0x104, "STEERING_STATUS"},
+        {CAN_INPUT_ADAS_REQUEST, 0x105, "ADAS_REQUEST"},
+        {CAN_INPUT_KINDS, 0, "?"},
+        {(can_input_kind_t)1000, 0, "?"},
+    };
+    for (size_t i = 0; i < sizeof inputs / sizeof inputs[0]; ++i) {
+        assert_int_equal(can_input_frame_id(inputs[i].kind), inputs[i].id);
+        assert_string_equal(can_input_name(inputs[i].kind), inputs[i].name);
+    }
+    static const struct {
+        can_frame_status_t status;
+        const char *name;
+    } statuses[] = {
+        {CAN_FRAME_OK, "OK"},
+        {CAN_FRAME_UNKNOWN_ID, "UNKNOWN_ID"},
+        {CAN_FRAME_BAD_DLC, "BAD_DLC"},
+        {CAN_FRAME_BAD_CHECKSUM, "BAD_CHECKSUM"},
+        {CAN_FRAME_OUT_OF_RANGE, "OUT_OF_RANGE"},
+        {(can_frame_status_t)5, "?"}, /* not a status */
+    };
+    for (size_t i = 0; i < sizeof statuses / sizeof statuses[0]; ++i) {
+        assert_string_equal(can_frame_status_name(statuses[i].status), statuses[i].name);
+    }
 }
 
 static struct latctl_steering_cmd_t unpack_steer(const uint8_t f[CAN_FRAME_DLC])
@@ -179,11 +220,59 @@ static void steering_cmd_rounds_to_nearest_and_fills_counter_and_checksum(void *
 static void steering_cmd_refuses_out_of_range_and_non_finite(void **state)
 {
     (void)state;
-    const float bad[] = {0.80006f, -0.80006f, -0.9f, NAN, INFINITY, -INFINITY};
+    /* one rounding step beyond the range, far beyond (no raw overflow), and no number */
+    const float bad[] = {0.80006f, -0.80006f, 0.9f, -0.9f, 4.0f, 1e30f, -1e30f,
+                         NAN,      INFINITY,  -INFINITY};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
         uint8_t f[CAN_FRAME_DLC] = {0xA5, 0xA5, 0xA5, 0xA5, 0xA5, 0xA5, 0xA5, 0xA5};
         const can_steering_cmd_t cmd = {.steer_angle_rad = bad[i], .active = false};
         assert_int_equal(can_frame_encode_steering_cmd(&cmd, 0, f), CAN_FRAME_OUT_OF_RANGE);
+        for (size_t b = 0; b < CAN_FRAME_DLC; ++b) {
+            assert_int_equal(f[b], 0xA5); /* untouched */
+        }
+    }
+}
+
+static void steer_angle_resolution_and_raw_values_are_the_dbc_factor(void **state)
+{
+    (void)state;
+    /* SG_ STEER_ANGLE : 0|16@1- (0.0001,0) [-0.8|0.8] */
+    assert_near(can_steer_angle_lsb_rad(), 1e-4, 1e-15);
+    const int32_t raws[] = {-8000, -1, 0, 1, 1235, 8000};
+    for (size_t i = 0; i < sizeof raws / sizeof raws[0]; ++i) {
+        assert_near(can_steer_angle_from_raw(raws[i]), raws[i] * 1e-4, 1e-12);
+        int32_t back = 12345;
+        assert_int_equal(can_steer_angle_to_raw((float)(raws[i] * 1e-4), &back), CAN_FRAME_OK);
+        assert_int_equal(back, raws[i]);
+    }
+    int32_t untouched = 12345;
+    assert_int_equal(can_steer_angle_to_raw(0.9f, &untouched), CAN_FRAME_OUT_OF_RANGE);
+    assert_int_equal(untouched, 12345);
+}
+
+static void steering_cmd_raw_is_sent_exactly_or_refused(void **state)
+{
+    (void)state;
+    const int32_t good[] = {-8000, -7999, -1, 0, 1, 4321, 8000};
+    for (size_t i = 0; i < sizeof good / sizeof good[0]; ++i) {
+        for (int active = 0; active <= 1; ++active) {
+            uint8_t f[CAN_FRAME_DLC];
+            assert_int_equal(can_frame_encode_steering_cmd_raw(good[i], active != 0, 0x3A, f),
+                             CAN_FRAME_OK);
+            const struct latctl_steering_cmd_t m = unpack_steer(f);
+            assert_int_equal(m.steer_angle, good[i]);
+            assert_int_equal(m.active, active);
+            assert_int_equal(m.counter, 0xA); /* 0x3A & 15 */
+        }
+    }
+    /* beyond the DBC range, and beyond what the 16-bit field holds (no wrap into range:
+     * 65536 - 8000 would be raw 57536, which as int16 is -8000) */
+    const int32_t bad[] = {8001, -8001, INT16_MAX, INT16_MIN, 57536, -57536, 65536,
+                           INT32_MAX, INT32_MIN};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+        uint8_t f[CAN_FRAME_DLC] = {0xA5, 0xA5, 0xA5, 0xA5, 0xA5, 0xA5, 0xA5, 0xA5};
+        assert_int_equal(can_frame_encode_steering_cmd_raw(bad[i], true, 0, f),
+                         CAN_FRAME_OUT_OF_RANGE);
         for (size_t b = 0; b < CAN_FRAME_DLC; ++b) {
             assert_int_equal(f[b], 0xA5); /* untouched */
         }
@@ -229,9 +318,82 @@ static void status_saturates_errors_and_sends_nan_as_zero(void **state)
 static void status_refuses_unknown_state(void **state)
 {
     (void)state;
+    /* 4 is past the VAL_ table; 0x103 would pass as FAULT (3) if cut to the 8-bit field */
+    const unsigned states[] = {4u, 15u, 255u, 0x103u, 0x10000u};
+    for (size_t i = 0; i < sizeof states / sizeof states[0]; ++i) {
+        uint8_t f[CAN_FRAME_DLC] = {0xA5, 0xA5, 0xA5, 0xA5, 0xA5, 0xA5, 0xA5, 0xA5};
+        const can_latctl_status_t st = {.state = (can_latctl_state_t)states[i]};
+        assert_int_equal(can_frame_encode_latctl_status(&st, 0, f), CAN_FRAME_OUT_OF_RANGE);
+        assert_int_equal(f[0], 0xA5);
+    }
+}
+
+static struct latctl_latctl_engage_status_t encode_engage(const can_latctl_engage_status_t *st)
+{
     uint8_t f[CAN_FRAME_DLC];
-    const can_latctl_status_t st = {.state = (can_latctl_state_t)4};
-    assert_int_equal(can_frame_encode_latctl_status(&st, 0, f), CAN_FRAME_OUT_OF_RANGE);
+    assert_int_equal(can_frame_encode_latctl_engage_status(st, 0x1E, f), CAN_FRAME_OK);
+    assert_true(can_checksum_matches(LATCTL_LATCTL_ENGAGE_STATUS_FRAME_ID, f));
+    struct latctl_latctl_engage_status_t m;
+    assert_int_equal(latctl_latctl_engage_status_unpack(&m, f, sizeof f), 0);
+    assert_int_equal(m.counter, 0xE); /* 0x1E & 15 */
+    return m;
+}
+
+static void engage_status_rounds_and_saturates_to_the_dbc(void **state)
+{
+    (void)state;
+    /* ENGAGE_BLEND (0.01) [0|1], ACTUATOR_RESIDUAL (0.0001) [-3.2767|3.2767],
+     * ENVELOPE_CLAMP_COUNT [0|65535]: the expected raw values are the nearest steps, computed
+     * here in double, or the range ends */
+    const can_latctl_engage_status_t normal = {.reason = CAN_REASON_DRIVER_OVERRIDE,
+                                               .envelope_clamp = true,
+                                               .envelope_clamp_count = 65534,
+                                               .engage_blend = 0.556f,
+                                               .actuator_residual_rad = -0.12346f};
+    struct latctl_latctl_engage_status_t m = encode_engage(&normal);
+    assert_int_equal(m.inactive_reason, 8);
+    assert_int_equal(m.envelope_clamp, 1);
+    assert_int_equal(m.envelope_clamp_count, 65534);
+    assert_int_equal(m.engage_blend, lround((double)0.556f / 0.01));
+    assert_int_equal(m.actuator_residual, lround((double)-0.12346f / 1e-4));
+
+    static const struct {
+        uint32_t count;
+        float blend, residual;
+        unsigned count_raw, blend_raw;
+        int residual_raw;
+    } edges[] = {
+        {65535u, 1.0f, 3.2767f, 65535u, 100u, 32767},
+        {65536u, 1.7f, 5.0f, 65535u, 100u, 32767},
+        {UINT32_MAX, -0.5f, -INFINITY, 65535u, 0u, -32767},
+        {0u, NAN, NAN, 0u, 0u, 0},
+        {1u, 0.004f, -3.2767f, 1u, 0u, -32767},
+    };
+    for (size_t i = 0; i < sizeof edges / sizeof edges[0]; ++i) {
+        const can_latctl_engage_status_t st = {.reason = CAN_REASON_NONE,
+                                               .envelope_clamp_count = edges[i].count,
+                                               .engage_blend = edges[i].blend,
+                                               .actuator_residual_rad = edges[i].residual};
+        m = encode_engage(&st);
+        assert_int_equal(m.inactive_reason, 0);
+        assert_int_equal(m.envelope_clamp, 0);
+        assert_int_equal(m.envelope_clamp_count, edges[i].count_raw);
+        assert_int_equal(m.engage_blend, edges[i].blend_raw);
+        assert_int_equal(m.actuator_residual, edges[i].residual_raw);
+    }
+}
+
+static void engage_status_refuses_unknown_reason(void **state)
+{
+    (void)state;
+    /* 13 is past the VAL_ table; 0x105 would pass as FAULT (5) if cut to 8 bits */
+    const unsigned reasons[] = {13u, 31u, 255u, 0x105u};
+    for (size_t i = 0; i < sizeof reasons / sizeof reasons[0]; ++i) {
+        uint8_t f[CAN_FRAME_DLC] = {0xA5, 0xA5, 0xA5, 0xA5, 0xA5, 0xA5, 0xA5, 0xA5};
+        const can_latctl_engage_status_t st = {.reason = (can_inactive_reason_t)reasons[i]};
+        assert_int_equal(can_frame_encode_latctl_engage_status(&st, 0, f), CAN_FRAME_OUT_OF_RANGE);
+        assert_int_equal(f[0], 0xA5);
+    }
 }
 
 int main(void)
@@ -247,7 +409,11 @@ int main(void)
         cmocka_unit_test(steering_cmd_rounds_to_nearest_and_fills_counter_and_checksum),
         cmocka_unit_test(steering_cmd_refuses_out_of_range_and_non_finite),
         cmocka_unit_test(status_saturates_errors_and_sends_nan_as_zero),
+        cmocka_unit_test(steer_angle_resolution_and_raw_values_are_the_dbc_factor),
+        cmocka_unit_test(steering_cmd_raw_is_sent_exactly_or_refused),
         cmocka_unit_test(status_refuses_unknown_state),
+        cmocka_unit_test(engage_status_rounds_and_saturates_to_the_dbc),
+        cmocka_unit_test(engage_status_refuses_unknown_reason),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
