@@ -31,29 +31,13 @@ $(LATCTLD): $(DAEMON_OBJ) $$(CONFIG_LIB) $(APP_LIB) $(CAN_LIB) $(SHM_LIB) $$(FLA
 # Each test links the daemon modules it needs (no main, loop, sockets) and the sources of the
 # layers under them, so the ASan flavour instruments everything it runs. The per-cycle logic's
 # own tests are test-unit-app (mk/35-app.mk).
-DAEMON_TEST_NAMES := test_traj_input
-DAEMON_TEST_UNITS := $(addprefix platform/linux/daemon/,traj_input.c cycle_stats.c) $(APP_SRC)
-DAEMON_TEST_SRC = $(DAEMON_TEST_UNITS) firmware/config/vehicle_file.c platform/linux/config/vehicle_file_load.c $(CAN_SRC) $(CAN_GEN_SRC) $(SHM_SRC) \
-                  $(CORE_SRC)
-DAEMON_TEST_DIR := $(BUILD)/tests/daemon
-DAEMON_ASAN_DIR := $(BUILD)/tests/daemon-asan
-DAEMON_ASAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
-DAEMON_TEST_DEPS = $(wildcard tests/unit/daemon/*.h) $(DAEMON_TEST_SRC) $(DAEMON_HDRS) \
-                   $(CAN_GEN_HDRS)
-
-$(DAEMON_TEST_DIR)/test_%: tests/unit/daemon/test_%.c $$(DAEMON_TEST_DEPS)
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(DAEMON_INC) -Itests/unit/daemon $< $(DAEMON_TEST_SRC) -lcmocka $(LDLIBS) -o $@
-$(DAEMON_ASAN_DIR)/test_%: tests/unit/daemon/test_%.c $$(DAEMON_TEST_DEPS)
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(DAEMON_ASAN_FLAGS) $(DAEMON_INC) -Itests/unit/daemon $< $(DAEMON_TEST_SRC) \
-	    -lcmocka $(LDLIBS) -o $@
-
-.PHONY: test-unit-daemon test-unit-daemon-asan
-test-unit-daemon: $(addprefix $(DAEMON_TEST_DIR)/,$(DAEMON_TEST_NAMES))
-	@set -e; for t in $^; do echo "-- $$t"; $$t; done
-test-unit-daemon-asan: $(addprefix $(DAEMON_ASAN_DIR)/,$(DAEMON_TEST_NAMES))
-	@set -e; for t in $^; do echo "-- $$t"; ASAN_OPTIONS=detect_leaks=1 $$t; done
+DAEMON_TESTS := tests/unit/daemon/test_traj_input.c
+DAEMON_TEST_SRC = $(addprefix platform/linux/daemon/,traj_input.c cycle_stats.c) $(APP_SRC) \
+                  firmware/config/vehicle_file.c $(CAN_SRC) $(CAN_GEN_SRC) $(SHM_SRC) $(CORE_SRC)
+# $$: DAEMON_INC names the include folders of fragments read after this one (flash, telemetry)
+$(eval $(call unit_tests,daemon,$(DAEMON_TESTS),$(DAEMON_TEST_SRC),$$(DAEMON_INC) -Itests/unit/daemon,\
+                         -lcmocka,,$(CAN_GEN_HDRS)))
+DAEMON_TEST_BINS := $(daemon_UNIT_BINS)
 
 BINS += $(LATCTLD)
 TESTS += test-unit-daemon test-unit-daemon-asan

@@ -32,7 +32,7 @@ $(VG_DIR)/test_table_source_swapped: $(VG_DIR)/test_table_source $(FLASH_VARIANT
 	cp $(FLASH_VARIANT_TABLE) $@.section && truncate -s $(FLASH_SECTION_BYTES) $@.section
 	objcopy --update-section .latctl_gain_table=$@.section $< $@
 
-VG_PLAIN_BINS := $(CAN_TEST_BINS) $(APP_TEST_BINS) $(addprefix $(DAEMON_TEST_DIR)/,$(DAEMON_TEST_NAMES)) \
+VG_PLAIN_BINS := $(CAN_TEST_BINS) $(APP_TEST_BINS) $(DAEMON_TEST_BINS) \
                  $(CONFIG_TEST) $(VG_DIR)/test_flash_slots
 
 .PHONY: test-valgrind
