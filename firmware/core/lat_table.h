@@ -42,7 +42,8 @@
  * contiguous and not shared: first_row[0] = 0, first_row[i+1] = first_row[i] + n_points[i],
  * Σ n_points = n_rows (so a boundary speed is stored twice, as the last row of segment i and the
  * first of i+1); speeds are contiguous: v0[i+1] = v0[i] + dv[i]·(n_points[i] − 1), dv > 0,
- * v_min = v0[0], v_max = the last segment's end (float32 slack 1e-5 relative); method ≤ 2 and
+ * v_min = v0[0], v_max = the last segment's end (float32 slack 1e-5 relative, 1e-5 m/s below
+ * 1 m/s); method ≤ 2 and
  * n_gains/n_delay as above; for DARE-ACTUATOR act_m ≤ n_delay, and act_m + 1 ≤ n_delay when
  * act_g1 ≠ 0; act_m·ts ≤ D ≤ (act_m + 1)·ts (slack 1e-5·ts); φ ∈ (0, 1), g0 ∈ (0, 1],
  * g1 ∈ [0, 1), |φ + g0 + g1 − 1| ≤ 1e-5 (unit DC gain); the weights as above; every gain

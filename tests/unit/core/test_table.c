@@ -553,6 +553,47 @@ static void empty_speed_range_is_refused(void **state)
     assert_int_equal(lat_table_open(&t, words, len), LAT_TABLE_ERR_LAYOUT);
 }
 
+/* The slacks of lat_table.h, each from both sides: grid speeds agree to 1e-5 relative (an
+ * absolute 1e-5 below 1 m/s), act_m·ts ≤ D ≤ (act_m + 1)·ts to 1e-5·ts, the DC gain to 1e-5. */
+typedef struct {
+    const char *name;
+    unsigned offset;
+    float value;
+    lat_table_status_t expected;
+} slack_case_t;
+
+static void slacks_of_the_checks(void **state)
+{
+    table_fixture_t *f = *state;
+    const float v_max = (float)(2.01 + 4.0 * 12), g0 = (float)(1.0 - exp(-0.1));
+    const slack_case_t cases[] = {
+        { "v_max 0.5e-5 relative high", 52, v_max * (1.0f + 0.5e-5f), LAT_TABLE_OK },
+        { "v_max 2e-5 relative high", 52, v_max * (1.0f + 2e-5f), LAT_TABLE_ERR_LAYOUT },
+        { "v_max 2e-5 relative low", 52, v_max * (1.0f - 2e-5f), LAT_TABLE_ERR_LAYOUT },
+        { "v_min 5e-6 m/s high", 48, 0.01f + 5e-6f, LAT_TABLE_OK },
+        { "v_min 2e-5 m/s high", 48, 0.01f + 2e-5f, LAT_TABLE_ERR_LAYOUT },
+        { "delay 0.5e-5 periods short", 56, 0.03f - 0.5e-7f, LAT_TABLE_OK },
+        { "delay 2e-5 periods short", 56, 0.03f - 2e-7f, LAT_TABLE_ERR_LAYOUT },
+        { "delay 0.5e-5 beyond 4 periods", 56, 0.04f * (1.0f + 0.5e-5f), LAT_TABLE_OK },
+        { "delay 2e-5 beyond 4 periods", 56, 0.04f * (1.0f + 2e-5f), LAT_TABLE_ERR_LAYOUT },
+        { "DC gain 0.5e-5 high", 68, g0 + 0.5e-5f, LAT_TABLE_OK },
+        { "DC gain 2e-5 high", 68, g0 + 2e-5f, LAT_TABLE_ERR_LAYOUT },
+        { "DC gain 2e-5 low", 68, g0 - 2e-5f, LAT_TABLE_ERR_LAYOUT },
+    };
+    static uint32_t copy[TABLE_CAP_BYTES / 4];
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        memcpy(copy, f->words, f->len);
+        test_put_f32((uint8_t *)copy + cases[c].offset, cases[c].value);
+        test_table_reseal((uint8_t *)copy, f->len);
+        lat_table_t t;
+        const lat_table_status_t st = lat_table_open(&t, copy, f->len);
+        if (st != cases[c].expected) {
+            fail_msg("%s: got \"%s\", expected \"%s\"", cases[c].name, lat_table_status_name(st),
+                     lat_table_status_name(cases[c].expected));
+        }
+    }
+}
+
 /* Two weight rows at increasing speeds are read back as written. */
 static void second_weight_row_is_read(void **state)
 {
@@ -612,6 +653,7 @@ int run_table_tests(void)
         cmocka_unit_test(dare_table_opens),
         cmocka_unit_test(empty_speed_range_is_refused),
         cmocka_unit_test_setup(second_weight_row_is_read, setup_table),
+        cmocka_unit_test_setup(slacks_of_the_checks, setup_table),
         cmocka_unit_test(status_names_are_distinct),
     };
     return cmocka_run_group_tests_name("table", tests, NULL, NULL);
