@@ -68,41 +68,16 @@ $(SHM_CLI): tests/unit/shm/traj_shm_cli.c $(SHM_LIB) $(SHM_HDRS)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(SHM_INC) $< $(SHM_LIB) $(LDLIBS) -o $@
 
+# The shm tests run in this suite too (the shm library is this fragment's).
 CAN_TEST_NAMES := test_crc8 test_can_counter test_can_frames
-SHM_TEST_NAMES := test_traj_shm_check test_traj_shm_stress
-CAN_TEST_LIBS := -lcmocka -pthread $(LDLIBS)
-
-# One build per flavour: plain, and ASan+UBSan with no recovery (every report fails the test).
-CAN_ASAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+CAN_TESTS := $(CAN_TEST_NAMES:%=tests/unit/can/%.c) \
+             $(addprefix tests/unit/shm/,test_traj_shm_check.c test_traj_shm_stress.c)
+# Tests link the sources directly (not the libraries) so that the ASan kind instruments them.
+CAN_TEST_SRC := $(CAN_SRC) $(CAN_GEN_SRC) $(SHM_SRC)
+$(eval $(call unit_tests,can,$(CAN_TESTS),$(CAN_TEST_SRC),$(CAN_INC) $(SHM_INC) -pthread,\
+                         -lcmocka -pthread,,$(CAN_GEN_HDRS)))
+CAN_TEST_BINS := $(can_UNIT_BINS)
 CAN_TEST_DIR := $(BUILD)/tests/can
-CAN_ASAN_DIR := $(BUILD)/tests/can-asan
-
-CAN_TEST_BINS := $(addprefix $(CAN_TEST_DIR)/,$(CAN_TEST_NAMES) $(SHM_TEST_NAMES))
-CAN_ASAN_BINS := $(addprefix $(CAN_ASAN_DIR)/,$(CAN_TEST_NAMES) $(SHM_TEST_NAMES))
-
-# Tests link the sources directly (not the libraries) so that the ASan flavour instruments them.
-CAN_TEST_SRC := $(CAN_SRC) $(CAN_GEN_SRC)
-
-$(CAN_TEST_DIR)/test_%: tests/unit/can/test_%.c $(CAN_TEST_SRC) $(CAN_HDRS)
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(CAN_INC) $< $(CAN_TEST_SRC) $(CAN_TEST_LIBS) -o $@
-$(CAN_ASAN_DIR)/test_%: tests/unit/can/test_%.c $(CAN_TEST_SRC) $(CAN_HDRS)
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(CAN_ASAN_FLAGS) $(CAN_INC) $< $(CAN_TEST_SRC) $(CAN_TEST_LIBS) -o $@
-
-$(CAN_TEST_DIR)/test_traj_shm_%: tests/unit/shm/test_traj_shm_%.c $(SHM_SRC) $(SHM_HDRS)
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(SHM_INC) $< $(SHM_SRC) $(CAN_TEST_LIBS) -o $@
-$(CAN_ASAN_DIR)/test_traj_shm_%: tests/unit/shm/test_traj_shm_%.c $(SHM_SRC) $(SHM_HDRS)
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(CAN_ASAN_FLAGS) $(SHM_INC) $< $(SHM_SRC) $(CAN_TEST_LIBS) -o $@
-
-.PHONY: test-unit-can test-unit-can-asan
-test-unit-can: $(CAN_TEST_BINS)
-	@set -e; for t in $^; do echo "-- $$t"; $$t; done
-
-test-unit-can-asan: $(CAN_ASAN_BINS)
-	@set -e; for t in $^; do echo "-- $$t"; ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 $$t; done
 
 BINS += $(CAN_LIB) $(SHM_LIB) $(CAN_CODEC_CLI) $(SHM_CLI)
 TESTS += test-unit-can test-unit-can-asan
