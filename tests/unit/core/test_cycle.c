@@ -236,6 +236,28 @@ static void path_end_flags_both_ends(void **state)
     }
 }
 
+/* The edges of the hold conditions: vx = 0 is standing (BELOW_ENGAGE), not reverse; vx equal
+ * to the engage speed steers. A two-point trajectory is usable. */
+static void hold_edges_and_the_shortest_trajectory(void **state)
+{
+    cycle_fixture_t *f = *state;
+    lat_result_t out;
+    lat_state_t st = state_at(3.0f, 0.5f, 0.0f, 0.0f);
+    uint32_t flags = lat_cycle_run(&f->ctx, &f->veh, &f->table, &f->traj, &st, 0.02f, &out);
+    assert_int_equal(flags & (LAT_FLAG_BELOW_ENGAGE | LAT_FLAG_REVERSE), LAT_FLAG_BELOW_ENGAGE);
+    st.vx_m_s = f->veh.engage_speed_m_s;
+    flags = lat_cycle_run(&f->ctx, &f->veh, &f->table, &f->traj, &st, 0.02f, &out);
+    assert_int_equal(flags & (LAT_FLAG_BELOW_ENGAGE | LAT_FLAG_REVERSE | LAT_FLAG_BAD_INPUT), 0);
+    assert_true(out.delta_rad < 0.0f);
+    const lat_traj_t two = { &f->points[99], 2, 0, 0, 2 }; /* x = −1 and 0 */
+    lat_cycle_reset(&f->ctx);
+    st.vx_m_s = 5.0f;
+    st.x_mm = -500;
+    flags = lat_cycle_run(&f->ctx, &f->veh, &f->table, &two, &st, 0.02f, &out);
+    assert_int_equal(flags & LAT_FLAG_BAD_INPUT, 0);
+    assert_near(out.e[LAT_E_D], 0.5, 1e-6);
+}
+
 /* With a CARE table the model-free prediction follows what was sent. */
 static void take_sent_without_a_model(void **state)
 {
@@ -362,6 +384,7 @@ int run_cycle_tests(void)
         cmocka_unit_test_setup(null_inputs_and_overflowing_command_hold, setup_cycle),
         cmocka_unit_test_setup(path_end_flags_both_ends, setup_cycle),
         cmocka_unit_test_setup(take_sent_without_a_model, setup_cycle),
+        cmocka_unit_test_setup(hold_edges_and_the_shortest_trajectory, setup_cycle),
         cmocka_unit_test(reset_clears_the_context),
     };
     return cmocka_run_group_tests_name("cycle", tests, NULL, NULL);
