@@ -353,6 +353,65 @@ static void test_bad_syntax(void **state)
     assert_non_null(strstr(err, "v.toml:2: NUL byte"));
 }
 
+static void test_grammar_edges(void **state)
+{
+    (void)state;
+    /* signs and exponents in every spelling the grammar allows */
+    assert_true(parse(edited(2, "m = +1412", NULL)));
+    assert_true(f32_is(vf.vehicle.m_kg, 1412.0f));
+    assert_true(parse(edited(7, "cr = -1.1E+5", NULL)));
+    assert_true(f32_is(vf.vehicle.cr_n_rad, -110000.0f));
+    assert_true(parse(edited(7, "cr = -11E4", NULL)));
+    assert_true(f32_is(vf.vehicle.cr_n_rad, -110000.0f));
+    /* a number strtod makes infinite is no number; one beyond float32 is out of range */
+    expect_error(edited(6, "cf = -1e400", NULL), "v.toml:6: key 'cf': expected a number");
+    expect_error(edited(2, "m = 1e39", NULL), "v.toml:2: key 'm': must be > 0 (got 1e+39)");
+    expect_error(edited(2, "m = x", NULL), "v.toml:2: key 'm': expected a number");
+    /* a number token of 40 characters or more is refused, not cut */
+    expect_error(edited(9, "r = 1.000000000000000000000000000000000000001", NULL),
+                 "v.toml:9: key 'r': expected a number");
+    assert_true(parse(edited(9, "r = 1.00000000000000000000000000000000001", NULL))); /* 39 */
+    /* a key alone, an '=' without a value, an opened list or string without the rest */
+    expect_error(edited(2, "m", NULL), "v.toml:2: key 'm': expected '=' after the key");
+    expect_error(edited(8, "q =", NULL), "v.toml:8: key 'q': expected [n, ...]");
+    expect_error(edited(8, "q = [", NULL), "v.toml:8: key 'q': element 1: expected a number");
+    expect_error(edited(8, "q = [[1, 0, 1, 0]", "weight_speeds = [5, 30]\n"),
+                 "v.toml:8: key 'q': expected ',' or ']' after row 1");
+    expect_error(edited(8, "q = [1, 1, 1, 1 1]", NULL),
+                 "v.toml:8: key 'q': expected ',' or ']' after element 4");
+    expect_error(edited(10, "method =", NULL), "v.toml:10: key 'method': expected \"care\"");
+    /* a control character inside a string ends nothing: the string is refused */
+    expect_error(edited(10, "method = \"ca\x01re\"", NULL), "v.toml:10: key 'method'");
+    /* a wrong choice of a two-choice key lists the two */
+    expect_error(edited(14, "grid = \"fine\"", NULL),
+                 "v.toml:14: key 'grid': expected \"auto\" or \"uniform\" (got \"fine\")");
+    /* long wrong values and keys are quoted to their first 32 characters */
+    expect_error(edited(10, "method = \"dare-actuator-with-a-very-long-name-indeed\"", NULL),
+                 "(got \"dare-actuator-with-a-very-long-n\")");
+    expect_error(edited(0, NULL, "a_key_that_is_far_longer_than_any_real_one = 1\n"),
+                 "v.toml:22: unknown key 'a_key_that_is_far_longer_than_an' (");
+    /* digits, '-' and the characters around the letter ranges in a key */
+    expect_error(edited(0, NULL, "x9-y = 1\n"), "v.toml:22: unknown key 'x9-y'");
+    expect_error(edited(0, NULL, "m~ = 1\n"), "v.toml:22: key 'm': duplicate");
+    expect_error(edited(0, NULL, "@ = 1\n"), "v.toml:22: expected 'key = value'");
+    /* more rows of q than weight speeds can ever be */
+    expect_error(edited(8, "q = [[1, 0, 1, 0], [1, 0, 1, 0], [1, 0, 1, 0], [1, 0, 1, 0], "
+                           "[1, 0, 1, 0], [1, 0, 1, 0], [1, 0, 1, 0], [1, 0, 1, 0], [1, 0, 1, 0]]",
+                        NULL),
+                 "v.toml:8: key 'q': more than 8 rows");
+    /* min_stiffness_factor_range must hold 1 from either side */
+    expect_error(edited(0, NULL, "min_stiffness_factor_range = [1.2, 1.4]\n"),
+                 "v.toml:22: key 'min_stiffness_factor_range': must be [lo, hi] with lo <= 1 <= hi "
+                 "(got [1.20000005, 1.39999998])");
+    expect_error(edited(0, NULL, "min_stiffness_factor_range = [0.5, 0.9]\n"),
+                 "key 'min_stiffness_factor_range': must be [lo, hi]");
+    /* an error buffer of length 0 is never written */
+    char none[4] = {'x', 'x', 'x', 'x'};
+    const char *t = edited(6, "cf = 110000", NULL);
+    assert_false(vehicle_file_parse(t, strlen(t), "v.toml", &vf, none, 0));
+    assert_int_equal(none[0], 'x');
+}
+
 static void test_grid_settings(void **state)
 {
     (void)state;
@@ -491,6 +550,7 @@ int main(void)
         cmocka_unit_test(test_unknown_and_duplicate_keys),
         cmocka_unit_test(test_ranges_name_key_and_line),
         cmocka_unit_test(test_bad_syntax),
+        cmocka_unit_test(test_grammar_edges),
         cmocka_unit_test(test_grid_settings),
         cmocka_unit_test(test_error_buffer_is_bounded),
         cmocka_unit_test(test_load_committed_sedan_and_missing_file),
