@@ -63,30 +63,17 @@ $(BUILD)/tables/%.bin: tables/%.toml $(TABLE_TOOL)
 	@mkdir -p $(@D)
 	$(TABLE_TOOL) gen $< -o $@
 
-.PHONY: tables tables-update test-unit-config test-unit-config-asan test-table-files
+.PHONY: tables tables-update test-table-files
 tables: $(TABLE_BINS)
 
 tables-update: $(BUILD)/tables/sedan.bin
 	cp $< tables/sedan.bin
 
-CONFIG_TEST := $(BUILD)/tests/test_vehicle_file
-$(CONFIG_TEST): tests/unit/config/test_vehicle_file.c $(CONFIG_LIB) $(CORE_LIB) $(CONFIG_HDRS)
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(CORE_INC) $(CONFIG_INC) $< $(CONFIG_LIB) $(CORE_LIB) -o $@ -lcmocka $(LDLIBS)
-
-test-unit-config: $(CONFIG_TEST)
-	$(CONFIG_TEST)
-
-# The same tests, parser and table lookup under ASan+UBSan (SAN_FLAGS from mk/10-core.mk).
-CONFIG_ASAN_TEST := $(BUILD)/tests/test_vehicle_file_asan
-$(CONFIG_ASAN_TEST): tests/unit/config/test_vehicle_file.c firmware/config/vehicle_file.c platform/linux/config/vehicle_file_load.c \
-                     $(CORE_SRC) $(CONFIG_HDRS)
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(SAN_FLAGS) $(CORE_INC) $(CONFIG_INC) $< firmware/config/vehicle_file.c platform/linux/config/vehicle_file_load.c \
-	    $(CORE_SRC) -o $@ -lcmocka $(LDLIBS)
-
-test-unit-config-asan: $(CONFIG_ASAN_TEST)
-	$(CONFIG_ASAN_TEST)
+# The parser, the file loader and the table lookup, from their sources in both kinds.
+CONFIG_TEST_SRC := firmware/config/vehicle_file.c platform/linux/config/vehicle_file_load.c $(CORE_SRC)
+$(eval $(call unit_tests,config,tests/unit/config/test_vehicle_file.c,$(CONFIG_TEST_SRC),\
+                         $(CORE_INC) $(CONFIG_INC),-lcmocka))
+CONFIG_TEST := $(config_UNIT_BINS)
 
 # Also part of test-python (which runs all of tests/python), so not in TESTS a second time.
 test-table-files: $(TABLE_TOOL) $(TABLE_BINS) $(DEPS_STAMP)
