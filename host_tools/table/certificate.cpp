@@ -56,15 +56,6 @@ Eigen::MatrixXd closed_loop_matrix(const GainProblem &gp, double vx_m_s,
     return m;
 }
 
-// ρ ≥ 1? Most loops the scans meet are well inside: power_stable settles those without the
-// eigenvalue problem (same answer; the eigenvalues decide every loop it cannot prove stable).
-bool loop_unstable(const GainProblem &gp, double vx_m_s, const Eigen::RowVectorXd &k,
-                   double stiffness_factor, double extra_delay_s)
-{
-    const Eigen::MatrixXd m = closed_loop_matrix(gp, vx_m_s, k, stiffness_factor, extra_delay_s);
-    return !power_stable(m, kStableSquarings) && m.eigenvalues().cwiseAbs().maxCoeff() >= 1.0;
-}
-
 // Bisection between a stable lo and an unstable hi until hi − lo ≤ width (or, geometric,
 // hi/lo − 1 ≤ width); returns the unstable end.
 template <typename Unstable>
@@ -81,7 +72,7 @@ double stiffness_limit(const GainProblem &gp, double vx, const Eigen::RowVectorX
 {
     const double ratio = std::pow(10.0, 1.0 / kStiffnessScanSteps);
     const int steps = int(std::lround(std::log10(kMaxStiffnessFactor) * kStiffnessScanSteps));
-    auto unstable = [&](double s) { return loop_unstable(gp, vx, k, s, 0.0); };
+    auto unstable = [&](double s) { return closed_loop_unstable(gp, vx, k, s, 0.0); };
     double last = 1.0;
     for (int i = 1; i <= steps; i++) {
         const double s = up ? std::pow(ratio, i) : std::pow(ratio, -i);
@@ -94,6 +85,15 @@ double stiffness_limit(const GainProblem &gp, double vx, const Eigen::RowVectorX
 }
 
 }  // namespace
+
+// Most loops the scans meet are well inside: power_stable settles those without the eigenvalue
+// problem (same answer; the eigenvalues decide every loop it cannot prove stable).
+bool closed_loop_unstable(const GainProblem &gp, double vx_m_s, const Eigen::RowVectorXd &k,
+                          double stiffness_factor, double extra_delay_s)
+{
+    const Eigen::MatrixXd m = closed_loop_matrix(gp, vx_m_s, k, stiffness_factor, extra_delay_s);
+    return !power_stable(m, kStableSquarings) && m.eigenvalues().cwiseAbs().maxCoeff() >= 1.0;
+}
 
 double closed_loop_radius(const GainProblem &gp, double vx_m_s, const Eigen::RowVectorXd &k,
                           double stiffness_factor, double extra_delay_s)
@@ -110,7 +110,7 @@ Certificate certify(const GainProblem &gp, double vx_m_s, const Eigen::RowVector
     if (!(c.spectral_radius < 1.0)) {
         return c;
     }
-    auto unstable = [&](double d) { return loop_unstable(gp, vx_m_s, k, 1.0, d); };
+    auto unstable = [&](double d) { return closed_loop_unstable(gp, vx_m_s, k, 1.0, d); };
     c.delay_margin_s = kMaxDelayMargin;
     for (double last = 0.0, d = kDelayScanStep; last < kMaxDelayMargin;
          last = d, d = std::min(d + std::max(kDelayScanStep, kDelayScanGrowth * d), kMaxDelayMargin)) {

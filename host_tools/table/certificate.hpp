@@ -46,6 +46,11 @@ struct Certificate {
 double closed_loop_radius(const GainProblem &gp, double vx_m_s, const Eigen::RowVectorXd &k,
                           double stiffness_factor, double extra_delay_s);
 
+/** ρ ≥ 1 for that loop? The same decision as closed_loop_radius(…) ≥ 1, cheaper for most loops
+ * (power_stable proves a loop stable without the eigenvalues). */
+bool closed_loop_unstable(const GainProblem &gp, double vx_m_s, const Eigen::RowVectorXd &k,
+                          double stiffness_factor, double extra_delay_s);
+
 /**
  * The certificate at vx: ρ; the delay margin by the scan above up to kMaxDelayMargin, then
  * bisection of the first step that reaches ρ ≥ 1 down to

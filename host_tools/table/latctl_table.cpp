@@ -6,9 +6,14 @@
 //   latctl-table dump TABLE.bin --at 0.5,7.3    the core's interpolated K at those speeds
 //   latctl-table info TABLE.bin                 the header, weights and stability certificate
 //
+// gen first makes its own margins (robust_design.hpp, dare-actuator): where the file's weights
+// leave a speed short of the corners the file declares (min_delay_margin of extra EPS delay
+// with the stiffness factor at either end of min_stiffness_factor_range), it moves them along
+// the fixed yaw-damping path and reports, per knot speed, what it changed.
 // gen refuses (exit 2) a table whose closed loop (certificate.hpp) is unstable at any grid
 // speed, and warns on stderr, one line per speed, where the delay margin is below the file's
-// min_delay_margin or the stiffness range does not cover min_stiffness_factor_range.
+// min_delay_margin, the stiffness range does not cover min_stiffness_factor_range, or (at the
+// path's end) a corner is still unstable.
 //
 // Exit status: 0 ok, 1 bad use (usage on stderr), 2 bad input (one line naming the problem).
 #include <cerrno>
@@ -21,6 +26,7 @@
 
 #include "actuator_model.hpp"
 #include "grid_design.hpp"
+#include "robust_design.hpp"
 extern "C" {
 #include "vehicle_file_load.h"
 }
@@ -154,6 +160,59 @@ bool check_certificate(const std::string &in, const vehicle_file_t &vf,
     return true;
 }
 
+// Rows whose loop misses a corner (only possible where the path's end was reached): one
+// warning naming their speeds (first … last) and count; returns the count.
+size_t warn_corners(const GainProblem &gp, const Corners &c, const std::vector<double> &v,
+                    const SolvedRows &rows)
+{
+    if (gp.method != LAT_METHOD_DARE_ACTUATOR) {
+        return 0;
+    }
+    size_t n = 0;
+    double first = 0.0, last = 0.0;
+    for (size_t i = 0; i < v.size(); i++) {
+        Eigen::RowVectorXd k(rows.n_gains);
+        for (int g = 0; g < rows.n_gains; g++) {
+            k(g) = double(rows.k[i * size_t(rows.n_gains) + size_t(g)]);
+        }
+        if (!corners_met(gp, v[i], k, c)) {
+            first = n == 0 ? v[i] : first;
+            last = v[i];
+            n++;
+        }
+    }
+    if (n > 0) {
+        std::fprintf(stderr, "latctl-table: warning: %zu rows between v = %.6g and %.6g m/s are "
+                     "unstable at a corner (%.1f ms more delay, stiffness factor %.4g or %.4g) "
+                     "even at the path's end\n", n, first, last, 1e3 * c.extra_delay_s,
+                     c.stiffness_low, c.stiffness_high);
+    }
+    return n;
+}
+
+// What the robust design did: one line, then one per knot when it changed the weights.
+void print_robust(const GainProblem &gp, const RobustDesign &d, const Corners &c,
+                  size_t short_rows, size_t rows)
+{
+    if (gp.method != LAT_METHOD_DARE_ACTUATOR) {
+        std::printf("robust_design: off (method %s: its loop has no EPS model)\n",
+                    lat_table_method_name(gp.method));
+        return;
+    }
+    std::printf("robust_design: corners +%.1f ms delay, stiffness factor [%.4g, %.4g]: %s; "
+                "%zu of %zu rows miss a corner\n", 1e3 * c.extra_delay_s, c.stiffness_low,
+                c.stiffness_high, d.changed ? "weights moved along the path" : "file weights kept",
+                short_rows, rows);
+    if (!d.changed) {
+        return;
+    }
+    for (const RobustKnot &k : d.knots) {
+        std::printf("robust_knot: v %.9g lambda %.9g q [%.9g, %.9g, %.9g, %.9g] r %.9g %s\n",
+                    k.v_m_s, k.lambda, k.weights.q(0), k.weights.q(1), k.weights.q(2),
+                    k.weights.q(3), k.weights.r, k.met ? "met" : "short");
+    }
+}
+
 int cmd_gen(const std::string &in, const std::string &out, const AutoBounds &bounds)
 {
     vehicle_file_t vf;
@@ -161,7 +220,13 @@ int cmd_gen(const std::string &in, const std::string &out, const AutoBounds &bou
     if (!vehicle_file_load(in.c_str(), &vf, err, sizeof err)) {
         return input_error(err);
     }
-    const GainProblem gp = gain_problem_from(vf);
+    GainProblem gp = gain_problem_from(vf);
+    const Corners corners = corners_from(vf);
+    const RobustDesign robust = robust_design(&gp, corners);
+    if (!robust.ok) {
+        return input_error(in + ": v = " + std::to_string(robust.bad_speed) + " m/s: " +
+                           robust.error);
+    }
     Gains scale;
     double bad = 0.0;
     std::string why;
@@ -188,6 +253,7 @@ int cmd_gen(const std::string &in, const std::string &out, const AutoBounds &bou
     if (!check_certificate(in, vf, speeds, cert)) {
         return kExitInput;
     }
+    const size_t short_rows = warn_corners(gp, corners, speeds, rows);
     const TableImage img = table_image(vf, grid.segments, rows, cert);
     lat_table_t t;
     const lat_table_status_t st = lat_table_open(&t, img.data(), img.bytes);
@@ -218,6 +284,7 @@ int cmd_gen(const std::string &in, const std::string &out, const AutoBounds &bou
     std::printf("max_interp_error: %.3g (k%d at v = %.6g m/s; relative to max|k|; %zu speeds checked)\n",
                 e.max_error, e.gain + 1, e.at_speed, e.checks);
     print_worst(worst_of(speeds, cert));
+    print_robust(gp, robust, corners, short_rows, speeds.size());
     return 0;
 }
 

@@ -227,3 +227,114 @@ def test_plot_table_draws_gains_and_certificate(tmp_path, capsys):
                             "-o", str(out)]) == 0
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert f"wrote {out}" in capsys.readouterr().out
+
+
+# ---- the robust design: gen makes the margins the file declares (robust_design.hpp) ----------
+
+# an oversteering car of the sweep (seed 11, draw 15: critical speed 26 m/s) with its EPS
+OVERSTEER = {"m": 2457.2463321101477, "iz": 3136.1500125912808, "a": 1.4582208423141014,
+             "b": 1.3880488264755244, "cf": -163806.7409992331, "cr": -109370.98277697977,
+             "actuator_delay": 0.027911809754708493, "actuator_lag": 0.10399333130621043}
+LAMBDA_STEPS = (0.0, 0.125, 0.25, 0.5, 1.0, 2.0, 4.0)  # the documented path's steps
+
+
+def _gen(toml: Path, out: Path) -> str:
+    p = subprocess.run([str(TABLE_TOOL), "gen", str(toml), "-o", str(out), "--max-bytes",
+                        "32768"], capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stderr
+    return p.stdout
+
+
+def _knots(report: str) -> list[tuple[float, float, np.ndarray, float, bool]]:
+    """gen's robust_knot lines: (v, λ, q, r, met)."""
+    out = []
+    for m in re.finditer(r"(?m)^robust_knot: v (\S+) lambda (\S+) q \[(.*)\] r (\S+) (met|short)$",
+                         report):
+        out.append((float(m[1]), float(m[2]), np.array([float(x) for x in m[3].split(",")]),
+                    float(m[4]), m[5] == "met"))
+    return out
+
+
+def _corner(t, vf, k_row, v) -> float:
+    loop = lqr.Loop(t.chassis, t.method, t.ts, t.actuator_delay, t.actuator_lag, k_row)
+    return lqr.corner_radius(loop, v, vf.min_delay_margin, tuple(vf.min_stiffness_factor_range))
+
+
+@pytest.fixture(scope="module")
+def oversteer(tmp_path_factory: pytest.TempPathFactory):
+    text = (ROOT / "tables" / "sedan.toml").read_text()
+    for key, value in OVERSTEER.items():
+        text, n = re.subn(rf"(?m)^{key}\s*=[^#\n]*", f"{key} = {value!r} ", text)
+        assert n == 1, key
+    d = tmp_path_factory.mktemp("oversteer")
+    toml, out = d / "car.toml", d / "car.bin"
+    toml.write_text(text)
+    report = _gen(toml, out)
+    return table_file.load(out), vehicle.load(toml), report
+
+
+def test_the_sedan_keeps_its_weights_and_meets_every_corner():
+    """The default file already tolerates its corners: gen changes nothing, and the oracle
+    agrees at every row (50 ms more delay with the stiffness factor at 0.7, 1 and 1.4)."""
+    t = table_file.load(ROOT / "tables" / "sedan.bin")
+    grid = t.grid()
+    worst = max(_corner(t, SEDAN, t.rows[i], float(grid[i])) for i in range(len(grid)))
+    assert worst < 1.0, worst
+    report = subprocess.run([str(TABLE_TOOL), "gen", str(ROOT / "tables" / "sedan.toml"), "-o",
+                             "/dev/null"], capture_output=True, text=True, timeout=600).stdout
+    assert f"file weights kept; 0 of {len(grid)} rows miss a corner" in report, report
+    assert "robust_knot" not in report
+
+
+def test_robust_knots_are_on_the_documented_path(oversteer):
+    t, vf, report = oversteer
+    knots = _knots(report)
+    assert "weights moved along the path" in report
+    speeds = [k[0] for k in knots]
+    assert speeds == pytest.approx([0.01, 10, 20, 30, 40, 50], abs=1e-6)
+    assert any(lam > 0 for _, lam, *_ in knots)
+    for v, lam, q, r, _ in knots:
+        assert lam in LAMBDA_STEPS
+        q_path, r_path = lqr.path_weights(*vf.weights_at(v), lam)
+        assert q == pytest.approx(q_path, rel=1e-6) and r == pytest.approx(r_path, rel=1e-6)
+    # the header keeps the file's schedule (latctld compares it with the file)
+    assert t.q_rows == vf.q_rows and t.r_rows == vf.r_rows
+
+
+def test_robust_rows_are_scipys_gains_of_the_moved_schedule(oversteer):
+    t, _, report = oversteer
+    knots = _knots(report)
+    kv = np.array([k[0] for k in knots])
+    grid = t.grid()
+    for i in np.linspace(0, len(grid) - 1, 9).round().astype(int):
+        v = float(grid[i])
+        q = np.array([np.interp(v, kv, [k[2][j] for k in knots]) for j in range(4)])
+        r = float(np.interp(v, kv, [k[3] for k in knots]))
+        K = lqr.gain(t.chassis, q, r, v, "dare-actuator", t.ts, t.actuator_delay, t.actuator_lag)
+        assert np.max(np.abs(t.rows[i] - K) / np.max(np.abs(K))) < 1e-5, v
+    # every interior knot where the moved weights bend is a segment boundary of the grid
+    starts = [s.v0 for s in t.segments]
+    for (v0, _, q0, r0, _), (v, _, q, r, _), (v1, _, q1, r1, _) in zip(knots, knots[1:],
+                                                                        knots[2:]):
+        f = (v - v0) / (v1 - v0)
+        if not np.allclose(np.append(q, r), np.append(q0 + f * (q1 - q0), r0 + f * (r1 - r0)),
+                           rtol=1e-6, atol=1e-9):
+            assert any(abs(s - v) < 1e-4 for s in starts), (v, starts)
+
+
+def test_robust_corners_are_numpys(oversteer):
+    """The oracle's corner radius at every row: below 1 on every row gen does not report short,
+    and exactly as many rows at or above 1 as gen reports; with the file's own weights the same
+    car misses a corner at a knot gen moved (the change was needed)."""
+    t, vf, report = oversteer
+    grid = t.grid()
+    radii = np.array([_corner(t, vf, t.rows[i], float(grid[i])) for i in range(len(grid))])
+    short = int(re.search(r"(\d+) of \d+ rows miss a corner", report)[1])
+    assert int(np.sum(radii >= 1.0)) == short
+    moved = [v for v, lam, *_ in _knots(report) if lam > 0]
+    file_radii = []
+    for v in moved:
+        K = lqr.gain(t.chassis, *vf.weights_at(v), v, "dare-actuator", t.ts, t.actuator_delay,
+                     t.actuator_lag)
+        file_radii.append(_corner(t, vf, K, v))
+    assert max(file_radii) >= 1.0, file_radii

@@ -3,7 +3,9 @@ files made from them, divergence as a result, the in-process C cycle, dask.
 
 The sample sweep is the gate `make test` runs: SAMPLE_DRAWS random vehicles + EPSs, each with
 the table latctl-table gen makes for it, every sweep scenario nominal and with the model
-mismatch, through latctld's own C cycle — no refused table and no diverged run allowed.
+mismatch, through latctld's own C cycle — no refused table, no error, and no diverged run but
+those of oversteering cars at or above 0.8× their critical speed (the open limit in README:
+there the safety envelope's kinematic bound and the rate limit, not the table, decide).
 """
 from __future__ import annotations
 

@@ -269,8 +269,10 @@ def test_unstable_design_is_refused_naming_the_speed(tmp_path):
 
 def test_thin_margins_warn_once_per_speed(tmp_path):
     out = tmp_path / "o.bin"
+    # corners this far out move the weights to the path's end (robust_design.hpp): more rows
     p = run(TABLE_TOOL, "gen", write_vehicle(tmp_path, min_delay_margin="0.2",
-                                             min_stiffness_factor_range="[0.7, 5]"), "-o", out)
+                                             min_stiffness_factor_range="[0.7, 9]"), "-o", out,
+            "--max-bytes", "65536")
     assert p.returncode == 0, p.stderr
     t = table_file.load(out)
     grid, cert = t.grid(), t.certificate
@@ -281,10 +283,16 @@ def test_thin_margins_warn_once_per_speed(tmp_path):
     np.testing.assert_allclose([float(v) for v, _ in delay_lines], grid[thin], rtol=1e-5)
     stiff_lines = re.findall(r"warning: v = ([0-9.e+-]+) m/s: stable for stiffness factors "
                              r"\[[0-9.]+, ([0-9.]+)\], not all of min_stiffness_factor_range "
-                             r"\[0.7, 5\]", p.stderr)
-    narrow = (cert[:, 2] > np.float32(0.7)) | (cert[:, 3] < 5.0)
-    assert 0 < len(stiff_lines) == int(narrow.sum())
-    assert p.stderr.count("\n") == len(delay_lines) + len(stiff_lines)
+                             r"\[0.7, 9\]", p.stderr)
+    narrow = (cert[:, 2] > np.float32(0.7)) | (cert[:, 3] < 9.0)
+    # (the path's end, heavy yaw damping, may well reach this stiffness range: then no line)
+    assert len(stiff_lines) == int(narrow.sum())
+    # and one line for the rows still short of a corner at the path's end
+    corner_lines = re.findall(r"warning: (\d+) rows between v = [0-9.e+-]+ and [0-9.e+-]+ m/s are "
+                              r"unstable at a corner \(200.0 ms more delay, stiffness factor 0.7 "
+                              r"or 9\) even at the path's end", p.stderr)
+    assert len(corner_lines) == 1 and f"{corner_lines[0]} of {len(grid)} rows miss" in p.stdout
+    assert p.stderr.count("\n") == len(delay_lines) + len(stiff_lines) + 1
 
 
 def test_missing_files_exit_2(tmp_path):

@@ -295,3 +295,19 @@ def riccati_residual(ch: Chassis, q, r: float, vx: float, method: str = "care",
         res = (Ad.T @ P @ Ad - P
                - Ad.T @ P @ Bd @ np.linalg.solve(R + Bd.T @ P @ Bd, Bd.T @ P @ Ad) + Q)
     return float(np.linalg.norm(res) / np.linalg.norm(P))
+
+
+# ---- the robust design's path and corners (the oracle of host_tools/table/robust_design) ------
+
+def path_weights(q, r: float, lam: float) -> tuple[np.ndarray, float]:
+    """The yaw-damping path from (q, r): q4 + λ·q3 and r·(1 + λ) (λ in s²)."""
+    q = np.asarray(q, dtype=float).copy()
+    q[3] += lam * q[2]
+    return q, float(r) * (1.0 + lam)
+
+
+def corner_radius(loop: Loop, vx: float, extra_delay: float,
+                  stiffness: tuple[float, float]) -> float:
+    """The largest ρ over the corners: extra_delay more plant delay with the stiffness factor at
+    stiffness[0], 1 and stiffness[1]."""
+    return max(spectral_radius(loop, vx, s, extra_delay) for s in (stiffness[0], 1.0, stiffness[1]))

@@ -82,7 +82,10 @@ class Table:
         return np.concatenate([s.speeds() for s in self.segments])
 
     def weights_at(self, v: float) -> tuple[np.ndarray, float]:
-        """(q, r) the generator solved with at v: the stored schedule, linear, clamped."""
+        """(q, r) of the stored schedule at v (linear, clamped): the file's weights. For a
+        dare-actuator table the generator solved with these moved along its robust-design path
+        where the file's corners asked for it (gen's robust_knot lines; λ = 0, these exactly,
+        wherever it reports "file weights kept")."""
         return interpolate_weights(self.weight_speeds, self.q_rows, self.r_rows, v)
 
     def gain_at(self, vx: float) -> np.ndarray:
