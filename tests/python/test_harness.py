@@ -64,10 +64,7 @@ def test_the_start_line_pattern_matches_what_latctld_prints():
            "/latctl_hil_1, 100 Hz frame trigger\nlatctld: stopped\n")
     assert START_LINE.search(log)
     assert not START_LINE.search("latctld 0.3.0: vcan0, table '/x' (file, 46 rows)")
-    # the daemon's source, before and after the platform move (issue 13)
-    src = [p for p in (ROOT / "firmware" / "daemon" / "main.c",
-                       ROOT / "platform" / "linux" / "daemon" / "main.c") if p.exists()]
-    assert len(src) == 1 and '%u Hz %s trigger\\n"' in src[0].read_text()
+    assert '%u Hz %s trigger\\n"' in (ROOT / "platform" / "linux" / "daemon" / "main.c").read_text()
 
 
 def test_args_carry_what_was_given_and_nothing_else():
