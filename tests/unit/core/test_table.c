@@ -200,6 +200,7 @@ static void unused_segment_set(uint8_t *b, size_t *len)
     test_put_f32(b + 276 + 2 * 16, 50.01f);
 }
 static void nan_gain(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 404 + 16 * 5 + 8, NAN); }
+static void nan_first_gain(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 404, NAN); }
 static void inf_gain(uint8_t *b, size_t *len)
 {
     (void)len;
@@ -345,6 +346,7 @@ static const corruption_t corruptions[] = {
     { "v_max mismatch", v_max_mismatch, true, LAT_TABLE_ERR_LAYOUT },
     { "unused segment set", unused_segment_set, true, LAT_TABLE_ERR_LAYOUT },
     { "NaN gain", nan_gain, true, LAT_TABLE_ERR_LAYOUT },
+    { "NaN first gain", nan_first_gain, true, LAT_TABLE_ERR_LAYOUT },
     { "-inf gain", inf_gain, true, LAT_TABLE_ERR_LAYOUT },
     { "negative delay", negative_delay, true, LAT_TABLE_ERR_LAYOUT },
     { "zero lag", zero_lag, true, LAT_TABLE_ERR_LAYOUT },
