@@ -7,7 +7,7 @@
 bool app_actuator_monitor_init(app_actuator_monitor_t *m, float delay_s, float lag_s, float cycle_s,
                                float tolerance_rad, float mismatch_time_s)
 {
-    memset(m, 0, sizeof *m);
+    (void)memset(m, 0, sizeof *m);
     if (!(delay_s >= 0.0f && delay_s <= 0.16f) || !(lag_s > 0.0f) || !isfinite(lag_s) ||
         !(cycle_s > 0.0f) || !isfinite(cycle_s) || !(tolerance_rad > 0.0f) ||
         !isfinite(tolerance_rad) || !(mismatch_time_s > 0.0f) || !isfinite(mismatch_time_s)) {
@@ -41,7 +41,7 @@ bool app_actuator_monitor_check(app_actuator_monitor_t *m, bool fresh, float mea
         m->over = false;
         if (fresh) { /* steering may begin this cycle: the model starts where the wheel is */
             m->est_rad = measured_rad;
-            for (unsigned i = 0; i < LAT_MAX_DELAY_STATES; i++) {
+            for (unsigned i = 0u; i < (unsigned)LAT_MAX_DELAY_STATES; i++) {
                 m->hist_rad[i] = measured_rad;
             }
             m->anchored = true;
@@ -67,7 +67,7 @@ void app_actuator_monitor_follow(app_actuator_monitor_t *m, float sent_rad)
 {
     if (!m->anchored) { /* steering without a measured angle yet: start from the command */
         m->est_rad = sent_rad;
-        for (unsigned i = 0; i < LAT_MAX_DELAY_STATES; i++) {
+        for (unsigned i = 0u; i < (unsigned)LAT_MAX_DELAY_STATES; i++) {
             m->hist_rad[i] = sent_rad;
         }
         m->anchored = true;

@@ -38,7 +38,7 @@ void app_core_forget_search(app_core_t *c)
     c->ctx.last_delta_q24 = kept.last_delta_q24;
     c->ctx.act_delta_q28 = kept.act_delta_q28;
     c->ctx.act_pred_q28 = kept.act_pred_q28;
-    memcpy(c->ctx.cmd_hist_q28, kept.cmd_hist_q28, sizeof c->ctx.cmd_hist_q28);
+    (void)memcpy(c->ctx.cmd_hist_q28, kept.cmd_hist_q28, sizeof c->ctx.cmd_hist_q28);
     c->table_src = NULL; /* the next run converts the new table */
 }
 
@@ -71,7 +71,7 @@ void app_core_run(app_core_t *c, const lat_vehicle_t *vehicle, const lat_table_t
                   const app_core_inputs_t *in, lat_result_t *out)
 {
     convert(c, vehicle, table, traj);
-    memset(out, 0, sizeof *out);
+    (void)memset(out, 0, sizeof *out);
     if (!c->converted_ok || !c->traj_ok) {
         out->delta_rad = q_to_f(c->ctx.last_delta_q24, LATQ_DELTA_FRAC);
         out->flags = LAT_FLAG_BAD_INPUT;
@@ -140,7 +140,7 @@ void app_core_forget_search(app_core_t *c)
     c->ctx.last_delta_rad = kept.last_delta_rad;
     c->ctx.act_delta_rad = kept.act_delta_rad;
     c->ctx.act_pred_rad = kept.act_pred_rad;
-    memcpy(c->ctx.cmd_hist_rad, kept.cmd_hist_rad, sizeof c->ctx.cmd_hist_rad);
+    (void)memcpy(c->ctx.cmd_hist_rad, kept.cmd_hist_rad, sizeof c->ctx.cmd_hist_rad);
 }
 
 void app_core_hold(app_core_t *c, float angle_rad)

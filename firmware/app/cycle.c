@@ -9,7 +9,9 @@
 #define TIMEOUT_CYCLES 3
 
 /** The streams the core needs (the integration streams only gate engaging). */
-#define CORE_TIMEOUTS ((uint16_t)(FAULT_SPEED_TIMEOUT | FAULT_YAW_RATE_TIMEOUT | FAULT_POSE_TIMEOUT))
+#define CORE_TIMEOUTS                                                                          \
+    ((uint16_t)FAULT_SPEED_TIMEOUT | (uint16_t)FAULT_YAW_RATE_TIMEOUT |                        \
+     (uint16_t)FAULT_POSE_TIMEOUT)
 
 /* A vehicle-file time in ns, rounded to the µs: 0.1 s is float32 0.100000001, which would make
  * "at least 0.1 s" one 10 ms cycle late. */
@@ -21,7 +23,7 @@ static int64_t seconds_to_ns(float s)
 bool app_cycle_init(app_cycle_t *c, const vehicle_file_t *vf, const lat_table_t *table,
                     int64_t cycle_ns, int64_t hold_ns)
 {
-    memset(c, 0, sizeof *c);
+    (void)memset(c, 0, sizeof *c);
     c->vehicle = &vf->vehicle;
     c->table = table;
     c->dt_s = (float)((double)cycle_ns * 1e-9);
@@ -93,7 +95,7 @@ void app_cycle_run(app_cycle_t *c, int64_t now_ns, const lat_traj_t *traj, uint1
     };
     bits |= app_engage_update(&c->engage, &ei, now_ns);
 
-    out->core_ran = c->table != NULL && traj != NULL && (timeouts & CORE_TIMEOUTS) == 0;
+    out->core_ran = c->table != NULL && traj != NULL && (timeouts & CORE_TIMEOUTS) == 0u;
     out->blend = app_engage_blend_factor(&c->engage, now_ns);
     if (out->core_ran) {
         if (!was_active) {
@@ -111,7 +113,7 @@ void app_cycle_run(app_cycle_t *c, int64_t now_ns, const lat_traj_t *traj, uint1
         ei.e_d_m = out->result.e[LAT_E_D];
         ei.e_phi_rad = out->result.e[LAT_E_PHI];
     } else {
-        memset(&out->result, 0, sizeof out->result);
+        (void)memset(&out->result, 0, sizeof out->result);
     }
     const bool speed_ok = out->core_ran && (out->result.flags & LAT_FLAG_BELOW_ENGAGE) == 0;
     const bool allowed = speed_ok && app_engage_allowed(&c->engage, &ei, was_active);

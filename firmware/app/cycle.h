@@ -65,7 +65,7 @@ typedef struct {
     float sent_angle_rad;      /**< STEER_ANGLE as sent */
     float actuator_residual_rad;
     bool core_ran;
-    lat_result_t result;       /**< valid when core_ran */
+    lat_result_t result;       /**< valid when core_ran, all zero when it did not run */
     app_frame_t steering; /**< STEERING_CMD to send */
     app_frame_t status;   /**< LATCTL_STATUS to send */
     app_frame_t engage_status; /**< LATCTL_ENGAGE_STATUS to send */

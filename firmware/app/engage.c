@@ -8,7 +8,7 @@
 
 void app_engage_init(app_engage_t *e, const app_engage_params_t *p)
 {
-    memset(e, 0, sizeof *e);
+    (void)memset(e, 0, sizeof *e);
     e->p = *p;
 }
 
@@ -32,6 +32,8 @@ uint16_t app_engage_update(app_engage_t *e, const app_engage_inputs_t *in, int64
         e->overriding = true;
     } else if (e->overriding && !high && run_ns >= e->p.release_ns) {
         e->overriding = false;
+    } else {
+        /* the run has not lasted its time yet: the override stays as it is */
     }
     const bool eps_fault = in->eps_state == CAN_EPS_TEMP_FAULT || e->perm_fault;
     return eps_fault || e->actuator_fault ? (uint16_t)FAULT_EPS_FAULT : 0u;
@@ -72,7 +74,9 @@ float app_engage_blend_factor(const app_engage_t *e, int64_t now_ns)
     if (!(e->p.blend_time_s > 0.0f)) {
         return 1.0f;
     }
-    const float alpha = (float)((double)(now_ns - e->active_since_ns) * 1e-9) / e->p.blend_time_s;
+    const int64_t active_ns = now_ns - e->active_since_ns;
+    const double active_s = (double)active_ns * 1e-9;
+    const float alpha = (float)active_s / e->p.blend_time_s;
     return alpha > 1.0f ? 1.0f : (alpha < 0.0f ? 0.0f : alpha);
 }
 

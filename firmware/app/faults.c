@@ -13,9 +13,9 @@ can_latctl_state_t app_faults_step(app_faults_t *fm, uint16_t bits, bool engage_
                                    int64_t now_ns)
 {
     const uint16_t blocking = (uint16_t)(bits & (uint16_t)~FAULT_ADVISORY_MASK);
-    if (blocking != 0) {
+    if (blocking != 0u) {
         fm->good_since_valid = false;
-        const bool only_waiting = (blocking & (uint16_t)~FAULT_WAITING_MASK) == 0;
+        const bool only_waiting = (blocking & (uint16_t)~FAULT_WAITING_MASK) == 0u;
         if (fm->state != CAN_STATE_INIT || !only_waiting) {
             fm->state = CAN_STATE_FAULT;
         }
@@ -48,6 +48,8 @@ const char *latctl_state_name(can_latctl_state_t state)
         return "ACTIVE";
     case CAN_STATE_FAULT:
         return "FAULT";
+    default:
+        break; /* a value outside the VAL_ table */
     }
     return "?";
 }

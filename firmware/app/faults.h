@@ -34,8 +34,8 @@
 
 /** Faults that mean "still waiting for the first data" while in INIT. */
 #define FAULT_WAITING_MASK                                                                     \
-    ((uint16_t)(FAULT_SPEED_TIMEOUT | FAULT_YAW_RATE_TIMEOUT | FAULT_POSE_TIMEOUT |            \
-                FAULT_NO_TRAJ | FAULT_INTEGRATION_TIMEOUT))
+    ((uint16_t)FAULT_SPEED_TIMEOUT | (uint16_t)FAULT_YAW_RATE_TIMEOUT |                        \
+     (uint16_t)FAULT_POSE_TIMEOUT | (uint16_t)FAULT_NO_TRAJ | (uint16_t)FAULT_INTEGRATION_TIMEOUT)
 
 /** Bits reported in FAULTS that do not by themselves stop steering. */
 #define FAULT_ADVISORY_MASK ((uint16_t)FAULT_TRAJ_INVALID)

@@ -7,7 +7,7 @@
 
 void app_inputs_init(app_inputs_t *in, int64_t timeout_ns)
 {
-    memset(in, 0, sizeof *in);
+    (void)memset(in, 0, sizeof *in);
     in->timeout_ns = timeout_ns;
 }
 
@@ -80,7 +80,7 @@ uint16_t app_inputs_timeout_faults(const app_inputs_t *in, int64_t now_ns)
         [INPUT_STREAM_ADAS] = FAULT_INTEGRATION_TIMEOUT,
     };
     uint16_t faults = 0;
-    for (unsigned s = 0; s < INPUT_N_STREAMS; s++) {
+    for (unsigned s = 0u; s < (unsigned)INPUT_N_STREAMS; s++) {
         if (!in->seen[s] || now_ns - in->last_ns[s] > in->timeout_ns) {
             faults |= bit[s];
         }

@@ -1,19 +1,18 @@
 /* output.c — STEERING_CMD (through the safety envelope), LATCTL_STATUS, LATCTL_ENGAGE_STATUS. */
 #include "output.h"
 
-#include <math.h>
 #include <string.h>
 
 #include "can_counter.h"
 
 void app_output_init(app_output_t *o)
 {
-    memset(o, 0, sizeof *o);
+    (void)memset(o, 0, sizeof *o);
 }
 
 static void frame_header(app_frame_t *f, uint32_t id)
 {
-    memset(f, 0, sizeof *f);
+    (void)memset(f, 0, sizeof *f);
     f->id = id;
     f->len = CAN_FRAME_DLC;
 }
@@ -49,8 +48,9 @@ app_output_sent_t app_output_build(app_output_t *o, const safety_limits_t *limit
             sent.refused = true;
             active = false;
         }
-    } else if (isfinite(cmd->hold_rad)) {
+    } else {
         int32_t hold = 0;
+        /* a hold angle the DBC cannot carry (NaN: none given) keeps the previous frame's */
         if (can_steer_angle_to_raw(cmd->hold_rad, &hold) == CAN_FRAME_OK) {
             raw = hold;
         }

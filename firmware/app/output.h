@@ -9,8 +9,9 @@
  *               angle and the latest speed: the frame carries exactly the value checked; a
  *               clamp sets ENVELOPE_CLAMP and counts in ENVELOPE_CLAMP_COUNT;
  *   ACTIVE = 0: the hold angle the caller gives (the measured road-wheel angle, so nothing
- *               steps when the EPS takes over or hands back), or — when it gives none (NaN) —
- *               the angle of the previous frame (0 rad before the first). Not to be applied.
+ *               steps when the EPS takes over or hands back), or — when it gives none (NaN) or
+ *               one the DBC cannot carry — the angle of the previous frame (0 rad before the
+ *               first). Not to be applied.
  * If the encoder refuses δ (non-finite or outside the DBC range: never with a vehicle file
  * whose max_steer fits the DBC, which start-up checks), the command goes out with ACTIVE = 0
  * and app_output_build reports it so the next cycle carries BAD_STATE.

@@ -3,14 +3,21 @@
  * does in frame mode, with the default vehicle and table and a straight trajectory along +x;
  * the car runs 0.5 m left of it at 10 m/s. The EPS is ideal unless told otherwise: its measured
  * angle is the last STEER_ANGLE sent with ACTIVE = 1, its state ACTIVE, no driver torque, and
- * ENGAGE = 1. A per-sample injection says what to do wrong.
- * Header-only, for test_cycle.c.
+ * ENGAGE = 1. A per-sample injection says what to do wrong. drive_cmocka_setup/teardown keep a
+ * drive_t in cmocka's state.
+ * Header-only, for test_cycle.c and test_engage.c.
  */
 #ifndef APP_TEST_DRIVE_H
 #define APP_TEST_DRIVE_H
 
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
+
+#include <cmocka.h>
 
 #include "cycle.h"
 #include "app_test_frames.h"
@@ -37,7 +44,11 @@ typedef struct {
     double torque_nm;        /* DRIVER_TORQUE */
     bool stuck;              /* the wheel stays where it is (measured angle frozen) */
     double y_m;              /* added to the car's lateral position */
+    double heading_rad;      /* the car's heading (the path runs along +x) */
 } drive_injection_t;
+
+/** Nothing wrong. */
+static const drive_injection_t DRIVE_GOOD = {0};
 
 typedef struct {
     vehicle_file_t vf;
@@ -88,6 +99,29 @@ static inline void drive_teardown(drive_t *d)
     free(d->table_bytes);
 }
 
+/** cmocka setup: a fresh drive_t in *state. */
+static inline int drive_cmocka_setup(void **state)
+{
+    drive_t *d = malloc(sizeof *d);
+    if (d == NULL || !drive_setup(d)) {
+        free(d);
+        return -1;
+    }
+    *state = d;
+    return 0;
+}
+
+static inline int drive_cmocka_teardown(void **state)
+{
+    drive_teardown(*state);
+    free(*state);
+    return 0;
+}
+
+/** A cmocka test of `fn` on a fresh drive. */
+#define DRIVE_TEST(fn)                                                                         \
+    cmocka_unit_test_setup_teardown(fn, drive_cmocka_setup, drive_cmocka_teardown)
+
 static inline void drive_frame(drive_t *d, test_frame_t f, int64_t t)
 {
     (void)app_frame_rx_handle(&d->cycle.rx, &d->cycle.inputs, f.id, f.data, f.len, t);
@@ -115,7 +149,7 @@ static inline drive_result_t drive_step(drive_t *d, const drive_injection_t *inj
     }
     if (!inj->drop_pose) {
         drive_frame(d, test_pose_xy(0.1 * (double)d->k, 0.5 + inj->y_m, c, inj->corrupt_xy), t);
-        drive_frame(d, test_pose_heading(0.0, c, false), t);
+        drive_frame(d, test_pose_heading(inj->heading_rad, c, false), t);
     }
     drive_result_t r;
     app_cycle_run(&d->cycle, t, inj->no_traj ? NULL : &d->traj, inj->loop_faults, &r.out);
@@ -126,6 +160,19 @@ static inline drive_result_t drive_step(drive_t *d, const drive_injection_t *inj
         d->wheel_rad = r.cmd.angle_rad;
     }
     d->k++;
+    return r;
+}
+
+/** Good samples until ACTIVE has lasted `n` cycles (within 600); returns the last result. */
+static inline drive_result_t drive_engage(drive_t *d, int n)
+{
+    drive_result_t r;
+    int active = 0;
+    for (int k = 0; k < 600 && active < n; k++) {
+        r = drive_step(d, &DRIVE_GOOD);
+        active = r.cmd.active ? active + 1 : 0;
+    }
+    assert_int_equal(active, n);
     return r;
 }
 

@@ -106,6 +106,62 @@ static void test_restart_starts_again_from_the_measured_angle(void **state)
     assert_float_equal(m.residual_rad, 0.0f, 1e-6f);
 }
 
+static void test_steering_without_a_measured_angle_starts_the_model_from_the_command(void **state)
+{
+    (void)state;
+    app_actuator_monitor_t m;
+    assert_true(app_actuator_monitor_init(&m, 0.03f, 0.1f, 0.01f, 0.05f, 0.3f));
+    assert_false(app_actuator_monitor_check(&m, true, 0.3f, 0)); /* a wheel angle, then a restart */
+    app_actuator_monitor_restart(&m);
+    assert_false(app_actuator_monitor_check(&m, false, 0.0f, T_NS)); /* no status this cycle */
+    app_actuator_monitor_follow(&m, 0.1f);
+    /* the model was at rest at 0.1 rad (its gains sum to 1): a wheel there has no residual, one
+     * 0.02 rad off shows exactly that (not the 0.3 rad seen before the restart) */
+    assert_false(app_actuator_monitor_check(&m, true, 0.1f, 2 * T_NS));
+    assert_float_equal(m.residual_rad, 0.0f, 1e-6f);
+    app_actuator_monitor_follow(&m, 0.1f);
+    assert_false(app_actuator_monitor_check(&m, true, 0.12f, 3 * T_NS));
+    assert_float_equal(m.residual_rad, 0.02f, 1e-6f);
+}
+
+static void test_a_new_run_fills_the_whole_history_with_its_first_angle(void **state)
+{
+    (void)state;
+    /* 15 ms: one whole period and a fraction, so the very next step reads u[k-1] and u[k-2]
+     * (hist[0], hist[1]); a model whose history all holds 0.3 rad stays at 0.3 rad */
+    app_actuator_monitor_t m;
+    assert_true(app_actuator_monitor_init(&m, 0.015f, 0.1f, 0.01f, 0.05f, 0.3f));
+    assert_int_equal(m.model.m, 1);
+    assert_false(app_actuator_monitor_check(&m, true, -0.2f, 0)); /* an earlier anchor */
+    app_actuator_monitor_restart(&m);
+    assert_float_equal(m.residual_rad, 0.0f, 0.0f); /* not steering: nothing judged */
+    assert_false(app_actuator_monitor_check(&m, true, 0.3f, T_NS));
+    assert_float_equal(m.residual_rad, 0.0f, 0.0f);
+    app_actuator_monitor_follow(&m, 0.3f);
+    assert_false(app_actuator_monitor_check(&m, true, 0.3f, 2 * T_NS));
+    assert_float_equal(m.residual_rad, 0.0f, 1e-6f);
+    /* the same when steering starts from the command (no measured angle since the restart) */
+    app_actuator_monitor_restart(&m);
+    app_actuator_monitor_follow(&m, -0.1f);
+    assert_false(app_actuator_monitor_check(&m, false, 0.0f, 3 * T_NS)); /* a late frame */
+    assert_float_equal(m.residual_rad, 0.0f, 0.0f);
+    assert_false(app_actuator_monitor_check(&m, true, -0.1f, 4 * T_NS));
+    assert_float_equal(m.residual_rad, 0.0f, 1e-6f);
+}
+
+static void test_a_residual_of_exactly_the_tolerance_is_no_mismatch(void **state)
+{
+    (void)state;
+    app_actuator_monitor_t m;
+    assert_true(app_actuator_monitor_init(&m, 0.0f, 0.1f, 0.01f, 0.05f, 0.3f));
+    assert_false(app_actuator_monitor_check(&m, true, 0.0f, 0));
+    for (int k = 1; k < 100; k++) { /* the model rests at 0; the wheel sits at the tolerance */
+        app_actuator_monitor_follow(&m, 0.0f);
+        assert_false(app_actuator_monitor_check(&m, true, 0.05f, k * T_NS));
+        assert_float_equal(m.residual_rad, 0.05f, 0.0f);
+    }
+}
+
 static void test_bad_figures_are_refused(void **state)
 {
     (void)state;
@@ -116,9 +172,34 @@ static void test_bad_figures_are_refused(void **state)
     assert_false(app_actuator_monitor_init(&m, 0.03f, 0.1f, 0.0f, 0.05f, 0.3f));
     assert_false(app_actuator_monitor_init(&m, 0.03f, 0.1f, 0.01f, NAN, 0.3f));
     assert_false(app_actuator_monitor_init(&m, 0.03f, 0.1f, 0.01f, 0.05f, 0.0f));
-    /* a delay beyond 16 periods is modelled as 16 (here 0.16 s at 5 ms) */
+    /* every figure non-finite in turn (NaN fails every comparison, ±inf only the finiteness) */
+    static const float bad[] = {NAN, INFINITY, -INFINITY};
+    for (size_t i = 0; i < 3; i++) {
+        assert_false(app_actuator_monitor_init(&m, bad[i], 0.1f, 0.01f, 0.05f, 0.3f));
+        assert_false(app_actuator_monitor_init(&m, 0.03f, bad[i], 0.01f, 0.05f, 0.3f));
+        assert_false(app_actuator_monitor_init(&m, 0.03f, 0.1f, bad[i], 0.05f, 0.3f));
+        assert_false(app_actuator_monitor_init(&m, 0.03f, 0.1f, 0.01f, bad[i], 0.3f));
+        assert_false(app_actuator_monitor_init(&m, 0.03f, 0.1f, 0.01f, 0.05f, bad[i]));
+    }
+    /* the bounds themselves are figures the monitor takes */
+    assert_true(app_actuator_monitor_init(&m, 0.0f, 0.1f, 0.01f, 0.05f, 0.3f));
+    assert_true(app_actuator_monitor_init(&m, 0.16f, 0.1f, 0.01f, 0.05f, 0.3f));
+    assert_false(app_actuator_monitor_init(&m, 0.03f, 0.1f, 0.01f, 0.0f, 0.3f));
+    /* a refused monitor is left zeroed, as the header says */
+    static const app_actuator_monitor_t zero;
+    assert_false(app_actuator_monitor_init(&m, 0.03f, -0.1f, 0.01f, 0.05f, 0.3f));
+    assert_memory_equal(&m, &zero, sizeof m);
+    /* a delay beyond 16 periods is modelled as 16 whole periods (here 0.16 s at 5 ms): no
+     * fractional part, so g1 = 0 and g0 = 1 − e^(−T/τ) */
     assert_true(app_actuator_monitor_init(&m, 0.16f, 0.1f, 0.005f, 0.05f, 0.3f));
     assert_int_equal(m.model.m, LAT_MAX_DELAY_STATES);
+    assert_float_equal(m.model.g1, 0.0f, 0.0f);
+    assert_true(fabs((double)m.model.g0 - (1.0 - exp(-0.005 / 0.1))) < 1e-7);
+    assert_true(fabs((double)m.model.phi - exp(-0.005 / 0.1)) < 1e-7);
+    /* 16.4 periods (82 ms at 5 ms) is beyond 16 too: its fraction is dropped, not modelled */
+    assert_true(app_actuator_monitor_init(&m, 0.082f, 0.1f, 0.005f, 0.05f, 0.3f));
+    assert_int_equal(m.model.m, LAT_MAX_DELAY_STATES);
+    assert_float_equal(m.model.g1, 0.0f, 0.0f);
 }
 
 int main(void)
@@ -128,6 +209,9 @@ int main(void)
         cmocka_unit_test(test_a_stuck_wheel_is_a_fault_after_the_mismatch_time),
         cmocka_unit_test(test_a_short_mismatch_or_a_missing_frame_is_no_fault),
         cmocka_unit_test(test_restart_starts_again_from_the_measured_angle),
+        cmocka_unit_test(test_steering_without_a_measured_angle_starts_the_model_from_the_command),
+        cmocka_unit_test(test_a_new_run_fills_the_whole_history_with_its_first_angle),
+        cmocka_unit_test(test_a_residual_of_exactly_the_tolerance_is_no_mismatch),
         cmocka_unit_test(test_bad_figures_are_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -3,10 +3,14 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
+#include <string.h>
 
 #include <cmocka.h>
 
+#include "app_test_dbc.h"
 #include "faults.h"
+#include "latctl.h"
 
 #define MS 1000000ll
 #define HOLD (500 * MS)
@@ -116,17 +120,76 @@ static void test_zero_hold_engages_on_the_first_good_cycle(void **state)
     assert_int_equal(app_faults_step(&fm, 0, true, 0), CAN_STATE_ACTIVE);
 }
 
-static void test_state_names(void **state)
+static void test_a_negative_hold_is_no_hold(void **state)
 {
     (void)state;
-    assert_string_equal(latctl_state_name(CAN_STATE_INIT), "INIT");
-    assert_string_equal(latctl_state_name(CAN_STATE_READY), "READY");
-    assert_string_equal(latctl_state_name(CAN_STATE_ACTIVE), "ACTIVE");
-    assert_string_equal(latctl_state_name(CAN_STATE_FAULT), "FAULT");
+    app_faults_t fm;
+    app_faults_init(&fm, -5 * MS);
+    assert_int_equal(fm.hold_ns, 0);
+    assert_int_equal(app_faults_step(&fm, 0, true, 0), CAN_STATE_ACTIVE);
+}
+
+static void test_state_names_are_the_dbc_s(void **state)
+{
+    (void)state;
+    test_dbc_table_t t;
+    assert_true(test_dbc_table(LATCTL_LATCTL_STATUS_FRAME_ID, "STATE", &t));
+    assert_int_equal(t.n, 4);
+    for (size_t i = 0; i < t.n; i++) {
+        assert_string_equal(latctl_state_name((can_latctl_state_t)t.value[i]), t.name[i]);
+    }
+    assert_string_equal(latctl_state_name((can_latctl_state_t)t.n), "?"); /* not in VAL_ */
+}
+
+static void test_fault_names_are_the_dbc_s(void **state)
+{
+    (void)state;
+    test_dbc_table_t t;
+    assert_true(test_dbc_table(LATCTL_LATCTL_STATUS_FRAME_ID, "FAULTS", &t));
+    assert_int_equal(t.n, FAULT_N_BITS);
+    char buf[128];
+    for (size_t i = 0; i < t.n; i++) {
+        unsigned bit = 0;
+        while (bit < 32u && t.value[i] != 1ul << bit) {
+            bit++;
+        }
+        assert_true(bit < FAULT_N_BITS); /* every FAULTS value is one bit */
+        assert_string_equal(app_fault_bit_name(bit), t.name[i]);
+        assert_string_equal(app_fault_bits_format((uint16_t)t.value[i], buf, sizeof buf),
+                            t.name[i]);
+    }
+    assert_string_equal(app_fault_bit_name(FAULT_N_BITS), "?");
+}
+
+static void test_fault_text_joins_the_names_and_truncates_to_the_buffer(void **state)
+{
+    (void)state;
     char buf[128];
     assert_string_equal(app_fault_bits_format(0, buf, sizeof buf), "none");
-    assert_string_equal(app_fault_bits_format(FAULT_TABLE_INVALID | FAULT_TX_ERROR, buf,
-                                              sizeof buf), "TABLE_INVALID|TX_ERROR");
+    /* the lowest and the highest bit and one between, in bit order */
+    const uint16_t mask = FAULT_TABLE_INVALID | FAULT_TX_ERROR | FAULT_INTEGRATION_TIMEOUT;
+    char full[128];
+    (void)snprintf(full, sizeof full, "%s|%s|%s", app_fault_bit_name(0), app_fault_bit_name(13),
+                   app_fault_bit_name(15));
+    assert_string_equal(app_fault_bits_format(mask, buf, sizeof buf), full);
+    assert_string_equal(full, "TABLE_INVALID|TX_ERROR|INTEGRATION_TIMEOUT");
+    /* every shorter buffer holds the first len - 1 characters, NUL-terminated, no more */
+    for (size_t len = 1; len <= strlen(full) + 1; len++) {
+        char small[128];
+        memset(small, 'x', sizeof small);
+        assert_ptr_equal(app_fault_bits_format(mask, small, len), small);
+        assert_int_equal(strlen(small), len - 1);
+        assert_memory_equal(small, full, len - 1);
+        assert_int_equal(small[len], 'x'); /* nothing written beyond the buffer */
+        memset(small, 'x', sizeof small);
+        (void)app_fault_bits_format(0, small, len);
+        assert_int_equal(strncmp(small, "none", len - 1), 0);
+        assert_int_equal(strlen(small), len - 1 < 4 ? len - 1 : 4);
+    }
+    /* no room at all: nothing is written */
+    memset(buf, 'x', sizeof buf);
+    assert_ptr_equal(app_fault_bits_format(mask, buf, 0), buf);
+    assert_int_equal(buf[0], 'x');
 }
 
 int main(void)
@@ -140,7 +203,10 @@ int main(void)
         cmocka_unit_test(test_below_engage_speed_is_ready_not_fault),
         cmocka_unit_test(test_advisory_traj_invalid_alone_does_not_block),
         cmocka_unit_test(test_zero_hold_engages_on_the_first_good_cycle),
-        cmocka_unit_test(test_state_names),
+        cmocka_unit_test(test_a_negative_hold_is_no_hold),
+        cmocka_unit_test(test_state_names_are_the_dbc_s),
+        cmocka_unit_test(test_fault_names_are_the_dbc_s),
+        cmocka_unit_test(test_fault_text_joins_the_names_and_truncates_to_the_buffer),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -120,6 +120,89 @@ static void test_a_timed_out_stream_restarts_its_counter(void **state)
     assert_int_equal(f->rx.counter[CAN_INPUT_VEHICLE_SPEED].errors_total, 0);
 }
 
+static void test_a_frame_of_another_id_is_ignored(void **state)
+{
+    fixture_t *f = *state;
+    static const uint32_t ids[] = {LATCTL_STEERING_CMD_FRAME_ID, 0x0u, 0x7FFu};
+    for (size_t i = 0; i < 3; i++) {
+        test_frame_t other = test_pose_heading(0.5, 0, false);
+        other.id = ids[i]; /* an output of ours, or no ID of the DBC: nothing to judge */
+        assert_false(feed(f, other, 0));
+    }
+    assert_int_equal(app_frame_rx_take_faults(&f->rx, 0), 0);
+    assert_int_equal(f->rx.frames_ok, 0);
+    assert_int_equal(f->rx.frames_rejected, 0);
+    assert_string_equal(f->rx.last_problem, "");
+    assert_int_equal(f->in.unpaired_halves, 0);
+}
+
+/** A valid frame of input `kind` with COUNTER c. */
+static test_frame_t frame_of(can_input_kind_t kind, uint8_t c)
+{
+    switch (kind) {
+    case CAN_INPUT_VEHICLE_SPEED:
+        return test_vehicle_speed(5.0, 0.0, c, false);
+    case CAN_INPUT_YAW_RATE:
+        return test_yaw_rate(0.0, c, false);
+    case CAN_INPUT_POSE_XY:
+        return test_pose_xy(1.0, 2.0, c, false);
+    case CAN_INPUT_POSE_HEADING:
+        return test_pose_heading(0.0, c, false);
+    case CAN_INPUT_STEERING_STATUS:
+        return test_steering_status(0.0, 0.0, 2u, c, false);
+    case CAN_INPUT_ADAS_REQUEST:
+    case CAN_INPUT_KINDS:
+        break;
+    }
+    return test_adas_request(true, c, false);
+}
+
+static void test_only_a_stream_s_own_timeout_restarts_its_counter(void **state)
+{
+    fixture_t *f = *state;
+    /* the timeout bit of each input's stream (both pose halves are the pose, both integration
+     * inputs the INTEGRATION_TIMEOUT) */
+    static const uint16_t own[CAN_INPUT_KINDS] = {
+        FAULT_SPEED_TIMEOUT, FAULT_YAW_RATE_TIMEOUT, FAULT_POSE_TIMEOUT, FAULT_POSE_TIMEOUT,
+        FAULT_INTEGRATION_TIMEOUT, FAULT_INTEGRATION_TIMEOUT};
+    static const uint16_t all = FAULT_SPEED_TIMEOUT | FAULT_YAW_RATE_TIMEOUT |
+                                FAULT_POSE_TIMEOUT | FAULT_INTEGRATION_TIMEOUT;
+    for (unsigned k = 0; k < CAN_INPUT_KINDS; k++) {
+        const can_input_kind_t kind = (can_input_kind_t)k;
+        app_frame_rx_init(&f->rx);
+        (void)feed(f, frame_of(kind, 0), 0);
+        /* every other stream timed out: this one's counter still expects 1, so 9 is a skip */
+        (void)app_frame_rx_take_faults(&f->rx, (uint16_t)(all & ~own[k]));
+        (void)feed(f, frame_of(kind, 9), T);
+        assert_int_equal(f->rx.counter[k].errors_total, 1);
+        /* its own timeout: the frame ending the gap starts the counter again */
+        (void)app_frame_rx_take_faults(&f->rx, own[k]);
+        (void)feed(f, frame_of(kind, 3), 2 * T);
+        assert_int_equal(f->rx.counter[k].errors_total, 1);
+    }
+}
+
+static void test_a_faulted_counter_stays_faulted_across_a_timeout(void **state)
+{
+    fixture_t *f = *state;
+    uint8_t c = 0;
+    (void)feed(f, test_yaw_rate(0.0, c, false), 0);
+    for (int i = 1; i <= 5; i++) {
+        c = (uint8_t)((c + 2) % 16);
+        (void)feed(f, test_yaw_rate(0.0, c, false), i * T);
+    }
+    assert_int_equal(app_frame_rx_take_faults(&f->rx, 0), FAULT_COUNTER_ERROR);
+    /* the stream goes quiet and times out: still COUNTER_ERROR, the score is not forgotten */
+    assert_int_equal(app_frame_rx_take_faults(&f->rx, FAULT_YAW_RATE_TIMEOUT), FAULT_COUNTER_ERROR);
+    /* it comes back with any counter (FIRST), then five in sequence clear it */
+    c = 11;
+    for (int i = 0; i < 6; i++) {
+        (void)feed(f, test_yaw_rate(0.0, c, false), (20 + i) * T);
+        c = (uint8_t)((c + 1) % 16);
+        assert_int_equal(app_frame_rx_take_faults(&f->rx, 0), i < 5 ? FAULT_COUNTER_ERROR : 0);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -129,6 +212,9 @@ int main(void)
         cmocka_unit_test_setup(test_five_counter_errors_fault_until_clean_again, setup),
         cmocka_unit_test_setup(test_repeated_counter_discards_the_data, setup),
         cmocka_unit_test_setup(test_a_timed_out_stream_restarts_its_counter, setup),
+        cmocka_unit_test_setup(test_a_frame_of_another_id_is_ignored, setup),
+        cmocka_unit_test_setup(test_only_a_stream_s_own_timeout_restarts_its_counter, setup),
+        cmocka_unit_test_setup(test_a_faulted_counter_stays_faulted_across_a_timeout, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
