@@ -221,6 +221,27 @@ def test_refuses_each_parameter_outside_its_range(lsb, name):
             p[name] = bad
             proc = run_limits(p, lsb)
         assert proc.returncode == 2 and "refused" in proc.stdout, (name, bad)
+        assert proc.stdout.split() == ["refused"] + ["0"] * 8  # and the limits zeroed
+
+
+GENTLE = dict(SEDAN, max_lat_accel=0.05, max_lat_jerk=0.05)
+
+
+def test_a_gentle_car_is_bounded_at_creeping_speed(lsb):
+    """With small lateral limits the acceleration and jerk bounds bind even below 1 m/s (only
+    v = 0 is "standing", g = +inf): the oracle on speeds in (0, 2] m/s."""
+    rng = np.random.default_rng(5)
+    n = 3000
+    v = rng.uniform(1e-3, 2.0, n).astype(np.float32).astype(float)
+    raw = rng.integers(-6000, 6001, n)
+    prev = np.clip(raw + rng.integers(-60, 61, n), -6000, 6000)
+    got = run_cli(GENTLE, lsb, np.stack([v, raw, prev], axis=1))
+    n_jerk = 0
+    for (vv, r, q), (out, flag) in zip(zip(v, raw, prev), got):
+        assert out in oracle_outputs(GENTLE, lsb, vv, int(r), int(q)), (vv, r, q, out)
+        _, rate, jerk = oracle_bounds(GENTLE, lsb, vv)
+        n_jerk += jerk < rate
+    assert n_jerk > n // 4  # the jerk bound was the tighter one for many of them
 
 
 def understeer_gradient(p: dict) -> float:

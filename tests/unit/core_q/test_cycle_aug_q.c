@@ -8,6 +8,7 @@
 #include "lat_cycle.h"
 #include "latq_actuator.h"
 #include "latq_cycle.h"
+#include "latq_fixed.h"
 #include "latq_output.h"
 #include "latq_target.h"
 #include "latq_traj.h"
@@ -237,12 +238,84 @@ static void lecture_limit_clamps_angle_then_rate_both_ways(void **state)
     }
 }
 
+/* exactly at a limit is inside it: the value passes and no flag is set */
+static void a_command_exactly_at_a_limit_is_not_limited(void **state)
+{
+    (void)state;
+    const int32_t max_steer = q_of(0.5, 24), rate = q_of(0.8, 24), dt = q_of(0.01, 24);
+    uint32_t flags = 0, sat = 0;
+    /* the lecture law: |δ| = max_steer, then δ − last = ± the step */
+    assert_int_equal(latq_output_limit_q24(max_steer, max_steer, max_steer, rate, dt, &flags, &sat),
+                     max_steer);
+    assert_int_equal(latq_output_limit_q24(-max_steer, -max_steer, max_steer, rate, dt, &flags,
+                                           &sat), -max_steer);
+    assert_int_equal(flags, 0);
+    const int32_t step24 = latq_mul(rate, dt, LATQ_RATE_FRAC + LATQ_TIME_FRAC - LATQ_DELTA_FRAC, &sat);
+    assert_int_equal(latq_output_limit_q24(step24, 0, max_steer, rate, dt, &flags, &sat), step24);
+    assert_int_equal(latq_output_limit_q24(-step24, 0, max_steer, rate, dt, &flags, &sat), -step24);
+    assert_int_equal(flags, 0);
+    /* the increment law: Δu = ± the step, then u = ± max_steer */
+    const int32_t step28 = latq_mul(rate, dt, LATQ_RATE_FRAC + LATQ_TIME_FRAC - LATQ_ANGLE_FRAC, &sat);
+    assert_int_equal(latq_output_limit_increment_q28(step28, 0, max_steer, rate, dt, &flags, &sat),
+                     step28);
+    assert_int_equal(latq_output_limit_increment_q28(-step28, 0, max_steer, rate, dt, &flags, &sat),
+                     -step28);
+    const int32_t max28 = max_steer * 16;
+    assert_int_equal(latq_output_limit_increment_q28(step28, max28 - step28, max_steer, rate, dt,
+                                                     &flags, &sat), max28);
+    assert_int_equal(latq_output_limit_increment_q28(-step28, step28 - max28, max_steer, rate, dt,
+                                                     &flags, &sat), -max28);
+    assert_int_equal(flags, 0);
+    assert_int_equal(sat, 0);
+}
+
+/* the lecture law's command −K·e + δ_ff against its equation in double */
+static void lecture_command_matches_the_law(void **state)
+{
+    (void)state;
+    test_rng_t rng = { 34 };
+    for (int n = 0; n < 20000; n++) {
+        int32_t k[LAT_N_STATES];
+        double kd[LAT_N_STATES];
+        for (unsigned i = 0; i < LAT_N_STATES; i++) {
+            k[i] = q_of(test_rng_uniform(&rng, -3.0, 3.0), LATQ_GAIN_FRAC);
+            kd[i] = q_to_double(k[i], LATQ_GAIN_FRAC);
+        }
+        const latq_errors_t e = { .e_d_q16 = q_of(test_rng_uniform(&rng, -2, 2), 16),
+                                  .e_d_dot_q20 = q_of(test_rng_uniform(&rng, -2, 2), 20),
+                                  .e_phi_q29 = q_of(test_rng_uniform(&rng, -0.3, 0.3), 29),
+                                  .e_phi_dot_q24 = q_of(test_rng_uniform(&rng, -0.5, 0.5), 24) };
+        const int32_t ff = q_of(test_rng_uniform(&rng, -0.3, 0.3), LATQ_DELTA_FRAC);
+        const double want = q_to_double(ff, 24) -
+                            (kd[0] * q_to_double(e.e_d_q16, 16) +
+                             kd[1] * q_to_double(e.e_d_dot_q20, 20) +
+                             kd[2] * q_to_double(e.e_phi_q29, 29) +
+                             kd[3] * q_to_double(e.e_phi_dot_q24, 24));
+        uint32_t sat = 0;
+        const int32_t got = latq_output_command_q24(k, &e, ff, &sat);
+        assert_int_equal(sat, 0);
+        assert_near(q_to_double(got, 24), want, ldexp(1.0, -24)); /* the final rounding */
+    }
+}
+
 static void preview_walks_the_path_length(void **state)
 {
     aug_fixture_t *f = *state;
     for (uint32_t from = 0; from < N_PTS; from += 37) {
+        /* metres, one lsb, and exactly the s of the points ahead (a point exactly at the
+         * distance is the one previewed) */
+        int32_t ds[60];
+        unsigned nd = 0;
         for (double dist = -1.0; dist < 30.0; dist += 0.7) {
-            const int32_t d = q_of(dist, 16);
+            ds[nd++] = q_of(dist, 16);
+        }
+        ds[nd++] = 0;
+        ds[nd++] = 1;
+        for (uint32_t a = 1; a <= 3 && from + a < N_PTS; a++) {
+            ds[nd++] = (int32_t)(f->qpts[from + a].s_q16 - f->qpts[from].s_q16);
+        }
+        for (unsigned n = 0; n < nd; n++) {
+            const int32_t d = ds[n];
             /* oracle: the first point at least d along s from `from`, or the last */
             uint32_t want = from;
             if (d > 0) {
@@ -315,6 +388,8 @@ int run_cycle_aug_q_tests(void)
         cmocka_unit_test(increment_matches_the_law),
         cmocka_unit_test(increment_limits_rate_then_angle),
         cmocka_unit_test(lecture_limit_clamps_angle_then_rate_both_ways),
+        cmocka_unit_test(a_command_exactly_at_a_limit_is_not_limited),
+        cmocka_unit_test(lecture_command_matches_the_law),
         cmocka_unit_test_setup(preview_walks_the_path_length, setup_aug),
         cmocka_unit_test(actuator_model_predicts_and_pushes),
         cmocka_unit_test(hold_clamps_an_angle_the_q28_history_cannot_hold),

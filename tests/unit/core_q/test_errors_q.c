@@ -65,6 +65,17 @@ static void the_guard_is_the_float_cores(void **state)
 {
     (void)state;
     assert_true(LATQ_ERRORS_MIN_DENOM_Q30 == llround(ldexp(LAT_ERRORS_MIN_DENOM, LATQ_UNIT_FRAC)));
+    /* 1 − κ·e_d exactly at the guard is not guarded: κ_q28 · e_d_q16 / 2^14 = 2^30 − guard with
+     * e_d = 0.25 m (2^14 in Q16, θ = 0: e_d is dy) and κ_q28 = 2^30 − guard */
+    const int32_t kappa = LATQ_ONE_Q30 - LATQ_ERRORS_MIN_DENOM_Q30;
+    const latq_traj_point_t ref = { 0, 0, 0, kappa, 0 };
+    latq_errors_t e;
+    uint32_t sat = 0;
+    latq_errors_compute(&ref, 0, 16384, 0, 1 << 20, 0, 0, LAT_THETA_REF_APOLLO, &e, &sat);
+    assert_int_equal(e.e_d_q16, 16384);
+    assert_int_equal(e.flags, 0);
+    latq_errors_compute(&ref, 0, 16385, 0, 1 << 20, 0, 0, LAT_THETA_REF_APOLLO, &e, &sat);
+    assert_int_equal(e.flags, LAT_FLAG_CURV_GUARD); /* one lsb further: guarded */
 }
 
 int run_errors_q_tests(void)

@@ -21,6 +21,12 @@ static void sat32_clamps_and_counts(void **state)
     assert_int_equal(latq_add64(INT64_MAX, 1, &sat), INT64_MAX);
     assert_int_equal(latq_add64(-INT64_MAX, -2, &sat), -INT64_MAX);
     assert_int_equal(sat, 6);
+    assert_int_equal(latq_add64(1, INT64_MAX, &sat), INT64_MAX); /* the smallest positive a */
+    assert_int_equal(sat, 7);
+    /* the limits themselves fit: no saturation counted */
+    assert_int_equal(latq_sat32(INT32_MAX, &sat), INT32_MAX);
+    assert_int_equal(latq_sat32(INT32_MIN, &sat), INT32_MIN);
+    assert_int_equal(sat, 7);
 }
 
 static void mul_rounds_to_nearest(void **state)
@@ -115,7 +121,12 @@ static void from_f32_edges(void **state)
     (void)state;
     int64_t v;
     int32_t w;
+    v = 77;
     assert_false(latq_from_f32(NAN, 10, &v));
+    assert_true(v == 0); /* refused: *out = 0 */
+    v = 77;
+    assert_false(latq_from_f32(0x1p40f, 30, &v)); /* beyond 2^62 */
+    assert_true(v == 0);
     assert_false(latq_from_f32(INFINITY, 0, &v));
     assert_false(latq_from_f32(-INFINITY, 0, &v));
     assert_true(latq_from_f32(FLT_TRUE_MIN, 62, &v) && v == 0); /* subnormal, far below lsb */
@@ -153,6 +164,27 @@ static void bam_from_rad_wraps_exactly(void **state)
     assert_int_equal(latq_bam_from_rad_q29(0), 0);
 }
 
+__extension__ typedef __int128 i128_t; /* GCC/Clang on x86-64: the exact oracle's width */
+__extension__ typedef unsigned __int128 u128_t;
+
+/* the conversion's arithmetic exactly as latq_fixed.h states it: round(rad_q29 · K / 2^30)
+ * mod 2^32 with K = round(4/π · 2^30) (checked against 4/π here), in 128-bit integers */
+static void bam_from_rad_is_the_rounded_product(void **state)
+{
+    (void)state;
+    const int64_t k = 1367130551;
+    assert_true(fabs((double)k - 4.0 / M_PI * 1073741824.0) <= 0.5);
+    test_rng_t rng = { 10 };
+    for (int i = 0; i < 100000; i++) {
+        const int64_t rad_q29 = (int64_t)ldexp(test_rng_uniform(&rng, -1.0, 1.0),
+                                               (int)test_rng_uniform(&rng, 0.0, 62.0));
+        const i128_t p = (i128_t)rad_q29 * k + ((i128_t)1 << 29);
+        const i128_t q = p >= 0 ? p >> 30 : -((-p + ((i128_t)1 << 30) - 1) >> 30); /* floor */
+        const uint32_t want = (uint32_t)(u128_t)q;
+        assert_int_equal(latq_bam_from_rad_q29(rad_q29), want);
+    }
+}
+
 /* the written-out constants of latq_types.h are 1.0 in their formats */
 static void unit_constants_are_powers_of_their_fracs(void **state)
 {
@@ -186,6 +218,7 @@ int run_fixed_tests(void)
         cmocka_unit_test(from_f32_edges),
         cmocka_unit_test(bam_from_rad_wraps_exactly),
         cmocka_unit_test(unit_constants_are_powers_of_their_fracs),
+        cmocka_unit_test(bam_from_rad_is_the_rounded_product),
         cmocka_unit_test(bam_to_rad_is_signed_half_open),
     };
     return cmocka_run_group_tests_name("fixed", tests, NULL, NULL);

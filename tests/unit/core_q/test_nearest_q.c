@@ -75,9 +75,45 @@ static void window_rules_on_short_and_changed_trajectories(void **state)
     r = latq_nearest_find(&t, &stale, x, y);
     assert_true(r.full_search);
     assert_int_equal(r.index, SHORT - 1);
+    /* a match on the last point itself is a valid window too */
+    const latq_ctx_t at_end = { .match_index = SHORT - 1, .traj_id = 9, .have_match = true };
+    r = latq_nearest_find(&t, &at_end, x, y);
+    assert_int_equal(r.index, SHORT - 1);
+    assert_false(r.full_search);
     const latq_ctx_t none = { .match_index = 0, .traj_id = 9, .have_match = false };
     r = latq_nearest_find(&t, &none, x, y);
     assert_true(r.full_search);
+}
+
+/* a window that starts at point 0 but ends before the last point is not the whole path: a
+ * minimum on its far edge is not trusted (the car jumped ahead), the full search finds it */
+static void a_window_at_the_start_is_not_the_whole_path(void **state)
+{
+    (void)state;
+    static lat_traj_point_t fpts[N];
+    static latq_traj_point_t qpts[N];
+    const test_path_t line = { TEST_PATH_STRAIGHT, 0 };
+    test_path_points(&line, 0.0, 1.0, N, 0.0, NULL, fpts);
+    const lat_traj_t ft = { fpts, N, 0, 0, 5 };
+    latq_traj_t t;
+    assert_int_equal(latq_traj_init(&ft, qpts, N, &t, NULL), LATQ_TRAJ_OK);
+    const test_path_sample_t p = test_path_at(&line, 300.0);
+    const int32_t x = (int32_t)lround(ldexp(p.x, 16)), y = (int32_t)lround(ldexp(p.y, 16));
+    const latq_ctx_t early = { .match_index = 10, .traj_id = 5, .have_match = true };
+    const latq_nearest_t r = latq_nearest_find(&t, &early, x, y);
+    assert_int_equal(r.index, 300);
+    assert_true(r.full_search);
+}
+
+/* two points at the same distance: the lower index wins (lat_nearest.h) */
+static void a_tie_keeps_the_lowest_index(void **state)
+{
+    (void)state;
+    const latq_traj_point_t pts[3] = { { -65536, 0, 0, 0, 0 }, { 65536, 0, 0, 0, 0 },
+                                       { 3 * 65536, 0, 0, 0, 0 } };
+    const latq_nearest_t r = latq_nearest_in_range(pts, 0, 2, 0, 65536);
+    assert_int_equal(r.index, 0);
+    assert_true(r.dist2_q32 == (uint64_t)2 * 65536 * 65536);
 }
 
 static void traj_init_refuses_bad_points(void **state)
@@ -108,6 +144,8 @@ int run_nearest_q_tests(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(windowed_equals_brute_force_along_a_drive),
         cmocka_unit_test(window_rules_on_short_and_changed_trajectories),
+        cmocka_unit_test(a_window_at_the_start_is_not_the_whole_path),
+        cmocka_unit_test(a_tie_keeps_the_lowest_index),
         cmocka_unit_test(traj_init_refuses_bad_points),
     };
     return cmocka_run_group_tests_name("nearest_q", tests, NULL, NULL);
