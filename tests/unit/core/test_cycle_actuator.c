@@ -309,6 +309,30 @@ static void table_beyond_the_ctx_arrays_is_refused(void **state)
     assert_int_equal(out.n_gains, LAT_X_HIST + LAT_MAX_DELAY_STATES);
 }
 
+/* The augmented law clamps e_d, so an infinite e_d alone would give a finite command: the
+ * cycle still refuses it. A trajectory beyond the float range of the errors (points at
+ * ±3e38 m, heading π/4) makes e_d = +inf with every other error finite (κ·e_d = inf puts the
+ * curvature guard on, so φ̇_e stays finite). */
+static void infinite_lateral_error_holds_despite_the_clamp(void **state)
+{
+    fixture_t *f = *state;
+    lat_traj_point_t far[2] = { { 3e38f, -3e38f, (float)(M_PI / 4), 0.01f },
+                                { 3e38f, -3e38f, (float)(M_PI / 4), 0.01f } };
+    const lat_traj_t traj = { far, 2, 0, 0, 77 };
+    f->veh.theta_ref = LAT_THETA_REF_APOLLO;
+    lat_cycle_hold(&f->ctx, 0.04f);
+    const lat_state_t st = { 0, 0, 0.5f, 15.0f, 0.0f, 0.0f };
+    lat_result_t out;
+    const uint32_t flags = lat_cycle_run(&f->ctx, &f->veh, &f->table, &traj, &st, 0.01f, &out);
+    assert_true(isinf(out.e[LAT_E_D]));
+    for (unsigned i = 1; i < LAT_N_STATES; i++) {
+        assert_true(isfinite(out.e[i]));
+    }
+    assert_true(isfinite(out.delta_unlimited_rad));
+    assert_true((flags & LAT_FLAG_BAD_INPUT) != 0);
+    assert_near(out.delta_rad, 0.04f, 0.0);
+}
+
 /* A later stage sent less than the core asked: lat_cycle_take_sent makes that the history's
  * newest command and, with a delay under one period (the model reads this cycle's command),
  * the prediction what the model gives for it. */
@@ -357,6 +381,7 @@ int run_cycle_actuator_tests(void)
         cmocka_unit_test_setup(take_sent_rewrites_history_and_prediction, setup),
         cmocka_unit_test_setup(blend_outside_the_unit_interval_is_clamped, setup),
         cmocka_unit_test_setup(table_beyond_the_ctx_arrays_is_refused, setup),
+        cmocka_unit_test_setup(infinite_lateral_error_holds_despite_the_clamp, setup),
     };
     return cmocka_run_group_tests_name("cycle (dare-actuator)", tests, NULL, NULL);
 }
