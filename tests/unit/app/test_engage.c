@@ -337,7 +337,8 @@ static void test_the_blend_never_runs_before_the_engage(void **state)
     none.blend_time_s = 0.0f;
     app_engage_init(&e, &none);
     app_engage_note_state(&e, CAN_STATE_ACTIVE, 1000000000);
-    assert_float_equal(app_engage_blend_factor(&e, 1000000000), 1.0f, 0.0f);
+    const float alpha = app_engage_blend_factor(&e, 1000000000);
+    assert_true(alpha >= 1.0f && alpha <= 1.0f); /* exactly 1 (a NaN fails both) */
 }
 
 static void test_reason_names_are_the_dbc_s(void **state)
