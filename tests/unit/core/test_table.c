@@ -191,6 +191,13 @@ static void speeds_decreasing(uint8_t *b, size_t *len)
 }
 static void zero_dv(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 276 + 4, 0.0f); }
 static void negative_dv(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 276 + 20, -4.0f); }
+/* the second segment runs backwards but chains and ends above v_min: only dv > 0 refuses it */
+static void backwards_segment(uint8_t *b, size_t *len)
+{
+    (void)len;
+    test_put_f32(b + 276 + 20, -0.1f);
+    test_put_f32(b + 52, 2.01f - 0.1f * 12.0f);
+}
 static void nan_v0(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 276, NAN); }
 static void v_min_mismatch(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 48, 0.5f); }
 static void v_max_mismatch(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 52, 40.0f); }
@@ -201,6 +208,13 @@ static void unused_segment_set(uint8_t *b, size_t *len)
 }
 static void nan_gain(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 404 + 16 * 5 + 8, NAN); }
 static void nan_first_gain(uint8_t *b, size_t *len) { (void)len; test_put_f32(b + 404, NAN); }
+/* n_weights 0 with every weight slot zero (so the unused-slot check alone cannot refuse it) */
+static void no_weights_all_zero(uint8_t *b, size_t *len)
+{
+    (void)len;
+    test_put_u32(b + 80, 0);
+    memset(b + 84, 0, 276 - 84);
+}
 static void inf_gain(uint8_t *b, size_t *len)
 {
     (void)len;
@@ -342,11 +356,13 @@ static const corruption_t corruptions[] = {
     { "dv = 0", zero_dv, true, LAT_TABLE_ERR_LAYOUT },
     { "dv < 0", negative_dv, true, LAT_TABLE_ERR_LAYOUT },
     { "v0 NaN", nan_v0, true, LAT_TABLE_ERR_LAYOUT },
+    { "segment running backwards", backwards_segment, true, LAT_TABLE_ERR_LAYOUT },
     { "v_min mismatch", v_min_mismatch, true, LAT_TABLE_ERR_LAYOUT },
     { "v_max mismatch", v_max_mismatch, true, LAT_TABLE_ERR_LAYOUT },
     { "unused segment set", unused_segment_set, true, LAT_TABLE_ERR_LAYOUT },
     { "NaN gain", nan_gain, true, LAT_TABLE_ERR_LAYOUT },
     { "NaN first gain", nan_first_gain, true, LAT_TABLE_ERR_LAYOUT },
+    { "no weights, slots zero", no_weights_all_zero, true, LAT_TABLE_ERR_LAYOUT },
     { "-inf gain", inf_gain, true, LAT_TABLE_ERR_LAYOUT },
     { "negative delay", negative_delay, true, LAT_TABLE_ERR_LAYOUT },
     { "zero lag", zero_lag, true, LAT_TABLE_ERR_LAYOUT },
@@ -578,6 +594,8 @@ static void slacks_of_the_checks(void **state)
         { "delay 2e-5 periods short", 56, 0.03f - 2e-7f, LAT_TABLE_ERR_LAYOUT },
         { "delay 0.5e-5 beyond 4 periods", 56, 0.04f * (1.0f + 0.5e-5f), LAT_TABLE_OK },
         { "delay 2e-5 beyond 4 periods", 56, 0.04f * (1.0f + 2e-5f), LAT_TABLE_ERR_LAYOUT },
+        /* the bound itself, computed as the check does (float, no contraction): inclusive */
+        { "delay on the upper bound", 56, 4.0f * 0.01f * (1.0f + 1e-5f), LAT_TABLE_OK },
         { "DC gain 0.5e-5 high", 68, g0 + 0.5e-5f, LAT_TABLE_OK },
         { "DC gain 2e-5 high", 68, g0 + 2e-5f, LAT_TABLE_ERR_LAYOUT },
         { "DC gain 2e-5 low", 68, g0 - 2e-5f, LAT_TABLE_ERR_LAYOUT },
@@ -624,6 +642,40 @@ static void second_weight_row_is_read(void **state)
     assert_near(t.params.weight_speeds_m_s[2], 0.0, 0.0);
 }
 
+/* The certificate's closed bounds are inclusive: stiffness factors of exactly 1 (no margin on
+ * either side) and a zero delay margin are a valid certificate. */
+static void certificate_bounds_are_inclusive(void **state)
+{
+    table_fixture_t *f = *state;
+    static uint32_t copy[TABLE_CAP_BYTES / 4];
+    memcpy(copy, f->words, f->len);
+    uint8_t *row = (uint8_t *)copy + 404 + 16 * 22 + 16 * 5;
+    test_put_f32(row, 0.0f);
+    test_put_f32(row + 4, 0.0f);
+    test_put_f32(row + 8, 1.0f);
+    test_put_f32(row + 12, 1.0f);
+    test_table_reseal((uint8_t *)copy, f->len);
+    lat_table_t t;
+    assert_int_equal(lat_table_open(&t, copy, f->len), LAT_TABLE_OK);
+    assert_near(t.certificate[5].stiffness_factor_high, 1.0, 0.0);
+}
+
+/* An image of exactly a header and a CRC is long enough to be read (its layout is refused:
+ * no rows, no segments), one byte less is too short. */
+static void header_only_image_is_read(void **state)
+{
+    table_fixture_t *f = *state;
+    static uint32_t copy[TABLE_CAP_BYTES / 4];
+    memcpy(copy, f->words, 404);
+    uint8_t *b = (uint8_t *)copy;
+    test_put_u32(b + 8, 408);
+    test_put_u32(b + 12, 0);
+    test_table_reseal(b, 408);
+    lat_table_t t;
+    assert_int_equal(lat_table_open(&t, copy, 408), LAT_TABLE_ERR_LAYOUT);
+    assert_int_equal(lat_table_open(&t, copy, 407), LAT_TABLE_ERR_SIZE);
+}
+
 static void status_names_are_distinct(void **state)
 {
     (void)state;
@@ -656,6 +708,8 @@ int run_table_tests(void)
         cmocka_unit_test(empty_speed_range_is_refused),
         cmocka_unit_test_setup(second_weight_row_is_read, setup_table),
         cmocka_unit_test_setup(slacks_of_the_checks, setup_table),
+        cmocka_unit_test_setup(certificate_bounds_are_inclusive, setup_table),
+        cmocka_unit_test_setup(header_only_image_is_read, setup_table),
         cmocka_unit_test(status_names_are_distinct),
     };
     return cmocka_run_group_tests_name("table", tests, NULL, NULL);
