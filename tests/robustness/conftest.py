@@ -9,6 +9,8 @@ from pathlib import Path
 import pytest
 
 import rig
+from latctl.harness import LatctldOnVcan, StopReport
+from latctl.harness.daemon import LATCTLD
 
 _names = itertools.count()
 
@@ -16,44 +18,33 @@ _names = itertools.count()
 def pytest_configure(config):
     assert Path("/sys/class/net", rig.IFACE).exists(), \
         f"no {rig.IFACE}: run these tests through build/bin/vcan-run"
-    assert rig.LATCTLD.exists(), f"{rig.LATCTLD} missing: run `make` first"
-
-
-@pytest.fixture(scope="session")
-def bus():
-    b = rig.open_bus(receive_outputs=True)
-    yield b
-    b.shutdown()
-
-
-def drain(bus) -> None:
-    while bus.recv(0.0) is not None:
-        pass
+    assert LATCTLD.exists(), f"{LATCTLD} missing: run `make` first"
 
 
 @pytest.fixture
-def traj():
-    t = rig.Trajectory(f"/latctl_rob_{os.getpid()}_{next(_names)}")
-    yield t
-    t.close()
+def traj_name() -> str:
+    """A trajectory object name of its own for each test."""
+    return f"/latctl_rob_{os.getpid()}_{next(_names)}"
 
 
 class Session:
     """A lock-step latctld with a published straight trajectory; checked when it stops."""
 
-    def __init__(self, tmp_path: Path, bus, traj: rig.Trajectory):
-        self.tmp_path, self.bus, self.traj = tmp_path, bus, traj
-        self.daemon: rig.Daemon | None = None
-        self.drive = rig.LockStep(bus)
+    def __init__(self, tmp_path: Path, traj_name: str):
+        self.tmp_path, self.traj_name = tmp_path, traj_name
+        self.on_vcan: LatctldOnVcan | None = None
+        self.daemon = None
+        self.drive: rig.LockStep | None = None
 
     def start(self, publish: bool = True, **kw) -> "Session":
-        if publish:
-            self.traj.publish()
-        drain(self.bus)
-        self.daemon = rig.Daemon(self.tmp_path, self.traj.name, **kw)
+        self.on_vcan = rig.latctld(self.tmp_path, self.traj_name,
+                                   points=rig.straight_points() if publish else None, **kw)
+        self.on_vcan.__enter__()
+        self.bus, self.traj, self.daemon = self.on_vcan.bus, self.on_vcan.traj, self.on_vcan.daemon
+        self.drive = rig.LockStep(self.bus)
         return self
 
-    def finish(self) -> rig.StopReport:
+    def finish(self) -> StopReport:
         """SIGTERM; latctld must exit 0 after a last STEERING_CMD with ACTIVE=0."""
         rep = self.daemon.stop()
         last = None
@@ -65,10 +56,20 @@ class Session:
         self.drive.check.assert_clean()
         return rep
 
+    def trace(self) -> list[dict[str, float]]:
+        return self.on_vcan.trace_rows()
+
+    def close(self) -> None:
+        if self.on_vcan is not None:
+            self.on_vcan.__exit__(None, None, None)
+
 
 @pytest.fixture
-def session(tmp_path, bus, traj):
-    s = Session(tmp_path, bus, traj)
+def session(tmp_path, traj_name):
+    s = Session(tmp_path, traj_name)
     yield s
-    if s.daemon is not None and s.daemon.report is None:
-        s.finish()
+    try:
+        if s.daemon is not None and s.daemon.report is None:
+            s.finish()
+    finally:
+        s.close()

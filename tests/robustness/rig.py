@@ -1,6 +1,6 @@
-"""The robustness rig: latctld as a subprocess on vcan0, a small input-frame sender of its own
-(cantools packs from dbc/latctl.dbc, latctl.can_checksum seals; independent of the emulator),
-and the checks every output frame must pass.
+"""The robustness rig: latctld on vcan0 through the project's harness (latctl.harness), a small
+input-frame sender of its own (cantools packs from dbc/latctl.dbc, latctl.can_checksum seals;
+independent of the emulator), and the checks every output frame must pass.
 
 Runs inside `build/bin/vcan-run` (real vcan in the VM). Two ways to drive the daemon:
   * lock-step (`--trigger frame`): one sample of four frames in, the cycle's STEERING_CMD and
@@ -24,10 +24,10 @@ from pathlib import Path
 import can
 import cantools
 
-from latctl import can_checksum, paths, traj_shm, vehicle
+from latctl import can_checksum, paths, vehicle
+from latctl.harness import LatctldOnVcan, open_bus
 
 REPO = Path(__file__).resolve().parents[2]
-LATCTLD = REPO / "build" / "bin" / "latctld"
 VEHICLE_FILE = REPO / "tables" / "sedan.toml"
 TABLE_FILE = REPO / "tables" / "sedan.bin"
 DBC = cantools.database.load_file(str(REPO / "dbc" / "latctl.dbc"))
@@ -147,12 +147,6 @@ class InputSender:
                            is_extended_id=False)
 
 
-def open_bus(receive_outputs: bool) -> can.BusABC:
-    filters = [{"can_id": i, "can_mask": 0x7FF, "extended": False} for i in OUTPUT_IDS] \
-        if receive_outputs else [{"can_id": 0x7FF, "can_mask": 0x7FF, "extended": True}]
-    return can.interface.Bus(channel=IFACE, interface="socketcan", can_filters=filters)
-
-
 # ---- output frames -----------------------------------------------------------------------------
 @dataclass
 class Cycle:
@@ -239,103 +233,26 @@ class OutputChecker:
         assert not self.problems, "\n".join(self.problems[:20])
 
 
-# ---- trajectory --------------------------------------------------------------------------------
+# ---- trajectory and daemon --------------------------------------------------------------------
 def straight_path() -> paths.Path2D:
     """200 m along +x starting 20 m behind the origin: the sender's car drives along it."""
     return paths.straight(length=200.0, ds=0.5).moved(-20.0, 0.0)
 
 
-class Trajectory:
-    """The planner's side: a shm object written with latctl.traj_shm (the project's writer)."""
-
-    def __init__(self, name: str) -> None:
-        self.name = name
-        traj_shm.unlink(name)
-        self.writer: traj_shm.TrajShmWriter | None = None
-
-    def publish(self, p: paths.Path2D | None = None) -> None:
-        if self.writer is None:
-            self.writer = traj_shm.TrajShmWriter(self.name)
-        self.writer.publish((p or straight_path()).as_array())
-
-    def publish_raw(self, points, origin_mm=(0, 0)) -> None:
-        """Local float32 (N,4) points with no content check: to offer latctld garbage."""
-        if self.writer is None:
-            self.writer = traj_shm.TrajShmWriter(self.name)
-        self.writer.publish_local(origin_mm[0], origin_mm[1], points)
-
-    def touch(self) -> None:
-        assert self.writer is not None
-        self.writer.touch()
-
-    def close(self) -> None:
-        if self.writer is not None:
-            self.writer.close()
-        traj_shm.unlink(self.name)
+def straight_points():
+    return straight_path().as_array()
 
 
-# ---- the daemon --------------------------------------------------------------------------------
-@dataclass
-class StopReport:
-    returncode: int | None
-    log: str
-
-    def line(self, start: str) -> str:
-        return next((ln for ln in self.log.splitlines() if ln.startswith(start)), "")
-
-
-class Daemon:
-    """latctld with its log in a file (a pipe could fill and block it) and a per-cycle trace."""
-
-    def __init__(self, workdir: Path, traj: str, trigger: str = "frame", extra: tuple = (),
-                 engage_hold_ms: int = 200, traj_stale_ms: int = 0, wait_start: bool = True,
-                 trace: bool = True):
-        self.workdir = workdir
-        self.log_path = workdir / "latctld.log"
-        self.trace_path = workdir / "trace.csv"
-        self.cmd = [str(LATCTLD), "--can", IFACE, "--trigger", trigger, "--traj", traj,
-                    "--engage-hold-ms", str(engage_hold_ms), "--traj-stale-ms",
-                    str(traj_stale_ms), *(["--trace", str(self.trace_path)] if trace else []),
-                    *map(str, extra)]
-        self._log = open(self.log_path, "w")
-        self.proc = subprocess.Popen(self.cmd, stderr=self._log, stdout=self._log, cwd=REPO)
-        self.report: StopReport | None = None
-        if wait_start:
-            self.wait_log("latctld 0.", 30.0)
-
-    @property
-    def pid(self) -> int:
-        return self.proc.pid
-
-    def log(self) -> str:
-        return self.log_path.read_text()
-
-    def wait_log(self, text: str, timeout_s: float) -> None:
-        deadline = time.monotonic() + timeout_s
-        while text not in self.log():
-            assert self.proc.poll() is None, f"latctld exited {self.proc.returncode}:\n{self.log()}"
-            assert time.monotonic() < deadline, f"no '{text}' from latctld:\n{self.log()}"
-            time.sleep(0.05)
-
-    def stop(self, sig: int = signal.SIGTERM, timeout_s: float = 30.0) -> StopReport:
-        if self.report is None:
-            if self.proc.poll() is None:
-                self.proc.send_signal(sig)
-            try:
-                self.proc.wait(timeout_s)
-            except subprocess.TimeoutExpired:
-                self.proc.kill()
-                self.proc.wait()
-            self._log.close()
-            self.report = StopReport(self.proc.returncode, self.log())
-        return self.report
-
-    def trace(self) -> list[dict[str, float]]:
-        """The --trace rows (complete after stop(): latctld flushes about once a second)."""
-        lines = self.trace_path.read_text().splitlines()
-        head = lines[0].split(",")
-        return [dict(zip(head, map(float, ln.split(",")))) for ln in lines[1:] if ln.count(",") ==
-                len(head) - 1]
+def latctld(workdir: Path, traj: str, *, points=None, rx_ids=OUTPUT_IDS, trigger: str = "frame",
+            engage_hold_ms: int = 200, traj_stale_ms: int = 0, trace: bool = True,
+            extra: tuple = (), wait_start: bool = True) -> LatctldOnVcan:
+    """The harness on IFACE with the rig's defaults: log (workdir/latctld.log) and per-cycle
+    trace (workdir/trace.csv), the trajectory `traj` published with `points` if given, a
+    socket receiving latctld's outputs (rx_ids=None: none)."""
+    return LatctldOnVcan(IFACE, log=workdir / "latctld.log", traj=traj, points=points,
+                         rx_ids=rx_ids, wait_start=wait_start, cwd=REPO, trigger=trigger,
+                         engage_hold_ms=engage_hold_ms, traj_stale_ms=traj_stale_ms,
+                         trace=workdir / "trace.csv" if trace else None, extra=extra)
 
 
 # ---- lock-step driving -------------------------------------------------------------------------
@@ -397,7 +314,7 @@ class RealtimeSender(threading.Thread):
         super().__init__(daemon=True)
         self.pose = pose or Pose()
         self.priority = realtime_priority
-        self.bus = open_bus(receive_outputs=False)
+        self.bus = open_bus(IFACE, None)
         sigs = self.pose.signals()
         self.frames = [[InputSender.message(n, encode(n, sigs[n], c)) for n in INPUTS]
                        for c in range(16)]
@@ -448,7 +365,7 @@ class OutputRecorder(threading.Thread):
 
     def __init__(self) -> None:
         super().__init__(daemon=True)
-        self.bus = open_bus(receive_outputs=True)
+        self.bus = open_bus(IFACE, OUTPUT_IDS)
         self.raw: list[tuple[float, int, bytes]] = []
         self.last_angle_bytes: bytes | None = None  # STEER_ANGLE of the last STEERING_CMD
         self.quit = threading.Event()
@@ -515,8 +432,7 @@ class ReactionProbe(threading.Thread):
         super().__init__(daemon=True)
         heading = DBC.get_message_by_name("POSE_HEADING").frame_id
         self.ids = (heading, STEERING.frame_id)
-        self.bus = can.interface.Bus(channel=IFACE, interface="socketcan", can_filters=[
-            {"can_id": i, "can_mask": 0x7FF, "extended": False} for i in self.ids])
+        self.bus = open_bus(IFACE, self.ids)
         self.latency_s: list[float] = []
         self.quit = threading.Event()
 

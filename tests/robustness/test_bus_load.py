@@ -21,7 +21,6 @@ from __future__ import annotations
 import json
 import os
 import subprocess
-import threading
 import time
 from pathlib import Path
 
@@ -61,32 +60,28 @@ def tx_packets() -> int:
 
 
 class Flood:
-    """The cangen processes, started once `after` exists (run_can's VehicleBus is open then:
-    python-can sets its kernel filter only after bind, and a flood frame slipping in before
-    the filter would reach the emulator, which is not what is under test here).
-    `rate` is the frames per second vcan0 carried meanwhile."""
+    """The cangen processes, started by the run's first progress call (run_can's lock-step
+    loop at cycle 0): latctld answers by then and the emulator's socket has its kernel filter
+    (python-can sets it only after bind, and a flood frame slipping in before the filter would
+    reach the emulator, which is not what is under test here). `rate` is the frames per second
+    vcan0 carried meanwhile."""
 
-    def __init__(self, after: Path) -> None:
-        self.after = after
+    def __init__(self) -> None:
         self.procs: list[subprocess.Popen] = []
-        self.thread = threading.Thread(target=self._start, daemon=True)
 
-    def _start(self) -> None:
-        deadline = time.monotonic() + 120.0
-        while not self.after.exists() and time.monotonic() < deadline:
-            time.sleep(0.02)
+    def start(self, k: int, n: int) -> None:
+        if self.procs:
+            return
         self.n0, self.t0 = tx_packets(), time.monotonic()
         self.procs = [subprocess.Popen(["nice", "-n", "19", "cangen", rig.IFACE, "-g", "0", "-i",
                                         *args], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
                       for args in FLOODS]
 
     def __enter__(self) -> "Flood":
-        self.thread.start()
         return self
 
     def __exit__(self, *exc) -> None:
-        self.thread.join(130.0)
-        assert self.procs, f"the flood never started ({self.after} never appeared)"
+        assert self.procs, "the flood never started (the run made no progress call)"
         alive = [p.poll() is None for p in self.procs]
         self.rate = (tx_packets() - self.n0) / (time.monotonic() - self.t0)
         for p in self.procs:
@@ -110,9 +105,8 @@ def test_flood_keeps_deadlines_and_figures(tmp_path):
     stem = runner.result_stem(sc, opts.mode)
     with rig.ReactionProbe() as quiet_probe:
         quiet = runner.run_can(sc, opts, tmp_path / "unloaded")
-    with rig.ReactionProbe() as loaded_probe, \
-            Flood(after=tmp_path / "loaded" / f"{stem}.trace.csv") as flood:
-        loaded = runner.run_can(sc, opts, tmp_path / "loaded")
+    with rig.ReactionProbe() as loaded_probe, Flood() as flood:
+        loaded = runner.run_can(sc, opts, tmp_path / "loaded", progress=flood.start)
     a, b = quiet.figures.as_dict(), loaded.figures.as_dict()
     report = {
         "scenario": sc.name, "flood_frames_per_s": round(flood.rate),

@@ -16,6 +16,7 @@ import can
 import pytest
 
 import rig
+from latctl import traj_shm
 from rig import FAULT, GOOD, STATE, Inject
 
 HOLD_MS = 200
@@ -92,7 +93,7 @@ def test_duplicate_frames_are_discarded(session):
     hit = drive.run(30, Inject(duplicate={"VEHICLE_SPEED.VX": 15.0}))
     assert all(c.active and c.faults == 0 for c in hit), [rig.fault_names(c.faults) for c in hit]
     session.finish()
-    vx = [row["vx"] for row in session.daemon.trace()[n0:n0 + 30]]
+    vx = [row["vx"] for row in session.trace()[n0:n0 + 30]]
     assert len(vx) == 30 and all(abs(v - 10.0) < 1e-3 for v in vx), vx
 
 
@@ -107,7 +108,7 @@ def test_out_of_order_frame_is_not_used(session):
     drive.step(Inject(counter_offset={"VEHICLE_SPEED": -1}, override={"VEHICLE_SPEED.VX": 11.0}))
     drive.run(5)
     session.finish()
-    vx = [row["vx"] for row in session.daemon.trace()[n0:n0 + 2]]
+    vx = [row["vx"] for row in session.trace()[n0:n0 + 2]]
     assert vx[0] == pytest.approx(12.0, abs=1e-3)
     assert vx[1] != pytest.approx(11.0, abs=1e-3), "the stale (out-of-order) speed was used"
 
@@ -149,7 +150,7 @@ def test_no_trajectory_until_published(session):
     drive = session.drive
     waiting = drive.run(30)
     assert all(c.has("NO_TRAJ") and c.state == STATE["INIT"] and not c.active for c in waiting)
-    session.traj.publish()
+    session.traj.publish(rig.straight_points())
     assert_reengages(drive, "NO_TRAJ", 0)
 
 
@@ -182,9 +183,9 @@ def test_invalid_trajectory_keeps_last_good_until_stale(session):
         cy = drive.step()
         assert cy.has("TRAJ_INVALID"), f"{why}: {rig.fault_names(cy.faults)}"
         assert cy.active, f"{why}: TRAJ_INVALID is advisory, but steering stopped"
-    with open(rig.traj_shm.shm_path(session.traj.name), "r+b") as f:
+    with open(traj_shm.shm_path(session.traj.name), "r+b") as f:
         f.write(b"XXXX")  # bad magic, then new content so that the sequence moves
-    session.traj.publish()
+    session.traj.publish(rig.straight_points())
     cy = drive.step()
     assert cy.has("TRAJ_INVALID") and cy.active, f"bad magic: {rig.fault_names(cy.faults)}"
     rest = drive.run(STALE_MS // 10)
@@ -192,9 +193,9 @@ def test_invalid_trajectory_keeps_last_good_until_stale(session):
     assert stale is not None, "the last good trajectory never went stale"
     assert all(c.has("TRAJ_INVALID") for c in rest)
     assert not rest[stale].active and rest[stale].state == STATE["FAULT"]
-    with open(rig.traj_shm.shm_path(session.traj.name), "r+b") as f:
-        f.write(rig.traj_shm.MAGIC)
-    session.traj.publish()
+    with open(traj_shm.shm_path(session.traj.name), "r+b") as f:
+        f.write(traj_shm.MAGIC)
+    session.traj.publish(rig.straight_points())
     assert_reengages(drive, "TRAJ_STALE", 0)
     log = session.finish().log
     for why in ("NONFINITE", "ZERO_SEGMENT", "BAD_KAPPA", "BAD_COUNT", "BAD_MAGIC"):
@@ -214,34 +215,37 @@ def corrupt_tables(tmp_path):
     return out
 
 
-def test_bad_table_at_start_exits_2_and_never_steers(tmp_path, bus, traj):
+def test_bad_table_at_start_exits_2_and_never_steers(tmp_path, traj_name):
     """TABLE_INVALID at start-up is the documented exit status 2 with one line about the table
     (the daemon never runs a cycle without a valid table, so the bit is never on the bus).
     The HIL fault scenario has a table with a flipped byte; these are other broken files."""
-    traj.publish()
     for name, path in corrupt_tables(tmp_path).items():
         rig_dir = tmp_path / name
         rig_dir.mkdir()
-        d = rig.Daemon(rig_dir, traj.name, extra=("--table", path), wait_start=False)
-        d.proc.wait(30)
-        rep = d.stop()
-        assert rep.returncode == 2, f"{name}: exit {rep.returncode}\n{rep.log}"
-        lines = rep.log.strip().splitlines()
-        assert len(lines) == 1 and lines[0].startswith("latctld: table"), rep.log
-    assert bus.recv(0.5) is None, "a frame was sent by a daemon that refused its table"
+        with rig.latctld(rig_dir, traj_name, points=rig.straight_points(),
+                         extra=("--table", path), wait_start=False) as d:
+            d.daemon.wait(30)
+            rep = d.stop()
+            assert rep.returncode == 2, f"{name}: exit {rep.returncode}\n{rep.log}"
+            lines = rep.log.strip().splitlines()
+            assert len(lines) == 1 and lines[0].startswith("latctld: table"), rep.log
+            assert d.bus.recv(0.5) is None, f"{name}: a frame was sent by a daemon that " \
+                "refused its table"
 
 
 # ---- real time: the wall-clock faults ----------------------------------------------------------
 class Realtime:
-    """latctld in timer mode at 100 Hz with a real-time sender and an output recorder."""
+    """latctld in timer mode at 100 Hz with a real-time sender and an output recorder (each
+    with a socket of its own, on a thread of its own: the harness opens none)."""
 
-    def __init__(self, tmp_path, traj):
-        traj.publish()
+    def __init__(self, tmp_path, traj_name):
         self.recorder = rig.OutputRecorder()
         self.recorder.start()
         self.sender = rig.RealtimeSender(eps_from=self.recorder)
         self.sender.start()
-        self.daemon = rig.Daemon(tmp_path, traj.name, trigger="timer")
+        self.on_vcan = rig.latctld(tmp_path, traj_name, points=rig.straight_points(),
+                                   rx_ids=None, trigger="timer").__enter__()
+        self.daemon = self.on_vcan.daemon
         self.check = rig.OutputChecker()
 
     def wait_active(self, timeout_s: float = 20.0) -> None:
@@ -265,13 +269,25 @@ class Realtime:
         assert int(rig.STEERING.decode(final, decode_choices=False)["ACTIVE"]) == 0, \
             "the final STEERING_CMD must be ACTIVE=0"
         self.check.assert_clean()
-        return cycles, self.daemon.trace()
+        return cycles, self.on_vcan.trace_rows()
+
+    def close(self) -> None:
+        self.on_vcan.__exit__(None, None, None)
+        self.sender.stop()
+        self.recorder.stop()
 
 
-def test_cycle_overrun_sigstop(tmp_path, traj):
+@pytest.fixture
+def realtime(tmp_path, traj_name):
+    rt = Realtime(tmp_path, traj_name)
+    yield rt
+    rt.close()
+
+
+def test_cycle_overrun_sigstop(realtime):
     """The daemon is stopped (SIGSTOP) for 150 ms in timer mode: the first tick after SIGCONT
     finds missed expiries — CYCLE_OVERRUN in that very cycle, ACTIVE=0 — then it re-engages."""
-    rt = Realtime(tmp_path, traj)
+    rt = realtime
     rt.wait_active()
     stopped_s = rig.pause_process(rt.daemon.pid, 0.15)
     cycles, trace = rt.finish()
@@ -288,11 +304,11 @@ def test_cycle_overrun_sigstop(tmp_path, traj):
     assert rig.first(cycles, lambda c: c.active, silence[0]) is not None, "never re-engaged"
 
 
-def test_interface_down_bus_and_tx_error(tmp_path, traj):
+def test_interface_down_bus_and_tx_error(realtime):
     """vcan0 taken down for 300 ms: the socket reports ENETDOWN (BUS_ERROR) and the frames cannot
     be sent (TX_ERROR) — the trace shows both while down; the first status frame after the
     interface is back carries TX_ERROR with ACTIVE=0; then it re-engages."""
-    rt = Realtime(tmp_path, traj)
+    rt = realtime
     rt.wait_active()
     rig.ip_link("down")
     time.sleep(0.3)

@@ -57,59 +57,67 @@ class Sampler(threading.Thread):
                 return
 
 
-def test_soak(tmp_path, traj):
-    from latctl.emulator.canio import NO_INJECTION, VehicleBus
+def test_soak(tmp_path, traj_name):
+    from latctl.emulator.canio import NO_INJECTION, FrameCodec, VehicleBus, output_ids
     from latctl.emulator.drive import CanController, run_lockstep
     from latctl.scenarios import registry, runner
 
     soak_s = float(os.environ.get("ROBUSTNESS_SOAK_S", "120"))
     opts = runner.RunOptions(table=rig.TABLE_FILE)
     first_path, _ = runner.prepare(registry.get(SCENARIOS[0]))
-    traj.publish(first_path)
-    d = rig.Daemon(tmp_path, traj.name, trigger="frame", engage_hold_ms=500,
-                   traj_stale_ms=1000, trace=False)
-    sampler = Sampler(d.pid)
-    sampler.start()
-    runs = []
-    bad = []
-    engaged = False
-    deadline = time.monotonic() + soak_s
-    with VehicleBus(rig.IFACE) as bus, rig.ReactionProbe() as probe:
-        ctl = CanController(bus)
-        for name in itertools.cycle(SCENARIOS):
-            left = deadline - time.monotonic()
-            if left <= 0:
-                break
-            sc = registry.get(name)
-            path, init = runner.prepare(sc)
-            traj.publish(path)
+    # One latctld drives every scenario, so one vehicle file: they all ask for the same profile
+    # (Scenario.vehicle, the track envelope: straight-offset engages 1.65 m off the path, beyond
+    # sedan.toml's 1.0 m), given to latctld as run_can gives it; the emulated car stays opts'.
+    profiles = {registry.get(n).vehicle for n in SCENARIOS}
+    assert len(profiles) == 1, f"the soak's scenarios ask for different profiles: {profiles}"
+    daemon_vehicle = runner.scenario_options(registry.get(SCENARIOS[0]), opts).vehicle
+    codec = FrameCodec()
+    with rig.latctld(tmp_path, traj_name, points=first_path.as_array(), rx_ids=output_ids(codec),
+                     trigger="frame", engage_hold_ms=500, traj_stale_ms=1000, trace=False,
+                     extra=("--vehicle", daemon_vehicle, "--table", opts.table)) as on_vcan:
+        traj, d = on_vcan.traj, on_vcan.daemon
+        sampler = Sampler(d.pid)
+        sampler.start()
+        runs = []
+        bad = []
+        engaged = False
+        deadline = time.monotonic() + soak_s
+        with rig.ReactionProbe() as probe:
+            ctl = CanController(VehicleBus(bus=on_vcan.bus, codec=codec))
+            for name in itertools.cycle(SCENARIOS):
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    break
+                sc = registry.get(name)
+                path, init = runner.prepare(sc)
+                traj.publish(path.as_array())
 
-            def heartbeat(k, t):
-                if k % HEARTBEAT_CYCLES == 0 and k > 0:
-                    traj.touch()
-                return NO_INJECTION
+                def heartbeat(k, t):
+                    if k % HEARTBEAT_CYCLES == 0 and k > 0:
+                        traj.touch()
+                    return NO_INJECTION
 
-            # lock-step: a scenario's wall time is unknown in advance, so it runs whole
-            n0 = len(probe.latency_s)
-            rec = run_lockstep(runner.make_plant(sc, opts, init), ctl, sc.duration_s,
-                               injector=heartbeat).array()
-            active = rec["active"] > 0.5
-            engaged = engaged or bool(active.any())
-            after = np.maximum.accumulate(active) if not runs else np.ones_like(active)
-            faults = rec["faults"][after.astype(bool)].astype(int)
-            if (faults != 0).any() or (rec["frames_ok"] < 0.5).any() or \
-                    (rec["answered"] < 0.5).any():
-                bad.append(f"{name} run {len(runs)}: faults "
-                           f"{sorted({rig.fault_names(f) for f in faults if f})}, "
-                           f"{int((rec['frames_ok'] < 0.5).sum())} bad frames, "
-                           f"{int((rec['answered'] < 0.5).sum())} unanswered")
-            time.sleep(0.3)  # the probe's last frames
-            runs.append({"scenario": name, "cycles": len(rec["t"]),
-                         "deadline": probe.figures(n0, len(probe.latency_s)),
-                         "max_abs_lat_error_m": float(np.nanmax(np.abs(rec["lat_error"])))})
-    sampler.quit.set()
-    sampler.join(10)
-    rep = d.stop()
+                # lock-step: a scenario's wall time is unknown in advance, so it runs whole
+                n0 = len(probe.latency_s)
+                rec = run_lockstep(runner.make_plant(sc, opts, init), ctl, sc.duration_s,
+                                   injector=heartbeat).array()
+                active = rec["active"] > 0.5
+                engaged = engaged or bool(active.any())
+                after = np.maximum.accumulate(active) if not runs else np.ones_like(active)
+                faults = rec["faults"][after.astype(bool)].astype(int)
+                if (faults != 0).any() or (rec["frames_ok"] < 0.5).any() or \
+                        (rec["answered"] < 0.5).any():
+                    bad.append(f"{name} run {len(runs)}: faults "
+                               f"{sorted({rig.fault_names(f) for f in faults if f})}, "
+                               f"{int((rec['frames_ok'] < 0.5).sum())} bad frames, "
+                               f"{int((rec['answered'] < 0.5).sum())} unanswered")
+                time.sleep(0.3)  # the probe's last frames
+                runs.append({"scenario": name, "cycles": len(rec["t"]),
+                             "deadline": probe.figures(n0, len(probe.latency_s)),
+                             "max_abs_lat_error_m": float(np.nanmax(np.abs(rec["lat_error"])))})
+        sampler.quit.set()
+        sampler.join(10)
+        rep = d.stop()
 
     with open(out_dir() / "soak_rss.csv", "w", newline="") as f:
         w = csv.writer(f)
