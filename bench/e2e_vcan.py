@@ -7,16 +7,17 @@ closes a sample (POSE_HEADING) to the transmit of STEERING_CMD, and the timer's 
   e2e_vcan.py report R.json                            (formats build/bench/4-e2e.md)
   e2e_vcan.py skipped WHY                              (says in 4-e2e.md why it did not run)
 
-`measure` publishes a straight trajectory to shared memory, starts build/bin/latctld twice —
+`measure` runs build/bin/latctld twice through the project's harness (latctl.harness: a straight
+trajectory in shared memory, the daemon, its start line, its teardown) —
 `--trigger frame` (each POSE_HEADING runs a cycle at once: the latency figure) and
 `--trigger timer` (the 100 Hz timerfd: the jitter figure) — and plays the vehicle at 100 Hz
-(VEHICLE_SPEED, YAW_RATE, POSE_XY, POSE_HEADING with COUNTER and CRC, encoded beforehand from
-the DBC with cantools and replayed by build/bin/bench-can-probe, bench/can_probe.c), driving
-along 0.2 m off the path at 10 m/s so the daemon engages. The probe's second raw CAN socket
-with SO_TIMESTAMPNS sees every frame on the bus with its kernel receive stamp: on vcan
-the frame a sender transmits is stamped once, as it is looped back, so the stamp of
-POSE_HEADING is the one latctld's socket gets, and the stamp of STEERING_CMD is its transmit
-time. Latency = stamp(first STEERING_CMD after a POSE_HEADING) − stamp(that POSE_HEADING).
+(VEHICLE_SPEED, YAW_RATE, STEERING_STATUS, ADAS_REQUEST, POSE_XY, POSE_HEADING with COUNTER and
+CRC, encoded beforehand from the DBC with cantools and replayed by build/bin/bench-can-probe,
+bench/can_probe.c), driving along the path at 10 m/s with ENGAGE on and the EPS active, so the
+daemon engages and steers. The probe's second raw CAN socket with SO_TIMESTAMPNS sees every
+frame on the bus with its kernel receive stamp: on vcan the frame a sender transmits is stamped
+once, as it is looped back, so the stamp of POSE_HEADING is the one latctld's socket gets, and
+the stamp of STEERING_CMD is its transmit time. Latency = stamp(first STEERING_CMD after a POSE_HEADING) − stamp(that POSE_HEADING).
 Jitter = the intervals between STEERING_CMD stamps in timer mode minus the 10 ms period; the
 daemon's own wake-latency histogram (printed at exit) is reported beside it.
 """
@@ -27,11 +28,9 @@ import argparse
 import json
 import platform
 import signal
-import socket
 import struct
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -41,17 +40,24 @@ sys.path.insert(0, str(ROOT / "host_tools" / "python"))
 
 PERIOD_S = 0.01
 SPEED = 10.0
-OFFSET_M = 0.2
+# on the path: the frames are encoded beforehand, so the road-wheel angle cannot follow the
+# command, and a wheel 0.05 rad off the command for 0.3 s is ACTUATOR_MISMATCH (measured: 0.2 m
+# off, latctld steered 1.4 s and then latched it)
+OFFSET_M = 0.0
 POSE_HEADING_ID, STEERING_CMD_ID = 0x103, 0x200
 CAN_FRAME = struct.Struct("=IB3x8s")
 TRAJ_NAME = "/latctl_bench"
 WARMUP = 100  # cycles left out: start-up and the engage hold
+FRAMES_PER_SAMPLE = 6
+EPS_ACTIVE = 2  # STEERING_STATUS.EPS_STATE ACTIVE (dbc/latctl.dbc VAL_), as the robustness rig sends
 
 
 def vehicle_frames(samples: int) -> bytes:
-    """`samples` groups of VEHICLE_SPEED, YAW_RATE, POSE_XY, POSE_HEADING (struct can_frame
-    records), encoded from the DBC with cantools and sealed (COUNTER, CRC), moving along +x at
-    SPEED, OFFSET_M to the left of the path."""
+    """`samples` groups of VEHICLE_SPEED, YAW_RATE, STEERING_STATUS, ADAS_REQUEST, POSE_XY,
+    POSE_HEADING (struct can_frame records), encoded from the DBC with cantools and sealed
+    (COUNTER, CRC), moving along +x at SPEED, OFFSET_M to the left of the path. ENGAGE is on, the
+    EPS active (without those two streams latctld stays in INIT with INTEGRATION_TIMEOUT);
+    the road-wheel angle stays 0, the command on the path."""
     import cantools
 
     from latctl.can_checksum import seal
@@ -61,6 +67,9 @@ def vehicle_frames(samples: int) -> bytes:
         x = 5.0 + SPEED * PERIOD_S * k
         for name, sig in (("VEHICLE_SPEED", {"VX": SPEED, "VY": 0.0}),
                           ("YAW_RATE", {"YAW_RATE": 0.0}),
+                          ("STEERING_STATUS", {"ROAD_WHEEL_ANGLE": 0.0, "DRIVER_TORQUE": 0.0,
+                                               "EPS_STATE": EPS_ACTIVE}),
+                          ("ADAS_REQUEST", {"ENGAGE": 1}),
                           ("POSE_XY", {"X": round(x, 3), "Y": OFFSET_M}),
                           ("POSE_HEADING", {"HEADING": 0.0})):
             msg = db.get_message_by_name(name)
@@ -69,35 +78,31 @@ def vehicle_frames(samples: int) -> bytes:
     return bytes(out)
 
 
-def publish_trajectory(length_m: float) -> None:
-    from latctl.traj_shm import TrajShmWriter
+def straight_points(length_m: float) -> np.ndarray:
     xs = np.arange(0.0, length_m, 1.0)
-    pts = np.column_stack([xs, np.zeros_like(xs), np.zeros_like(xs), np.zeros_like(xs)])
-    with TrajShmWriter(TRAJ_NAME, capacity=len(pts)) as w:
-        w.publish(pts)
+    return np.column_stack([xs, np.zeros_like(xs), np.zeros_like(xs), np.zeros_like(xs)])
 
 
-def run_daemon(trigger: str, frames: Path, table: str, commands: int) -> tuple[list, str]:
+def run_daemon(trigger: str, frames: Path, table: str, commands: int,
+               points: np.ndarray) -> tuple[list, str]:
     """latctld in one trigger mode while bench-can-probe plays the frames at 100 Hz, until it
-    has recorded `commands` STEERING_CMD (with POSE_HEADING, kernel stamps)."""
-    log = Path(f"/tmp/latctld-bench-{trigger}.log")
+    has recorded `commands` STEERING_CMD (with POSE_HEADING, kernel stamps). The probe has the
+    bus's sockets: the harness opens none."""
+    from latctl.harness import LatctldOnVcan
+
     stamps = Path(f"/tmp/latctld-bench-{trigger}.csv")
-    with open(log, "w") as f:
-        daemon = subprocess.Popen(
-            [str(ROOT / "build" / "bin" / "latctld"), "--can", "vcan0", "--vehicle",
-             str(ROOT / "tables" / "sedan.toml"), "--table", table, "--traj", TRAJ_NAME,
-             "--trigger", trigger, "--rate", "100", "--traj-stale-ms", "0"],
-            stdout=f, stderr=subprocess.STDOUT)
-    time.sleep(0.5)  # the daemon's socket is bound
-    subprocess.run([str(ROOT / "build" / "bin" / "bench-can-probe"), "vcan0", str(frames), "4",
-                    str(int(PERIOD_S * 1e6)), str(stamps),
-                    f"{POSE_HEADING_ID:#x},{STEERING_CMD_ID:#x}",
-                    f"{STEERING_CMD_ID:#x}:{commands}"], check=True)
-    daemon.send_signal(signal.SIGTERM)
-    daemon.wait(timeout=10)
+    with LatctldOnVcan("vcan0", log=Path(f"/tmp/latctld-bench-{trigger}.log"), traj=TRAJ_NAME,
+                       points=points, capacity=len(points),
+                       vehicle=ROOT / "tables" / "sedan.toml", table=Path(table),
+                       trigger=trigger, rate_hz=100, traj_stale_ms=0) as s:
+        subprocess.run([str(ROOT / "build" / "bin" / "bench-can-probe"), "vcan0", str(frames),
+                        str(FRAMES_PER_SAMPLE), str(int(PERIOD_S * 1e6)), str(stamps),
+                        f"{POSE_HEADING_ID:#x},{STEERING_CMD_ID:#x}",
+                        f"{STEERING_CMD_ID:#x}:{commands}"], check=True)
+        log = s.stop(signal.SIGTERM, 10.0).log
     rows = np.loadtxt(stamps, delimiter=",", skiprows=1, dtype=np.int64, ndmin=2)
     events = [(int(i), int(t), bool(b & 1)) for i, t, b in rows]
-    return events, log.read_text()
+    return events, log
 
 
 def latencies(events: list) -> tuple[np.ndarray, int]:
@@ -115,11 +120,11 @@ def latencies(events: list) -> tuple[np.ndarray, int]:
 
 def measure(args: argparse.Namespace) -> int:
     frames = Path(args.frames)
-    samples = frames.stat().st_size // (4 * CAN_FRAME.size)
-    publish_trajectory(SPEED * PERIOD_S * samples + 200.0)
+    samples = frames.stat().st_size // (FRAMES_PER_SAMPLE * CAN_FRAME.size)
+    points = straight_points(SPEED * PERIOD_S * samples + 200.0)
     commands = args.cycles + WARMUP + 1
-    frame_events, frame_log = run_daemon("frame", frames, args.table, commands)
-    timer_events, timer_log = run_daemon("timer", frames, args.table, commands)
+    frame_events, frame_log = run_daemon("frame", frames, args.table, commands, points)
+    timer_events, timer_log = run_daemon("timer", frames, args.table, commands, points)
     lat, active = latencies(frame_events)
     cmd = np.array([s for i, s, _ in timer_events if i == STEERING_CMD_ID], dtype=float)
     intervals = np.diff(cmd)[WARMUP:]
