@@ -18,7 +18,10 @@
 #     GENERATED  generated headers the sources include (made before any compile; afterwards the
 #                .d files track them like any header)
 
+# The sanitizer flag sets, for every fragment: ASan+UBSan for test programs, UBSan alone for the
+# helper programs a Python oracle drives (no leak reports to sort from their output).
 UNIT_SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+UNIT_UBSAN_FLAGS := -fsanitize=undefined -fno-sanitize-recover=all
 UNIT_SAN_ENV := ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1
 UNIT_DEP_FLAGS := -MMD -MP
 

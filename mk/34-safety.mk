@@ -13,8 +13,7 @@ SAFETY_CLI := $(BUILD)/tests/envelope_cli
 
 $(SAFETY_CLI): tests/unit/safety/envelope_cli.c $(SAFETY_SRC) $(SAFETY_HDRS)
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) -fsanitize=undefined -fno-sanitize-recover=all $(SAFETY_INC) $< $(SAFETY_SRC) \
-	    $(LDLIBS) -o $@
+	$(CC) $(CFLAGS) $(UNIT_UBSAN_FLAGS) $(SAFETY_INC) $< $(SAFETY_SRC) $(LDLIBS) -o $@
 
 .PHONY: test-safety
 test-safety: $(DEPS_STAMP) $(SAFETY_CLI)

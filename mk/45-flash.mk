@@ -45,7 +45,7 @@ $(LATCTL_FLASH): host_tools/flash/latctl_flash.c $(FLASH_LIB) $(FLASH_BUILTIN_OB
 # ---- tests ----------------------------------------------------------------------------------
 # Tests compile the sources themselves, with ASan+UBSan (no recovery), against liblatcore.
 FLASH_TEST_DIR := $(BUILD)/tests/flash
-FLASH_TEST_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+FLASH_TEST_FLAGS := $(UNIT_SAN_FLAGS)
 FLASH_TEST_LIBS := $(CORE_LIB) -lcmocka $(LDLIBS)
 
 $(FLASH_TEST_DIR)/test_flash_slots: tests/unit/flash/test_flash_slots.c tests/unit/flash/nor_sim.c \
