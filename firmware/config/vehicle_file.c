@@ -9,7 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define MAX_CHOICES 3
+#define MAX_CHOICES 3u
 #define MAX_VALUES (LAT_TABLE_MAX_WEIGHTS * LAT_N_STATES)
 /* Longest number token accepted; strtod needs a terminated copy of it. */
 #define MAX_NUMBER_CHARS 40u
@@ -173,13 +173,13 @@ static bool scan_number(cursor_t *c, double *out)
     if (n == 0u) {
         return false;
     }
-    q += n;
+    q = &q[n];
     if (q < c->end && *q == '.') {
-        n = skip_digits(q + 1, c->end);
+        n = skip_digits(&q[1], c->end);
         if (n == 0u) {
             return false;
         }
-        q += 1u + n;
+        q = &q[1u + n];
     }
     if (q < c->end && (*q == 'e' || *q == 'E')) {
         q++;
@@ -190,14 +190,15 @@ static bool scan_number(cursor_t *c, double *out)
         if (n == 0u) {
             return false;
         }
-        q += n;
+        q = &q[n];
     }
-    const size_t len = (size_t)(q - s);
+    const ptrdiff_t token_chars = q - s;
+    const size_t len = (size_t)token_chars;
     if (len >= MAX_NUMBER_CHARS) {
         return false;
     }
     char buf[MAX_NUMBER_CHARS];
-    memcpy(buf, s, len);
+    (void)memcpy(buf, s, len);
     buf[len] = '\0';
     errno = 0;
     const double v = strtod(buf, NULL);
@@ -321,8 +322,8 @@ static bool parse_rows(cursor_t *c, const key_spec_t *k, parsed_t *ps, key_id_t 
             report(err, err_len, "%s key '%s': more than %u rows", where, k->name, k->max_len);
             return false;
         }
-        if (!parse_exact_list(c, k, &ps->value[id][LAT_N_STATES * row], LAT_N_STATES, where, err,
-                              err_len)) {
+        float *const dst = &ps->value[id][(size_t)LAT_N_STATES * row];
+        if (!parse_exact_list(c, k, dst, LAT_N_STATES, where, err, err_len)) {
             return false;
         }
         skip_blanks(c);
@@ -348,7 +349,7 @@ static void describe_choices(const key_spec_t *k, char *buf, size_t len)
     buf[0] = '\0';
     for (unsigned i = 0; i < MAX_CHOICES && k->choices[i] != NULL && used < len; i++) {
         const bool last = i + 1u == MAX_CHOICES || k->choices[i + 1u] == NULL;
-        const int w = snprintf(buf + used, len - used, "%s\"%s\"",
+        const int w = snprintf(&buf[used], len - used, "%s\"%s\"",
                                i == 0u ? "" : (last ? " or " : ", "), k->choices[i]);
         used += w > 0 ? (size_t)w : 0u;
     }
@@ -369,8 +370,9 @@ static bool parse_choice(cursor_t *c, const key_spec_t *k, unsigned *dst, const 
         report(err, err_len, "%s key '%s': expected %s", where, k->name, allowed);
         return false;
     }
-    const size_t len = (size_t)(q - s);
-    c->p = q + 1;
+    const ptrdiff_t chars = q - s;
+    const size_t len = (size_t)chars;
+    c->p = &q[1];
     for (unsigned i = 0; i < MAX_CHOICES && k->choices[i] != NULL; i++) {
         if (strlen(k->choices[i]) == len && memcmp(k->choices[i], s, len) == 0) {
             *dst = i;
@@ -384,7 +386,7 @@ static bool parse_choice(cursor_t *c, const key_spec_t *k, unsigned *dst, const 
 
 static bool find_key(const char *s, size_t len, key_id_t *id)
 {
-    for (unsigned i = 0; i < KEY_COUNT; i++) {
+    for (unsigned i = 0; i < (unsigned)KEY_COUNT; i++) {
         if (strlen(KEYS[i].name) == len && memcmp(KEYS[i].name, s, len) == 0) {
             *id = (key_id_t)i;
             return true;
@@ -405,7 +407,8 @@ static bool parse_line(cursor_t c, unsigned line_no, const char *name, parsed_t 
     while (c.p < c.end && is_key_char(*c.p)) {
         c.p++;
     }
-    const size_t key_len = (size_t)(c.p - key);
+    const ptrdiff_t key_chars = c.p - key;
+    const size_t key_len = (size_t)key_chars;
     const int shown = (int)(key_len > 32u ? 32u : key_len);
     if (key_len == 0u) {
         report(err, err_len, "%s expected 'key = value' (sections and other TOML are not "
@@ -534,14 +537,15 @@ static double delay_periods(const parsed_t *ps)
 /* Checks that involve two keys, and the presence rules. */
 static bool check_keys(const parsed_t *ps, const char *name, char *err, size_t err_len)
 {
-    const bool uniform = ps->line[KEY_GRID] != 0u && ps->choice[KEY_GRID] == VEHICLE_GRID_UNIFORM;
-    for (unsigned i = 0; i < KEY_COUNT; i++) {
-        if ((i == KEY_GRID_STEP && !uniform) || KEYS[i].optional) {
+    const bool uniform =
+        ps->line[KEY_GRID] != 0u && ps->choice[KEY_GRID] == (unsigned)VEHICLE_GRID_UNIFORM;
+    for (unsigned i = 0; i < (unsigned)KEY_COUNT; i++) {
+        if ((i == (unsigned)KEY_GRID_STEP && !uniform) || KEYS[i].optional) {
             continue;
         }
         if (ps->line[i] == 0u) {
             report(err, err_len, "%s: missing key '%s'%s", name, KEYS[i].name,
-                   i == KEY_GRID_STEP ? " (required with grid = \"uniform\")" : "");
+                   i == (unsigned)KEY_GRID_STEP ? " (required with grid = \"uniform\")" : "");
             return false;
         }
     }
@@ -626,7 +630,7 @@ static void fill(const parsed_t *ps, vehicle_file_t *out)
     for (unsigned w = 0; w < out->n_weights; w++) {
         out->weight_speeds_m_s[w] = scheduled ? ps->value[KEY_WEIGHT_SPEEDS][w] : 0.0f;
         const unsigned qrow = ps->rows[KEY_Q] == 1u ? 0u : w;
-        memcpy(out->q[w], &ps->value[KEY_Q][LAT_N_STATES * qrow], sizeof out->q[w]);
+        (void)memcpy(out->q[w], &ps->value[KEY_Q][(size_t)LAT_N_STATES * qrow], sizeof out->q[w]);
         out->r[w] = ps->value[KEY_R][ps->count[KEY_R] == 1u ? 0u : w];
     }
     out->v_min_m_s = ps->value[KEY_V_MIN][0];
@@ -654,28 +658,32 @@ static void fill(const parsed_t *ps, vehicle_file_t *out)
 bool vehicle_file_parse(const char *text, size_t len, const char *name, vehicle_file_t *out,
                         char *err, size_t err_len)
 {
-    memset(out, 0, sizeof *out);
+    (void)memset(out, 0, sizeof *out);
     report(err, err_len, "%s", "");
     parsed_t ps;
-    memset(&ps, 0, sizeof ps);
-    const char *end = text + len;
+    (void)memset(&ps, 0, sizeof ps);
     unsigned line_no = 0;
-    for (const char *line = text; line < end;) {
+    size_t pos = 0; /* start of the current line in text */
+    while (pos < len) {
         line_no++;
-        const char *eol = memchr(line, '\n', (size_t)(end - line));
-        size_t line_len = eol == NULL ? (size_t)(end - line) : (size_t)(eol - line);
-        const char *next = line + line_len + (eol == NULL ? 0u : 1u);
-        if (line_len > 0u && line[line_len - 1u] == '\r') {
+        size_t eol = pos;
+        while (eol < len && text[eol] != '\n') {
+            eol++;
+        }
+        const size_t next = eol < len ? eol + 1u : len;
+        size_t line_len = eol - pos;
+        if (line_len > 0u && text[eol - 1u] == '\r') {
             line_len--;
         }
-        if (memchr(line, '\0', line_len) != NULL) {
+        if (memchr(&text[pos], '\0', line_len) != NULL) {
             report(err, err_len, "%s:%u: NUL byte in the text", name, line_no);
             return false;
         }
-        if (!parse_line((cursor_t){line, line + line_len}, line_no, name, &ps, err, err_len)) {
+        const cursor_t line = {&text[pos], &text[pos + line_len]};
+        if (!parse_line(line, line_no, name, &ps, err, err_len)) {
             return false;
         }
-        line = next;
+        pos = next;
     }
     if (!check_keys(&ps, name, err, err_len)) {
         return false;
@@ -717,16 +725,19 @@ bool vehicle_file_matches_table(const vehicle_file_t *vf, const lat_table_t *t, 
     for (uint32_t w = 0; w < vf->n_weights; w++) {
         (void)snprintf(fields[n].name, sizeof fields[n].name, "weight_speeds[%u]", (unsigned)w + 1u);
         fields[n].table = p->weight_speeds_m_s[w];
-        fields[n++].file = vf->weight_speeds_m_s[w];
+        fields[n].file = vf->weight_speeds_m_s[w];
+        n++;
         for (unsigned i = 0; i < LAT_N_STATES; i++) {
             (void)snprintf(fields[n].name, sizeof fields[n].name, "q[%u][%u]", (unsigned)w + 1u,
                            i + 1u);
             fields[n].table = p->q[w][i];
-            fields[n++].file = vf->q[w][i];
+            fields[n].file = vf->q[w][i];
+            n++;
         }
         (void)snprintf(fields[n].name, sizeof fields[n].name, "r[%u]", (unsigned)w + 1u);
         fields[n].table = p->r[w];
-        fields[n++].file = vf->r[w];
+        fields[n].file = vf->r[w];
+        n++;
     }
     for (size_t i = 0; i < n; i++) {
         if (!same_float(fields[i].table, fields[i].file)) {
