@@ -3,6 +3,8 @@
 # Each part owns one fragment in mk/ that appends to these lists:
 #   BINS        programs built by `make` (all)
 #   TESTS       phony targets run by `make test`, in the order the fragments are included
+#   TESTS_RUN_BY_COVERAGE  suites of TESTS that `make test` runs once, inside test-coverage's
+#               instrumented tree (mk/95-verify.mk), instead of a second time in the plain build
 #   BENCHES     phony targets run by `make bench`
 #   HELP_LINES  "target:what-it-does" words for `make help` (dashes in the text print as spaces)
 
@@ -29,10 +31,12 @@ LDLIBS  := -lm
 
 BINS :=
 TESTS :=
+TESTS_RUN_BY_COVERAGE :=
 BENCHES :=
 HELP_LINES :=
 
 include $(sort $(wildcard mk/*.mk))
+TEST_PLAN = $(filter-out $(TESTS_RUN_BY_COVERAGE),$(TESTS))
 
 .PHONY: all test bench deps help clean
 all: $(BINS)
@@ -45,7 +49,7 @@ $(DEPS_STAMP): host_tools/deps.sh host_tools/debian-packages.txt host_tools/pyth
 
 test: $(DEPS_STAMP)
 	$(MAKE) all
-	@set -e; for t in $(TESTS); do echo "== $$t"; $(MAKE) --no-print-directory $$t; done
+	@set -e; for t in $(TEST_PLAN); do echo "== $$t"; $(MAKE) --no-print-directory $$t; done
 	@echo "== all test suites passed"
 
 bench: $(DEPS_STAMP) all
@@ -55,7 +59,8 @@ help:
 	@echo "latctl make targets:"
 	@echo "  all    build every program into $(BIN)/"
 	@echo "  deps   install Debian packages and the pinned Python venv ($(VENV))"
-	@echo "  test   build, then run every test suite: $(TESTS)"
+	@echo "  test   build, then run every test suite: $(TEST_PLAN)"
+	@echo "         ($(TESTS_RUN_BY_COVERAGE) run inside test-coverage)"
 	@echo "  bench  run the benchmarks: $(BENCHES)"
 	@echo "  clean  remove $(BUILD)/"
 	@$(foreach line,$(HELP_LINES),printf '  %s\n' '$(line)' | sed -e 's/:/ — /' -e ':a' -e 's/\(— [^-]*\)-/\1 /' -e 'ta';)

@@ -79,7 +79,7 @@ CORE_ARM_ALLOWED := memcpy memmove memset memcmp sqrtf fabsf roundf fmodf fmaxf 
 
 $(OBJ)/arm/core/%.o: firmware/core/%.c $(wildcard firmware/core/*.h)
 	@mkdir -p $(@D)
-	$(ARM_CC) $(CFLAGS) $(CORE_ARM_FLAGS) $(CORE_INC) -c $< -o $@
+	$(ARM_CC) $(filter-out --coverage,$(CFLAGS)) $(CORE_ARM_FLAGS) $(CORE_INC) -c $< -o $@
 
 .PHONY: test-core-arm
 test-core-arm: $(CORE_ARM_OBJ)
@@ -99,4 +99,4 @@ $(LAT_TRIG_DUMP): tests/trig/lat_trig_dump.c $(CORE_LIB) $(wildcard firmware/cor
 	$(CC) $(CFLAGS) $(CORE_INC) $< $(CORE_LIB) -o $@ $(LDLIBS)
 
 BINS += $(LAT_TRIG_DUMP)
-HELP_LINES += lat-trig-dump:the-core's-sin/cos-over-a-file-of-float32-arguments
+HELP_LINES += lat-trig-dump:sin/cos-of-the-core-over-a-file-of-float32-arguments

@@ -81,7 +81,7 @@ FLASH_ARM_ALLOWED := memcpy memset memcmp lat_crc32_update
 
 $(OBJ)/arm/flash/flash_slots.o: firmware/flash/flash_slots.c $(FLASH_HDRS)
 	@mkdir -p $(@D)
-	$(ARM_CC) $(CFLAGS) $(CORE_ARM_FLAGS) $(FLASH_INC) $(CORE_INC) -c $< -o $@
+	$(ARM_CC) $(filter-out --coverage,$(CFLAGS)) $(CORE_ARM_FLAGS) $(FLASH_INC) $(CORE_INC) -c $< -o $@
 
 $(OBJ)/arm/flash/builtin_table.o: firmware/flash/builtin_table.S firmware/flash/builtin_table.h $(FLASH_BUILTIN_TABLE)
 	@mkdir -p $(@D)

@@ -82,7 +82,9 @@ QEMU_ARM := qemu-system-arm -nographic -monitor none -serial none -chardev stdio
             -semihosting-config enable=on,target=native,chardev=semi
 M4F_FLAGS := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
 M0_FLAGS := -mcpu=cortex-m0 -mthumb -mfloat-abi=soft
-ARM_CFLAGS := $(CFLAGS) -ffunction-sections -fdata-sections
+# --coverage stays on the host: gcov cannot count under qemu, and an ARM .gcno in the coverage
+# tree is one gcovr cannot read (mk/95-verify.mk builds the tree with CFLAGS='... --coverage')
+ARM_CFLAGS := $(filter-out --coverage,$(CFLAGS)) -ffunction-sections -fdata-sections
 ARM_INC := $(CORE_INC) $(COREQ_INC) -Iplatform/cortex-m/rt -Itests/arm
 ARM_LDFLAGS := -nostartfiles --specs=nano.specs -Wl,--gc-sections -Lplatform/cortex-m/rt
 ARM_VECTORS_C := $(GEN)/arm_vectors.c

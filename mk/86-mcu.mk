@@ -74,11 +74,13 @@ $(MCU_M0_ELF): $(MCU_M0_OBJ) platform/cortex-m/rt/mps2-an386.ld platform/cortex-
 	$(ARM_CC) $(M0_FLAGS) $(ARM_LDFLAGS) --specs=nosys.specs -T platform/cortex-m/rt/mps2-an386.ld $(filter %.o,$^) -o $@ -lm
 
 # the host's build of the fixed-core app: the same main loop and sources, -DAPP_CORE_FIXED=1
+# (never with --coverage: app_core.c's functions sit at other lines in this variant, and gcovr
+# cannot merge two layouts of one file; the coverage build measures the float app)
 MCU_APP_HOST_FIXED := $(BIN)/mcu-app-host-fixed
 MCU_HOST_FIXED_SRC := $(MCU_DIR)/host_main.c $(MCU_PORTABLE_SRC) $(COREQ_SRC) $(CAN_GEN_SRC)
 $(MCU_APP_HOST_FIXED): $(MCU_HOST_FIXED_SRC) $(MCU_HDRS) $(wildcard firmware/core_q/*.h)
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(MCU_FIXED_DEF) $(MCU_INC) $(MCU_HOST_FIXED_SRC) $(LDLIBS) -o $@
+	$(CC) $(filter-out --coverage,$(CFLAGS)) $(MCU_FIXED_DEF) $(MCU_INC) $(MCU_HOST_FIXED_SRC) $(LDLIBS) -o $@
 
 MCU_APP_HOST := $(BIN)/mcu-app-host
 $(MCU_APP_HOST): $(MCU_DIR)/host_main.c $(MCU_DIR)/mcu_app.c $(MCU_DIR)/flash_mem_dev.c $(MCU_HDRS) \

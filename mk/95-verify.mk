@@ -69,6 +69,8 @@ HELP_LINES += test-misra:MISRA-C:2012-(cppcheck)-against-the-committed-deviation
 COVERAGE_DIR := $(BUILD)/coverage
 COVERAGE_TREE := $(COVERAGE_DIR)/tree
 COVERAGE_GATE ?= 1
+# interim per-folder floors below the gate (a ratchet, see host_tools/verify/coverage_gate.py)
+COVERAGE_FLOORS := $(VERIFY_DATA)/coverage-floors.txt
 COVERAGE_SUITES ?= test-unit-core test-unit-core-q test-unit-config test-unit-can test-unit-app \
                    test-unit-daemon test-unit-flash test-python test-hil test-hil-flash test-replay
 COVERAGE_VM_SUITES := test-python test-hil test-hil-flash test-replay test-vcan test-robustness
@@ -76,14 +78,17 @@ COVERAGE_VM_LOCK := flock /tmp/latctl-vm.lock
 COVERAGE_CFLAGS := $(filter-out -O2,$(CFLAGS)) -O0 --coverage
 COVERAGE_CXXFLAGS := $(CXXFLAGS) --coverage
 # LDLIBS too: a link that takes no CFLAGS (the simulator's shared library) still needs libgcov.
+# No sanitizers in the copy: their checks are branches of their own that gcov would count against
+# the code (the sanitizer builds run in make test's own -asan suites).
 COVERAGE_MAKE = env PYTHONPATH=$(CURDIR)/$(COVERAGE_TREE)/host_tools/python \
                 VCAN_RUN_CACHE=$${VCAN_RUN_CACHE:-$(CURDIR)/.cache/vcan-vm} $(MAKE) --no-print-directory \
                 -C $(COVERAGE_TREE) CFLAGS='$(COVERAGE_CFLAGS)' CXXFLAGS='$(COVERAGE_CXXFLAGS)' \
-                LDLIBS='$(LDLIBS) --coverage'
+                LDLIBS='$(LDLIBS) --coverage' SAN_FLAGS= UNIT_SAN_FLAGS= UNIT_UBSAN_FLAGS= UBSAN_FLAGS=
 GCOVR := gcovr
 GCOVR_FLAGS = --root $(CURDIR)/$(COVERAGE_TREE) \
               $(foreach r,$(VERIFY_COVERAGE_ROOTS),--filter $(CURDIR)/$(COVERAGE_TREE)/$(r)/) \
-              --exclude-unreachable-branches --exclude-throw-branches -j 2
+              --exclude-unreachable-branches --exclude-throw-branches
+# (no -j: gcovr 5.2 waits forever when a gcov call fails in one of its worker threads)
 
 .PHONY: coverage-tree coverage-run coverage-gate test-coverage coverage-report
 coverage-tree:
@@ -111,6 +116,7 @@ coverage-run: $(DEPS_STAMP) coverage-tree
 coverage-gate:
 	python3 $(VERIFY_TOOLS)/coverage_gate.py $(COVERAGE_DIR)/coverage.json --root $(COVERAGE_TREE) \
 	    --safety $(VERIFY_SAFETY_DIRS) $(VERIFY_SAFETY_FILES) --roots $(VERIFY_COVERAGE_ROOTS) \
+	    --floors $(COVERAGE_FLOORS) \
 	    --report $(COVERAGE_DIR)/summary.txt $(if $(filter 0,$(COVERAGE_GATE)),--no-gate)
 
 coverage-report:
@@ -127,8 +133,16 @@ test-coverage: coverage-run
 	if [ -n "$$failed" ]; then echo "test-coverage: suites failed in the coverage build:$$failed"; rc=1; fi; \
 	echo "report: $(COVERAGE_DIR)/html/index.html, summary: $(COVERAGE_DIR)/summary.txt"; exit $$rc
 
-# not in make test: it runs the unit, Python and VM suites a second time (about 21 minutes) and
-# its gates are not met yet (tests/verify/README.md); run it on its own
+# In make test, after the mutation sample: the Python and VM suites of COVERAGE_SUITES run there
+# and only there (TESTS_RUN_BY_COVERAGE: an instrumented latctld passes the same assertions; the
+# plain -O2 latctld still runs on vcan in test-vcan, test-mcu-replay and test-robustness).
+TESTS_RUN_BY_COVERAGE += test-python test-hil test-hil-flash test-replay
+ifneq ($(filter test,$(MAKECMDGOALS)),)
+ifneq ($(filter-out $(COVERAGE_SUITES),$(TESTS_RUN_BY_COVERAGE)),)
+$(error make test would run $(filter-out $(COVERAGE_SUITES),$(TESTS_RUN_BY_COVERAGE)) nowhere: \
+        they are left to test-coverage, whose COVERAGE_SUITES lacks them)
+endif
+endif
 HELP_LINES += test-coverage:gcov-build-of-the-tree,-unit+Python+VM-suites,-per-folder-gates-(COVERAGE_GATE=0-reports-only) \
               coverage-report:HTML-coverage-report-in-build/coverage/html
 
@@ -144,6 +158,7 @@ MUTATION_TESTS = $(CORE_TEST_BIN) $(COREQ_TEST_BIN) $(addprefix $(CAN_TEST_DIR)/
                  $(APP_TEST_BINS) $(FLASH_TEST_DIR)/test_flash_slots \
                  $(FLASH_TEST_DIR)/test_table_source+$(FLASH_BUILTIN_TABLE)+$(FLASH_VARIANT_TABLE)+$(FLASH_TEST_DIR) \
                  LATCTL_CODEC_CLI=$(CAN_CODEC_CLI)+$(VENV)/bin/pytest+-q+-x+-p+no:cacheprovider+tests/python/test_dbc_codec.py+tests/python/test_crc.py \
+                 LATCTL_ENVELOPE_CLI=$(SAFETY_CLI)+$(VENV)/bin/pytest+-q+-x+-p+no:cacheprovider+tests/python/test_safety_envelope.py \
                  $(MUTATION_EXTRA_TESTS)
 MUTATION_EXTRA_TESTS ?=
 MUTATION_SURVIVORS := $(VERIFY_DATA)/mutation-survivors.txt
@@ -157,7 +172,7 @@ MUTATION_ARGS = $(foreach t,$(MUTATION_TESTS),--test '$(subst +, ,$(t))') \
                 --min-kill $(MUTATION_MIN_KILL) $(if $(filter 0,$(MUTATION_GATE)),--no-gate)
 
 .PHONY: mutation test-mutation
-mutation: $(FLASH_VARIANT_TABLE) $(BUILD)/tables/sedan.bin $(DEPS_STAMP)
+mutation: $(FLASH_VARIANT_TABLE) $(BUILD)/tables/sedan.bin $(SAFETY_CLI) $(DEPS_STAMP)
 	nice -n 10 python3 $(VERIFY_TOOLS)/mutate.py --files $(MUTATION_SRC) $(MUTATION_ARGS)
 
 # make test's sample is drawn from the files that already meet the gate (the others' kill rates
@@ -165,11 +180,12 @@ mutation: $(FLASH_VARIANT_TABLE) $(BUILD)/tables/sedan.bin $(DEPS_STAMP)
 MUTATION_GATED_SRC ?= firmware/flash/flash_slots.c firmware/can/can_checksum.c firmware/can/can_counter.c firmware/can/can_frames.c firmware/can/crc8_j1850.c \
                       firmware/core/lat_actuator.c firmware/core/lat_angle.c firmware/core/lat_crc32.c firmware/core/lat_cycle.c firmware/core/lat_errors.c firmware/core/lat_feedforward.c firmware/core/lat_finite.c firmware/core/lat_model.c firmware/core/lat_nearest.c firmware/core/lat_output.c firmware/core/lat_predict.c firmware/core/lat_target.c firmware/core/lat_trig.c firmware/core/lat_vehicle.c \
                       firmware/app/actuator_monitor.c firmware/app/cycle.c firmware/app/engage.c firmware/app/fault_bits.c firmware/app/faults.c firmware/app/frame_rx.c firmware/app/inputs.c firmware/app/output.c \
-                      firmware/core_q/latq_actuator.c firmware/core_q/latq_errors.c firmware/core_q/latq_feedforward.c firmware/core_q/latq_fixed.c firmware/core_q/latq_nearest.c firmware/core_q/latq_output.c firmware/core_q/latq_target.c firmware/core_q/latq_trig.c
-test-mutation: $(FLASH_VARIANT_TABLE) $(BUILD)/tables/sedan.bin $(DEPS_STAMP)
+                      firmware/core_q/latq_actuator.c firmware/core_q/latq_errors.c firmware/core_q/latq_feedforward.c firmware/core_q/latq_fixed.c firmware/core_q/latq_nearest.c firmware/core_q/latq_output.c firmware/core_q/latq_target.c firmware/core_q/latq_trig.c \
+                      firmware/safety/safety_envelope.c
+test-mutation: $(FLASH_VARIANT_TABLE) $(BUILD)/tables/sedan.bin $(SAFETY_CLI) $(DEPS_STAMP)
 	nice -n 10 python3 $(VERIFY_TOOLS)/mutate.py --files $(MUTATION_GATED_SRC) $(MUTATION_ARGS) \
 	    --sample $(MUTATION_SAMPLE) --seed $(MUTATION_SEED)
 
-TESTS += test-mutation
+TESTS += test-mutation test-coverage
 HELP_LINES += mutation:every-mutant-of-the-safety-path-C-files-(build/mutation/report.txt) \
               test-mutation:a-seeded-sample-of-MUTATION_SAMPLE-mutants,-fails-below-95-%-killed
