@@ -152,6 +152,47 @@ static void out_of_range_names_the_signal(void **state)
     assert_string_equal(out.bad_signal, "HEADING");
 }
 
+/* STEERING_STATUS: in range it decodes to SI by the DBC's scales (1e-4 rad, 0.01 N.m); one raw
+ * step beyond each signal's DBC range is refused naming that signal, the first bad one first */
+static void steering_status_decodes_and_names_its_out_of_range_signal(void **state)
+{
+    (void)state;
+    static const struct {
+        int16_t angle;
+        int16_t torque;
+        uint8_t eps_state;
+        const char *bad; /* NULL: in range */
+    } cases[] = {
+        {8000, -5000, 4, NULL},
+        {8001, 0, 0, "ROAD_WHEEL_ANGLE"},
+        {-8001, 0, 0, "ROAD_WHEEL_ANGLE"},
+        {0, 5001, 0, "DRIVER_TORQUE"},
+        {0, -5001, 0, "DRIVER_TORQUE"},
+        {0, 0, 5, "EPS_STATE"},
+        {8001, 5001, 7, "ROAD_WHEEL_ANGLE"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        const struct latctl_steering_status_t m = {.road_wheel_angle = cases[i].angle,
+                                                   .driver_torque = cases[i].torque,
+                                                   .eps_state = cases[i].eps_state};
+        uint8_t f[CAN_FRAME_DLC];
+        assert_int_equal(latctl_steering_status_pack(f, &m, sizeof f), CAN_FRAME_DLC);
+        seal(LATCTL_STEERING_STATUS_FRAME_ID, f);
+        can_input_frame_t out;
+        const can_frame_status_t st =
+            can_frame_decode_input(LATCTL_STEERING_STATUS_FRAME_ID, f, sizeof f, &out);
+        if (cases[i].bad == NULL) {
+            assert_int_equal(st, CAN_FRAME_OK);
+            assert_near(out.u.steering_status.road_wheel_angle_rad, cases[i].angle * 1e-4, 1e-7);
+            assert_near(out.u.steering_status.driver_torque_nm, cases[i].torque * 0.01, 1e-5);
+            assert_int_equal(out.u.steering_status.eps_state, cases[i].eps_state);
+        } else {
+            assert_int_equal(st, CAN_FRAME_OUT_OF_RANGE);
+            assert_string_equal(out.bad_signal, cases[i].bad);
+        }
+    }
+}
+
 static void ids_and_names_of_inputs(void **state)
 {
     (void)state;
@@ -405,6 +446,7 @@ int main(void)
         cmocka_unit_test(wrong_length_is_bad_dlc),
         cmocka_unit_test(every_single_bit_flip_is_a_bad_checksum),
         cmocka_unit_test(out_of_range_names_the_signal),
+        cmocka_unit_test(steering_status_decodes_and_names_its_out_of_range_signal),
         cmocka_unit_test(ids_and_names_of_inputs),
         cmocka_unit_test(steering_cmd_rounds_to_nearest_and_fills_counter_and_checksum),
         cmocka_unit_test(steering_cmd_refuses_out_of_range_and_non_finite),
