@@ -80,7 +80,8 @@ MCU_APP_HOST_FIXED := $(BIN)/mcu-app-host-fixed
 MCU_HOST_FIXED_SRC := $(MCU_DIR)/host_main.c $(MCU_PORTABLE_SRC) $(COREQ_SRC) $(CAN_GEN_SRC)
 $(MCU_APP_HOST_FIXED): $(MCU_HOST_FIXED_SRC) $(MCU_HDRS) $(wildcard firmware/core_q/*.h)
 	@mkdir -p $(@D)
-	$(CC) $(filter-out --coverage,$(CFLAGS)) $(MCU_FIXED_DEF) $(MCU_INC) $(MCU_HOST_FIXED_SRC) $(LDLIBS) -o $@
+	$(CC) $(filter-out --coverage,$(CFLAGS)) $(MCU_FIXED_DEF) $(MCU_INC) $(MCU_HOST_FIXED_SRC) \
+	    $(filter-out --coverage,$(LDLIBS)) -o $@
 
 MCU_APP_HOST := $(BIN)/mcu-app-host
 $(MCU_APP_HOST): $(MCU_DIR)/host_main.c $(MCU_DIR)/mcu_app.c $(MCU_DIR)/flash_mem_dev.c $(MCU_HDRS) \
