@@ -20,7 +20,7 @@
 static daemon_can_open_status_t fail(daemon_can_socket_t *s, daemon_can_open_status_t st,
                                      char *err, size_t err_len, const char *what)
 {
-    snprintf(err, err_len, "CAN interface '%s': %s: %s", s->iface, what, strerror(errno));
+    (void)snprintf(err, err_len, "CAN interface '%s': %s: %s", s->iface, what, strerror(errno));
     if (s->fd >= 0) {
         close(s->fd);
         s->fd = -1;
@@ -39,7 +39,8 @@ daemon_can_open_status_t can_socket_open(daemon_can_socket_t *s, const char *ifa
 {
     memset(s, 0, sizeof *s);
     s->fd = -1;
-    snprintf(s->iface, sizeof s->iface, "%s", iface);
+    /* for the messages only: a name too long for it is no interface, if_nametoindex refuses it */
+    (void)snprintf(s->iface, sizeof s->iface, "%s", iface);
     if (n_ids > CAN_SOCKET_MAX_FILTERS) {
         errno = EINVAL;
         return fail(s, CAN_OPEN_SYSTEM, err, err_len, "too many receive filters");
@@ -47,7 +48,8 @@ daemon_can_open_status_t can_socket_open(daemon_can_socket_t *s, const char *ifa
     /* Asked before the socket so that a kernel without CAN still names the missing interface. */
     const unsigned idx = if_nametoindex(iface);
     if (idx == 0) {
-        snprintf(err, err_len, "CAN interface '%s' does not exist (%s)", iface, strerror(errno));
+        (void)snprintf(err, err_len, "CAN interface '%s' does not exist (%s)", iface,
+                       strerror(errno));
         return CAN_OPEN_NO_IFACE;
     }
     s->ifindex = (int)idx;
@@ -58,7 +60,7 @@ daemon_can_open_status_t can_socket_open(daemon_can_socket_t *s, const char *ifa
     }
     struct ifreq ifr;
     memset(&ifr, 0, sizeof ifr);
-    snprintf(ifr.ifr_name, sizeof ifr.ifr_name, "%s", iface);
+    (void)snprintf(ifr.ifr_name, sizeof ifr.ifr_name, "%s", iface); /* fits: it has an index */
     if (ioctl(s->fd, SIOCGIFHWADDR, &ifr) != 0) {
         return fail(s, CAN_OPEN_SYSTEM, err, err_len, "SIOCGIFHWADDR");
     }
@@ -70,9 +72,9 @@ daemon_can_open_status_t can_socket_open(daemon_can_socket_t *s, const char *ifa
         return fail(s, CAN_OPEN_SYSTEM, err, err_len, "SIOCGIFFLAGS");
     }
     if ((ifr.ifr_flags & IFF_UP) == 0) {
-        snprintf(err, err_len,
-                 "CAN interface '%s' is down (ip link set %s up type can bitrate 500000)",
-                 iface, iface);
+        (void)snprintf(err, err_len,
+                       "CAN interface '%s' is down (ip link set %s up type can bitrate 500000)",
+                       iface, iface);
         close(s->fd);
         s->fd = -1;
         return CAN_OPEN_DOWN;
@@ -119,7 +121,7 @@ static void read_cmsgs(daemon_can_socket_t *s, struct msghdr *msg, daemon_can_rx
         if (c->cmsg_type == SO_TIMESTAMPING) {
             struct timespec ts[3]; /* [0] software, [2] raw hardware */
             memcpy(ts, CMSG_DATA(c), sizeof ts);
-            out->rx_realtime_ns = (int64_t)ts[0].tv_sec * 1000000000ll + ts[0].tv_nsec;
+            out->rx_realtime_ns = (int64_t)ts[0].tv_sec * 1000000000LL + ts[0].tv_nsec;
         } else if (c->cmsg_type == SO_RXQ_OVFL) {
             uint32_t dropped = 0;
             memcpy(&dropped, CMSG_DATA(c), sizeof dropped);

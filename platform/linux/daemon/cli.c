@@ -11,64 +11,66 @@
 
 int64_t daemon_config_cycle_ns(const daemon_config_t *cfg)
 {
-    return (1000000000ll + cfg->rate_hz / 2u) / (int64_t)cfg->rate_hz;
+    return (1000000000LL + cfg->rate_hz / 2u) / (int64_t)cfg->rate_hz;
 }
 
 static void print_usage(FILE *f)
 {
-    fputs("usage: latctld [--can IFACE] [--vehicle V.toml] [--table PATH] [--traj NAME]\n"
-          "               [--rate HZ] [--trigger timer|frame] [--trace FILE.csv] [--lcm URL]\n"
-          "               [--traj-stale-ms MS] [--engage-hold-ms MS] [--no-rt] [--rt-priority N]\n"
-          "               [--help] [--version]\n",
-          f);
+    (void)fputs(
+        "usage: latctld [--can IFACE] [--vehicle V.toml] [--table PATH] [--traj NAME]\n"
+        "               [--rate HZ] [--trigger timer|frame] [--trace FILE.csv] [--lcm URL]\n"
+        "               [--traj-stale-ms MS] [--engage-hold-ms MS] [--no-rt] [--rt-priority N]\n"
+        "               [--help] [--version]\n",
+        f);
 }
 
 static void print_help(FILE *f)
 {
     print_usage(f);
-    fputs("\n"
-          "latctld: LQR lateral controller daemon. Reads VEHICLE_SPEED, YAW_RATE, POSE_XY and\n"
-          "POSE_HEADING from SocketCAN, the trajectory from POSIX shared memory, runs one control\n"
-          "cycle per period and sends STEERING_CMD and LATCTL_STATUS (dbc/latctl.dbc).\n"
-          "\n"
-          "options:\n"
-          "  --can IFACE          SocketCAN interface (default vcan0)\n"
-          "  --vehicle V.toml     vehicle file (default tables/sedan.toml)\n"
-          "  --table PATH         gain table (default tables/sedan.bin): a table file, a flash\n"
-          "                       device or image with A/B slots (/dev/mtdN: the newest valid\n"
-          "                       slot), or 'builtin' (the table linked into latctld); it must\n"
-          "                       have been solved for the vehicle file's parameters and Q/R\n"
-          "  --traj NAME          trajectory shm object (default /latctl_traj)\n"
-          "  --rate HZ            control rate, 1..1000 (default 100)\n"
-          "  --trigger MODE       timer: a timer runs each cycle (default);\n"
-          "                       frame: each POSE_HEADING frame runs a cycle and ages count\n"
-          "                       closed samples at the nominal cycle time (lock-step simulation)\n"
-          "  --trace FILE.csv     write one CSV row per cycle: time_s,state,faults,delta,...,vx\n"
-          "  --lcm URL            publish telemetry on LCM (channels LATCTL_CYCLE, LATCTL_TRAJ)\n"
-          "                       from a thread of its own, never delaying the cycle; e.g.\n"
-          "                       udpm://239.255.76.67:7667?ttl=0 or file:///tmp/run.lcmlog?mode=w\n"
-          "  --traj-stale-ms MS   trajectory older than this is a fault (default 1000, 0 = never)\n"
-          "  --engage-hold-ms MS  fault-free time before engaging again (default 500)\n"
-          "  --no-rt              do not try SCHED_FIFO and mlockall\n"
-          "  --rt-priority N      SCHED_FIFO priority 1..99 (default 50)\n"
-          "  --help, --version\n"
-          "\n"
-          "examples:\n"
-          "  latctld --can vcan0 --vehicle tables/sedan.toml --table tables/sedan.bin\n"
-          "  latctld --can can0 --traj /planner_path --rate 50 --vehicle v.toml --table v.bin\n"
-          "  latctld --trigger frame --trace run.csv        # lock-step with a simulator\n"
-          "  latctld --lcm 'udpm://239.255.76.67:7667?ttl=0' # live view with lcm-spy\n"
-          "\n"
-          "exit status: 0 stopped by SIGINT/SIGTERM (after a final ACTIVE=0 STEERING_CMD),\n"
-          "  1 usage error, 2 bad vehicle file or gain table, 3 CAN interface or system error.\n",
-          f);
+    (void)fputs(
+        "\n"
+        "latctld: LQR lateral controller daemon. Reads VEHICLE_SPEED, YAW_RATE, POSE_XY and\n"
+        "POSE_HEADING from SocketCAN, the trajectory from POSIX shared memory, runs one control\n"
+        "cycle per period and sends STEERING_CMD and LATCTL_STATUS (dbc/latctl.dbc).\n"
+        "\n"
+        "options:\n"
+        "  --can IFACE          SocketCAN interface (default vcan0)\n"
+        "  --vehicle V.toml     vehicle file (default tables/sedan.toml)\n"
+        "  --table PATH         gain table (default tables/sedan.bin): a table file, a flash\n"
+        "                       device or image with A/B slots (/dev/mtdN: the newest valid\n"
+        "                       slot), or 'builtin' (the table linked into latctld); it must\n"
+        "                       have been solved for the vehicle file's parameters and Q/R\n"
+        "  --traj NAME          trajectory shm object (default /latctl_traj)\n"
+        "  --rate HZ            control rate, 1..1000 (default 100)\n"
+        "  --trigger MODE       timer: a timer runs each cycle (default);\n"
+        "                       frame: each POSE_HEADING frame runs a cycle and ages count\n"
+        "                       closed samples at the nominal cycle time (lock-step simulation)\n"
+        "  --trace FILE.csv     write one CSV row per cycle: time_s,state,faults,delta,...,vx\n"
+        "  --lcm URL            publish telemetry on LCM (channels LATCTL_CYCLE, LATCTL_TRAJ)\n"
+        "                       from a thread of its own, never delaying the cycle; e.g.\n"
+        "                       udpm://239.255.76.67:7667?ttl=0 or file:///tmp/run.lcmlog?mode=w\n"
+        "  --traj-stale-ms MS   trajectory older than this is a fault (default 1000, 0 = never)\n"
+        "  --engage-hold-ms MS  fault-free time before engaging again (default 500)\n"
+        "  --no-rt              do not try SCHED_FIFO and mlockall\n"
+        "  --rt-priority N      SCHED_FIFO priority 1..99 (default 50)\n"
+        "  --help, --version\n"
+        "\n"
+        "examples:\n"
+        "  latctld --can vcan0 --vehicle tables/sedan.toml --table tables/sedan.bin\n"
+        "  latctld --can can0 --traj /planner_path --rate 50 --vehicle v.toml --table v.bin\n"
+        "  latctld --trigger frame --trace run.csv        # lock-step with a simulator\n"
+        "  latctld --lcm 'udpm://239.255.76.67:7667?ttl=0' # live view with lcm-spy\n"
+        "\n"
+        "exit status: 0 stopped by SIGINT/SIGTERM (after a final ACTIVE=0 STEERING_CMD),\n"
+        "  1 usage error, 2 bad vehicle file or gain table, 3 CAN interface or system error.\n",
+        f);
 }
 
 static daemon_cli_result_t usage_error(FILE *err, const char *fmt, const char *arg)
 {
-    fputs("latctld: ", err);
-    fprintf(err, fmt, arg);
-    fputc('\n', err);
+    (void)fputs("latctld: ", err);
+    (void)fprintf(err, fmt, arg);
+    (void)fputc('\n', err);
     print_usage(err);
     return CLI_USAGE;
 }
@@ -209,7 +211,7 @@ daemon_cli_result_t cli_parse(int argc, char **argv, daemon_config_t *cfg, FILE 
             print_help(out);
             return CLI_DONE;
         case 'V':
-            fprintf(out, "latctld %s\n", LATCTLD_VERSION);
+            (void)fprintf(out, "latctld %s\n", LATCTLD_VERSION);
             return CLI_DONE;
         case ':':
             return usage_error(err, "option '%s' needs an argument", argv[prev]);

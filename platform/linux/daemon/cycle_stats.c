@@ -34,7 +34,7 @@ void cycle_stats_print(const daemon_cycle_stats_t *st, const char *what, FILE *f
     if (st->n == 0) {
         return;
     }
-    fprintf(f, "latctld: %s over %llu cycles: mean %.1f us, p99 < %.0f us, max %.1f us\n", what,
-            (unsigned long long)st->n, (double)st->sum_ns / (double)st->n / 1e3,
-            (double)cycle_stats_quantile_ns(st, 0.99) / 1e3, (double)st->max_ns / 1e3);
+    (void)fprintf(f, "latctld: %s over %llu cycles: mean %.1f us, p99 < %.0f us, max %.1f us\n",
+                  what, (unsigned long long)st->n, (double)st->sum_ns / (double)st->n / 1e3,
+                  (double)cycle_stats_quantile_ns(st, 0.99) / 1e3, (double)st->max_ns / 1e3);
 }

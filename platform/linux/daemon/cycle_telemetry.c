@@ -29,7 +29,7 @@ void cycle_telemetry_publish(daemon_t *d, const app_cycle_output_t *out, uint64_
     c.cycle = (int64_t)cycle_no;
     c.state = (int8_t)out->state;
     c.faults = out->faults;
-    c.active = out->state == CAN_STATE_ACTIVE;
+    c.active = (int8_t)(out->state == CAN_STATE_ACTIVE); /* 0 or 1: fits */
     c.x_m = (double)s->x_mm * 1e-3;
     c.y_m = (double)s->y_mm * 1e-3;
     c.heading_rad = s->phi_rad;

@@ -17,7 +17,7 @@ static inline int64_t daemon_clock_ns(clockid_t clock)
 {
     struct timespec ts;
     (void)clock_gettime(clock, &ts); /* MONOTONIC/REALTIME cannot fail with a valid pointer */
-    return (int64_t)ts.tv_sec * 1000000000ll + ts.tv_nsec;
+    return (int64_t)ts.tv_sec * 1000000000LL + ts.tv_nsec;
 }
 
 #endif /* DAEMON_CLOCK_H */

@@ -52,7 +52,7 @@ static bool add_fd(daemon_t *d, int fd, uint64_t tag)
 
 static bool setup_fail(daemon_t *d, const char *what)
 {
-    fprintf(d->log, "latctld: %s: %s\n", what, strerror(errno));
+    (void)fprintf(d->log, "latctld: %s: %s\n", what, strerror(errno));
     loop_teardown(d);
     return false;
 }
@@ -107,10 +107,10 @@ static bool arm_timer(daemon_t *d, loop_state_t *ls)
 {
     ls->first_tick_ns = daemon_clock_ns(CLOCK_MONOTONIC) + d->cycle_ns;
     const struct itimerspec its = {
-        .it_interval = {.tv_sec = d->cycle_ns / 1000000000ll,
-                        .tv_nsec = d->cycle_ns % 1000000000ll},
-        .it_value = {.tv_sec = ls->first_tick_ns / 1000000000ll,
-                     .tv_nsec = ls->first_tick_ns % 1000000000ll},
+        .it_interval = {.tv_sec = d->cycle_ns / 1000000000LL,
+                        .tv_nsec = d->cycle_ns % 1000000000LL},
+        .it_value = {.tv_sec = ls->first_tick_ns / 1000000000LL,
+                     .tv_nsec = ls->first_tick_ns % 1000000000LL},
     };
     return timerfd_settime(d->timer_fd, TFD_TIMER_ABSTIME, &its, NULL) == 0;
 }
@@ -124,7 +124,7 @@ static int64_t clock_now(const daemon_t *d, const loop_state_t *ls)
 
 static bool may_log(loop_state_t *ls, int64_t now_ns)
 {
-    const int64_t refill = (now_ns - ls->log_refill_ns) * LOG_TOKENS_PER_S / 1000000000ll;
+    const int64_t refill = (now_ns - ls->log_refill_ns) * LOG_TOKENS_PER_S / 1000000000LL;
     if (refill > 0) {
         ls->log_tokens = ls->log_tokens + (int)refill > LOG_TOKENS_MAX ? LOG_TOKENS_MAX
                                                                        : ls->log_tokens + (int)refill;
@@ -160,29 +160,29 @@ static void log_change(daemon_t *d, loop_state_t *ls, const app_cycle_output_t *
     }
     ls->logged_faults = out->faults;
     char up[256], down[256];
-    fprintf(d->log, "latctld: t=%.3f s %s", (double)(now_ns - ls->first_tick_ns) * 1e-9,
-            latctl_state_name(was));
+    (void)fprintf(d->log, "latctld: t=%.3f s %s", (double)(now_ns - ls->first_tick_ns) * 1e-9,
+                  latctl_state_name(was));
     if (out->state != was) {
-        fprintf(d->log, " -> %s", latctl_state_name(out->state));
+        (void)fprintf(d->log, " -> %s", latctl_state_name(out->state));
     }
     if (out->reason != CAN_REASON_NONE) {
-        fprintf(d->log, " (%s)", app_engage_reason_name(out->reason));
+        (void)fprintf(d->log, " (%s)", app_engage_reason_name(out->reason));
     }
     if (raised != 0) {
-        fprintf(d->log, ", fault +%s", app_fault_bits_format(raised, up, sizeof up));
+        (void)fprintf(d->log, ", fault +%s", app_fault_bits_format(raised, up, sizeof up));
     }
     if (cleared != 0) {
-        fprintf(d->log, ", cleared %s", app_fault_bits_format(cleared, down, sizeof down));
+        (void)fprintf(d->log, ", cleared %s", app_fault_bits_format(cleared, down, sizeof down));
     }
     if ((raised & (FAULT_CHECKSUM_ERROR | FAULT_RANGE_ERROR | FAULT_COUNTER_ERROR)) != 0 &&
         d->cycle.rx.last_problem[0] != '\0') {
-        fprintf(d->log, " (%s)", d->cycle.rx.last_problem);
+        (void)fprintf(d->log, " (%s)", d->cycle.rx.last_problem);
     }
     if (ls->log_suppressed != 0) {
-        fprintf(d->log, " [%u change lines suppressed]", (unsigned)ls->log_suppressed);
+        (void)fprintf(d->log, " [%u change lines suppressed]", (unsigned)ls->log_suppressed);
         ls->log_suppressed = 0;
     }
-    fputc('\n', d->log);
+    (void)fputc('\n', d->log);
 }
 
 /* The app's frame as SocketCAN's (the app knows no Linux header). */
@@ -246,15 +246,16 @@ static void reload_table(daemon_t *d)
     char err[512];
     if (table_load(d->cfg->table_path, &d->vf, &d->tables[spare], err, sizeof err) !=
         TABLE_LOAD_OK) {
-        fprintf(d->log, "latctld: SIGHUP: table reload failed, keeping the table in use: %s\n",
-                err);
+        (void)fprintf(d->log,
+                      "latctld: SIGHUP: table reload failed, keeping the table in use: %s\n", err);
         return;
     }
     app_cycle_set_table(&d->cycle, &d->tables[spare].table);
     table_image_release(&d->tables[d->table_active]);
     d->table_active = spare;
-    fprintf(d->log, "latctld: SIGHUP: table '%s' reloaded (%s, %u rows)\n", d->cfg->table_path,
-            d->tables[spare].origin, (unsigned)d->tables[spare].table.n_rows);
+    (void)fprintf(d->log, "latctld: SIGHUP: table '%s' reloaded (%s, %u rows)\n",
+                  d->cfg->table_path, d->tables[spare].origin,
+                  (unsigned)d->tables[spare].table.n_rows);
 }
 
 static void handle_signals(daemon_t *d, loop_state_t *ls)
@@ -314,7 +315,8 @@ static bool drain_can(daemon_t *d, loop_state_t *ls)
                 ls->pending |= FAULT_BUS_ERROR; /* interface went down or odd frame: a fault */
                 return true;
             }
-            fprintf(d->log, "latctld: CAN receive on '%s': %s\n", d->can.iface, strerror(errno));
+            (void)fprintf(d->log, "latctld: CAN receive on '%s': %s\n", d->can.iface,
+                          strerror(errno));
             return false;
         }
     }
@@ -342,7 +344,7 @@ int loop_run(daemon_t *d)
     ls.log_tokens = LOG_TOKENS_MAX;
     int status = 0;
     if (d->cfg->trigger == TRIGGER_TIMER && !arm_timer(d, &ls)) {
-        fprintf(d->log, "latctld: timerfd_settime: %s\n", strerror(errno));
+        (void)fprintf(d->log, "latctld: timerfd_settime: %s\n", strerror(errno));
         status = EXIT_SYSTEM;
         ls.stop = true;
     }
@@ -357,7 +359,7 @@ int loop_run(daemon_t *d)
             if (errno == EINTR) {
                 continue;
             }
-            fprintf(d->log, "latctld: epoll_wait: %s\n", strerror(errno));
+            (void)fprintf(d->log, "latctld: epoll_wait: %s\n", strerror(errno));
             status = EXIT_SYSTEM;
             break;
         }
@@ -383,14 +385,15 @@ int loop_run(daemon_t *d)
     app_output_build_final(&d->cycle.out, &final);
     const struct can_frame final_c = socketcan_frame(&final);
     if (!can_socket_send(&d->can, &final_c)) {
-        fprintf(d->log, "latctld: final ACTIVE=0 STEERING_CMD not sent: %s\n", strerror(errno));
+        (void)fprintf(d->log, "latctld: final ACTIVE=0 STEERING_CMD not sent: %s\n",
+                      strerror(errno));
     }
-    fprintf(d->log,
-            "latctld: stopped after %u cycles: %u frames used, %u rejected, %u unpaired pose "
-            "halves, %u rx queue drops, %u tx errors\n",
-            (unsigned)ls.cycles, (unsigned)d->cycle.rx.frames_ok,
-            (unsigned)d->cycle.rx.frames_rejected, (unsigned)d->cycle.inputs.unpaired_halves,
-            (unsigned)d->can.rx_dropped, (unsigned)ls.tx_errors);
+    (void)fprintf(d->log,
+                  "latctld: stopped after %u cycles: %u frames used, %u rejected, %u unpaired pose "
+                  "halves, %u rx queue drops, %u tx errors\n",
+                  (unsigned)ls.cycles, (unsigned)d->cycle.rx.frames_ok,
+                  (unsigned)d->cycle.rx.frames_rejected, (unsigned)d->cycle.inputs.unpaired_halves,
+                  (unsigned)d->can.rx_dropped, (unsigned)ls.tx_errors);
     cycle_stats_print(&d->wake_stats, "wake latency", d->log);
     cycle_stats_print(&d->compute_stats, "cycle compute (shm poll to frames sent)", d->log);
     return status;

@@ -24,7 +24,7 @@
 
 static int start_error(FILE *log, int code, const char *line)
 {
-    fprintf(log, "latctld: %s\n", line);
+    (void)fprintf(log, "latctld: %s\n", line);
     return code;
 }
 
@@ -35,20 +35,22 @@ static bool config_consistent(const daemon_t *d, char *err, size_t err_len)
     /* the largest |STEER_ANGLE| a frame carries (latctl_limits.h, generated from the DBC) */
     const double dbc_max_steer_rad = LATCTL_STEERING_CMD_STEER_ANGLE_MAX;
     if ((double)v->max_steer_rad > dbc_max_steer_rad) {
-        snprintf(err, err_len,
-                 "vehicle file '%s': max_steer %.4f rad exceeds STEER_ANGLE's DBC range %.1f rad",
-                 d->cfg->vehicle_path, (double)v->max_steer_rad, dbc_max_steer_rad);
+        (void)snprintf(err, err_len,
+                       "vehicle file '%s': max_steer %.4f rad exceeds STEER_ANGLE's DBC range "
+                       "%.1f rad",
+                       d->cfg->vehicle_path, (double)v->max_steer_rad, dbc_max_steer_rad);
         return false;
     }
     const double period_s = (double)d->cycle_ns * 1e-9;
     const double ts_s = (double)d->vf.ts_s;
     const bool discrete = d->vf.method == LAT_METHOD_DARE || d->vf.method == LAT_METHOD_DARE_ACTUATOR;
     if (discrete && fabs(ts_s - period_s) > 1e-6 * ts_s) {
-        snprintf(err, err_len,
-                 "vehicle file '%s': %s gains are for ts = %g s but --rate %u Hz runs every "
-                 "%g s",
-                 d->cfg->vehicle_path, d->vf.method == LAT_METHOD_DARE ? "DARE" : "dare-actuator",
-                 ts_s, (unsigned)d->cfg->rate_hz, period_s);
+        (void)snprintf(err, err_len,
+                       "vehicle file '%s': %s gains are for ts = %g s but --rate %u Hz runs every "
+                       "%g s",
+                       d->cfg->vehicle_path,
+                       d->vf.method == LAT_METHOD_DARE ? "DARE" : "dare-actuator", ts_s,
+                       (unsigned)d->cfg->rate_hz, period_s);
         return false;
     }
     return true;
@@ -84,19 +86,19 @@ static int run(const daemon_config_t *cfg, daemon_t *d)
         }
     }
     if (!trace_open(&d->trace, cfg->trace_path)) {
-        snprintf(err, sizeof err, "trace '%s': %s", cfg->trace_path, strerror(errno));
+        (void)snprintf(err, sizeof err, "trace '%s': %s", cfg->trace_path, strerror(errno));
         return start_error(d->log, EXIT_SYSTEM, err);
     }
-    const int64_t stale_ns = (int64_t)cfg->traj_stale_ms * 1000000ll;
+    const int64_t stale_ns = (int64_t)cfg->traj_stale_ms * 1000000LL;
     if (!traj_input_init(&d->traj, cfg->traj_name, stale_ns, cfg->trigger == TRIGGER_TIMER,
                          d->log)) {
         return start_error(d->log, EXIT_SYSTEM, "trajectory buffers: out of memory");
     }
     if (!app_cycle_init(&d->cycle, &d->vf, &d->tables[0].table, d->cycle_ns,
-                        (int64_t)cfg->engage_hold_ms * 1000000ll)) {
-        snprintf(err, sizeof err,
-                 "vehicle file '%s': its figures make no safety envelope or actuator monitor",
-                 cfg->vehicle_path);
+                        (int64_t)cfg->engage_hold_ms * 1000000LL)) {
+        (void)snprintf(err, sizeof err,
+                       "vehicle file '%s': its figures make no safety envelope or actuator monitor",
+                       cfg->vehicle_path);
         return start_error(d->log, EXIT_CONFIG, err);
     }
     if (!loop_setup(d)) {
@@ -105,11 +107,11 @@ static int run(const daemon_config_t *cfg, daemon_t *d)
     if (cfg->realtime) {
         (void)rt_setup(cfg->rt_priority, d->log);
     }
-    fprintf(d->log,
-            "latctld %s: %s, table '%s' (%s, %u rows), trajectory %s, %u Hz %s trigger\n",
-            LATCTLD_VERSION, cfg->can_iface, cfg->table_path, d->tables[0].origin,
-            (unsigned)d->tables[0].table.n_rows, cfg->traj_name, (unsigned)cfg->rate_hz,
-            cfg->trigger == TRIGGER_TIMER ? "timer" : "frame");
+    (void)fprintf(d->log,
+                  "latctld %s: %s, table '%s' (%s, %u rows), trajectory %s, %u Hz %s trigger\n",
+                  LATCTLD_VERSION, cfg->can_iface, cfg->table_path, d->tables[0].origin,
+                  (unsigned)d->tables[0].table.n_rows, cfg->traj_name, (unsigned)cfg->rate_hz,
+                  cfg->trigger == TRIGGER_TIMER ? "timer" : "frame");
     return loop_run(d);
 }
 
@@ -130,11 +132,11 @@ int main(int argc, char **argv)
     d.traj.reader.fd = -1;
     const int status = run(&cfg, &d);
     if (!trace_close(&d.trace)) {
-        fprintf(stderr, "latctld: warning: trace '%s' incomplete\n", cfg.trace_path);
+        (void)fprintf(stderr, "latctld: warning: trace '%s' incomplete\n", cfg.trace_path);
     }
     if (d.telemetry != NULL && telemetry_dropped(d.telemetry) != 0) {
-        fprintf(stderr, "latctld: telemetry: %llu records dropped (publisher behind)\n",
-                (unsigned long long)telemetry_dropped(d.telemetry));
+        (void)fprintf(stderr, "latctld: telemetry: %llu records dropped (publisher behind)\n",
+                      (unsigned long long)telemetry_dropped(d.telemetry));
     }
     telemetry_close(d.telemetry);
     loop_teardown(&d);

@@ -13,14 +13,15 @@ daemon_rt_status_t rt_setup(int priority, FILE *log)
     if (sched_setscheduler(0, SCHED_FIFO, &sp) == 0) {
         st.fifo = true;
     } else {
-        fprintf(log, "latctld: warning: SCHED_FIFO %d not set (%s): cycle timing is best-effort\n",
-                priority, strerror(errno));
+        (void)fprintf(log,
+                      "latctld: warning: SCHED_FIFO %d not set (%s): cycle timing is best-effort\n",
+                      priority, strerror(errno));
     }
     if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
         st.locked = true;
     } else {
-        fprintf(log, "latctld: warning: mlockall failed (%s): page faults may delay cycles\n",
-                strerror(errno));
+        (void)fprintf(log, "latctld: warning: mlockall failed (%s): page faults may delay cycles\n",
+                      strerror(errno));
     }
     return st;
 }

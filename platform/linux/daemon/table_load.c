@@ -22,13 +22,13 @@ static daemon_table_load_status_t protect_copy(const table_source_t *src, daemon
     void *map = mmap(NULL, img->map_bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS,
                      -1, 0);
     if (map == MAP_FAILED) {
-        snprintf(err, err_len, "table: %s: mmap: %s", spec, strerror(errno));
+        (void)snprintf(err, err_len, "table: %s: mmap: %s", spec, strerror(errno));
         return TABLE_LOAD_SYSTEM;
     }
     img->map = map;
     memcpy(map, src->bytes, src->len);
     if (mprotect(map, img->map_bytes, PROT_READ) != 0) {
-        snprintf(err, err_len, "table: %s: mprotect: %s", spec, strerror(errno));
+        (void)snprintf(err, err_len, "table: %s: mprotect: %s", spec, strerror(errno));
         return TABLE_LOAD_SYSTEM;
     }
     return TABLE_LOAD_OK;
@@ -42,17 +42,17 @@ daemon_table_load_status_t table_load(const char *spec, const vehicle_file_t *vf
     table_source_t src;
     char why[400];
     if (!table_source_load(spec, &src, why, sizeof why)) {
-        snprintf(err, err_len, "table: %s", why);
+        (void)snprintf(err, err_len, "table: %s", why);
         *out = img;
         return TABLE_LOAD_BAD_SOURCE;
     }
     img.kind = src.kind;
     if (src.kind == TABLE_SOURCE_KIND_SLOT) {
-        snprintf(img.origin, sizeof img.origin, "slot %c, sequence %u%s",
-                 src.slot_index == 0 ? 'A' : 'B', (unsigned)src.slot_sequence,
-                 src.slot_fallback ? ", newer slot invalid" : "");
+        (void)snprintf(img.origin, sizeof img.origin, "slot %c, sequence %u%s",
+                       src.slot_index == 0 ? 'A' : 'B', (unsigned)src.slot_sequence,
+                       src.slot_fallback ? ", newer slot invalid" : "");
     } else {
-        snprintf(img.origin, sizeof img.origin, "%s", table_source_kind_name(src.kind));
+        (void)snprintf(img.origin, sizeof img.origin, "%s", table_source_kind_name(src.kind));
     }
     daemon_table_load_status_t status = protect_copy(&src, &img, spec, err, err_len);
     if (status == TABLE_LOAD_OK) {
@@ -60,13 +60,15 @@ daemon_table_load_status_t table_load(const char *spec, const vehicle_file_t *vf
          * exact bytes, so this second open cannot fail unless memory is corrupt */
         const lat_table_status_t ts = lat_table_open(&img.table, img.map, src.len);
         if (ts != LAT_TABLE_OK) {
-            snprintf(err, err_len, "table: %s: %s after copy", spec, lat_table_status_name(ts));
+            (void)snprintf(err, err_len, "table: %s: %s after copy", spec,
+                           lat_table_status_name(ts));
             status = TABLE_LOAD_BAD_SOURCE;
         }
     }
     table_source_release(&src);
     if (status == TABLE_LOAD_OK && !vehicle_file_matches_table(vf, &img.table, why, sizeof why)) {
-        snprintf(err, err_len, "table: %s was solved for another vehicle or Q/R: %s", spec, why);
+        (void)snprintf(err, err_len, "table: %s was solved for another vehicle or Q/R: %s", spec,
+                       why);
         status = TABLE_LOAD_MISMATCH;
     }
     if (status != TABLE_LOAD_OK) {

@@ -8,13 +8,13 @@
 
 #include "fault_bits.h"
 
-#define REOPEN_PERIOD_NS 1000000000ll
+#define REOPEN_PERIOD_NS 1000000000LL
 
 bool traj_input_init(daemon_traj_input_t *ti, const char *shm_name, int64_t stale_ns,
                      bool publish_time_is_clock, FILE *log)
 {
     memset(ti, 0, sizeof *ti);
-    snprintf(ti->name, sizeof ti->name, "%s", shm_name);
+    (void)snprintf(ti->name, sizeof ti->name, "%s", shm_name); /* for the log; cli.c bounds it */
     ti->stale_ns = stale_ns;
     ti->publish_time_is_clock = publish_time_is_clock;
     ti->reader = (traj_shm_reader_t){.fd = -1, .header = NULL, .map_bytes = 0};
@@ -57,9 +57,9 @@ void traj_input_accept(daemon_traj_input_t *ti, const traj_shm_snapshot_t *snap,
     ti->seq_seen = snap->seq;
     ti->latest_rejected = false;
     if (ti->log != NULL) {
-        fprintf(ti->log, "latctld: trajectory %s seq %llu: %u points, origin (%d, %d) mm\n",
-                ti->name, (unsigned long long)snap->seq, (unsigned)snap->count,
-                (int)snap->origin_x_mm, (int)snap->origin_y_mm);
+        (void)fprintf(ti->log, "latctld: trajectory %s seq %llu: %u points, origin (%d, %d) mm\n",
+                      ti->name, (unsigned long long)snap->seq, (unsigned)snap->count,
+                      (int)snap->origin_x_mm, (int)snap->origin_y_mm);
     }
 }
 
@@ -71,13 +71,13 @@ void traj_input_reject(daemon_traj_input_t *ti, uint64_t seq, traj_shm_status_t 
     ti->latest_rejected = true;
     ti->latest_reject_reason = traj_shm_status_name(status);
     if (ti->log != NULL) {
-        fprintf(ti->log, "latctld: trajectory %s seq %llu rejected: %s", ti->name,
-                (unsigned long long)seq, traj_shm_status_name(status));
+        (void)fprintf(ti->log, "latctld: trajectory %s seq %llu rejected: %s", ti->name,
+                      (unsigned long long)seq, traj_shm_status_name(status));
         if (status == TRAJ_SHM_NONFINITE || status == TRAJ_SHM_ZERO_SEGMENT ||
             status == TRAJ_SHM_BAD_KAPPA) {
-            fprintf(ti->log, " at point %u", (unsigned)bad_index);
+            (void)fprintf(ti->log, " at point %u", (unsigned)bad_index);
         }
-        fprintf(ti->log, "%s\n", ti->have_good ? " (keeping the last good one)" : "");
+        (void)fprintf(ti->log, "%s\n", ti->have_good ? " (keeping the last good one)" : "");
     }
 }
 
