@@ -9,9 +9,11 @@
  *
  * The relation (steady state at constant speed v, understeer gradient K, wheelbase L):
  *     a_y = v²·δ / (L + K⁺·v²)    so  δ per unit a_y is g(v) = (L + K⁺·v²) / v²,  K⁺ = max(K, 0)
- * An oversteering vehicle (K < 0) has a critical speed above which the steady-state model has
- * no meaning; it is bounded kinematically instead, a_y = v²·δ/L (Apollo's atan(a·L/v²)), which
- * for K < 0 is the tighter of the two below the critical speed anyway.
+ * An oversteering vehicle (K < 0) has a critical speed √(L/−K) above which the steady-state model
+ * has no meaning; it is bounded kinematically instead, a_y = v²·δ/L (Apollo's atan(a·L/v²)).
+ * Below the critical speed that is the looser of the two (the car's steady state gives
+ * L/(L + K·v²) times more a_y than the kinematic figure), and above it too tight to catch the
+ * car's unstable yaw mode: an open limit of this angle-only envelope (README, robustness sweep).
  *   angle bound   A(v) = min(max_steer, max_lat_accel · g(v))
  *   step bound    S(v) = min(max_steer_rate · cycle, max_lat_jerk · cycle · g(v))
  * with g = +∞ at v = 0 (only max_steer / max_steer_rate bound a standing car). Negative v
