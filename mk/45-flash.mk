@@ -3,12 +3,15 @@
 #   FLASH_LIB + FLASH_INC: link $(FLASH_LIB) $(FLASH_BUILTIN_OBJ) $(CORE_LIB) -lm, compile with
 #                          $(FLASH_INC) $(CORE_INC) (table_source.h, flash_slots.h, ...)
 #   FLASH_BUILTIN_OBJ:     tables/sedan.bin in section .latctl_gain_table (builtin_table.h)
+# Objects in the build kinds of mk/04-build-kinds.mk: plain (the library), asan (the tests), m4f.
 # Tests: test-unit-flash (cmocka: slot logic with power cuts, table sources, the built-in section
 # and swapping it with objcopy; pytest: latctl-flash on image files, latctld's built-in section);
 # test-flash-arm (Cortex-M4F build); test-hil-flash (latctl-flash and latctld on a real MTD
 # partition, mtdram in the vcan VM).
 
-FLASH_INC := -Ifirmware/flash -Iplatform/linux/flash
+# FLASH_PORTABLE_INC alone for code that runs on an MCU (the slot logic, flash_dev.h)
+FLASH_PORTABLE_INC := -Ifirmware/flash
+FLASH_INC := $(FLASH_PORTABLE_INC) -Iplatform/linux/flash
 FLASH_HDRS := $(wildcard firmware/flash/*.h platform/linux/flash/*.h) firmware/core/lat_table.h \
               firmware/core/lat_crc32.h
 FLASH_SRC := firmware/flash/flash_slots.c platform/linux/flash/flash_posix_dev.c \
@@ -19,13 +22,9 @@ FLASH_BUILTIN_TABLE := tables/sedan.bin
 FLASH_BUILTIN_OBJ := $(OBJ)/flash/builtin_table.o
 LATCTL_FLASH := $(BIN)/latctl-flash
 
-$(OBJ)/flash/%.o: firmware/flash/%.c $(FLASH_HDRS)
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(FLASH_INC) $(CORE_INC) -c $< -o $@
-
-$(OBJ)/flash/%.o: platform/linux/flash/%.c $(FLASH_HDRS)
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(FLASH_INC) $(CORE_INC) -c $< -o $@
+# one object tree for both folders (make takes the rule whose source exists)
+$(eval $(call objects,flash,plain,firmware/flash/,$(FLASH_INC) $(CORE_INC)))
+$(eval $(call objects,flash,plain,platform/linux/flash/,$(FLASH_INC) $(CORE_INC)))
 
 $(FLASH_BUILTIN_OBJ): firmware/flash/builtin_table.S firmware/flash/builtin_table.h $(FLASH_BUILTIN_TABLE)
 	@mkdir -p $(@D)
@@ -43,23 +42,21 @@ $(LATCTL_FLASH): host_tools/flash/latctl_flash.c $(FLASH_LIB) $(FLASH_BUILTIN_OB
 	    $(CONFIG_LIB) $(CORE_LIB) $(LDLIBS) -o $@
 
 # ---- tests ----------------------------------------------------------------------------------
-# Tests compile the sources themselves, with ASan+UBSan (no recovery), against liblatcore.
+# The tests link the sources in the asan kind against liblatcore.
 FLASH_TEST_DIR := $(BUILD)/tests/flash
-FLASH_TEST_FLAGS := $(UNIT_SAN_FLAGS)
 FLASH_TEST_LIBS := $(CORE_LIB) -lcmocka $(LDLIBS)
 
-$(FLASH_TEST_DIR)/test_flash_slots: tests/unit/flash/test_flash_slots.c tests/unit/flash/nor_sim.c \
-                                    tests/unit/flash/nor_sim.h firmware/flash/flash_slots.c \
-                                    $(FLASH_HDRS) $(CORE_LIB)
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(FLASH_TEST_FLAGS) $(FLASH_INC) $(CORE_INC) -Itests/unit/flash $< \
-	    tests/unit/flash/nor_sim.c firmware/flash/flash_slots.c $(FLASH_TEST_LIBS) -o $@
+$(eval $(call objects,asan/flash,asan,,$(FLASH_INC) $(CORE_INC) -Itests/unit/flash))
 
-$(FLASH_TEST_DIR)/test_table_source: tests/unit/flash/test_table_source.c $(FLASH_SRC) \
-                                     $(FLASH_BUILTIN_OBJ) $(FLASH_HDRS) $(CORE_LIB)
+$(FLASH_TEST_DIR)/test_flash_slots: $(patsubst %.c,$(OBJ)/asan/flash/%.o,tests/unit/flash/test_flash_slots.c \
+                                    tests/unit/flash/nor_sim.c firmware/flash/flash_slots.c) $(CORE_LIB)
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(FLASH_TEST_FLAGS) $(FLASH_INC) $(CORE_INC) $< $(FLASH_SRC) \
-	    $(FLASH_BUILTIN_OBJ) $(FLASH_TEST_LIBS) -o $@
+	$(CC) $(KIND_FLAGS_asan) $(filter %.o,$^) $(FLASH_TEST_LIBS) -o $@
+
+$(FLASH_TEST_DIR)/test_table_source: $(patsubst %.c,$(OBJ)/asan/flash/%.o,tests/unit/flash/test_table_source.c \
+                                     $(FLASH_SRC)) $(FLASH_BUILTIN_OBJ) $(CORE_LIB)
+	@mkdir -p $(@D)
+	$(CC) $(KIND_FLAGS_asan) $(filter %.o,$^) $(FLASH_TEST_LIBS) -o $@
 
 # A second valid table (changed gains, CRC resealed with zlib) to swap into the built-in section.
 FLASH_VARIANT_TABLE := $(FLASH_TEST_DIR)/variant.bin
@@ -74,18 +71,16 @@ $(FLASH_SWAPPED_TEST): $(FLASH_TEST_DIR)/test_table_source $(FLASH_VARIANT_TABLE
 	cp $(FLASH_VARIANT_TABLE) $@.section && truncate -s $(FLASH_SECTION_BYTES) $@.section
 	objcopy --update-section .latctl_gain_table=$@.section $< $@
 
-# The slot logic and the built-in section for a Cortex-M4F (the core's flags): they must build
-# with the strict flags and need nothing from outside but mem* and the core's CRC.
+# The slot logic and the built-in section in the m4f kind, with the portable include path only:
+# they must build with the strict flags and need nothing from outside but mem* and the core's CRC.
 FLASH_ARM_OBJ := $(OBJ)/arm/flash/flash_slots.o $(OBJ)/arm/flash/builtin_table.o
 FLASH_ARM_ALLOWED := memcpy memset memcmp lat_crc32_update
 
-$(OBJ)/arm/flash/flash_slots.o: firmware/flash/flash_slots.c $(FLASH_HDRS)
-	@mkdir -p $(@D)
-	$(ARM_CC) $(filter-out --coverage,$(CFLAGS)) $(CORE_ARM_FLAGS) $(FLASH_INC) $(CORE_INC) -c $< -o $@
+$(eval $(call objects,arm/flash,m4f,firmware/flash/,$(FLASH_PORTABLE_INC) $(CORE_INC)))
 
 $(OBJ)/arm/flash/builtin_table.o: firmware/flash/builtin_table.S firmware/flash/builtin_table.h $(FLASH_BUILTIN_TABLE)
 	@mkdir -p $(@D)
-	$(ARM_CC) $(CORE_ARM_FLAGS) $(FLASH_INC) -DLATCTL_BUILTIN_TABLE_PATH='"$(FLASH_BUILTIN_TABLE)"' -c $< -o $@
+	$(ARM_CC) $(M4F_FLAGS) $(FLASH_PORTABLE_INC) -DLATCTL_BUILTIN_TABLE_PATH='"$(FLASH_BUILTIN_TABLE)"' -c $< -o $@
 
 .PHONY: test-flash-arm
 test-flash-arm: $(FLASH_ARM_OBJ)
