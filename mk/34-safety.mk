@@ -11,9 +11,13 @@ SAFETY_HDRS := $(wildcard firmware/safety/*.h)
 SAFETY_INC := -Ifirmware/safety
 SAFETY_CLI := $(BUILD)/tests/envelope_cli
 
-$(SAFETY_CLI): tests/unit/safety/envelope_cli.c $(SAFETY_SRC) $(SAFETY_HDRS)
+# the CLI and the envelope in the ubsan kind (mk/04-build-kinds.mk): no undefined behaviour over
+# the oracle's random triples
+$(eval $(call objects,ubsan/safety,ubsan,,$(SAFETY_INC)))
+
+$(SAFETY_CLI): $(patsubst %.c,$(OBJ)/ubsan/safety/%.o,tests/unit/safety/envelope_cli.c $(SAFETY_SRC))
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(UNIT_UBSAN_FLAGS) $(SAFETY_INC) $< $(SAFETY_SRC) $(LDLIBS) -o $@
+	$(CC) $(KIND_FLAGS_ubsan) $^ $(LDLIBS) -o $@
 
 .PHONY: test-safety
 test-safety: $(DEPS_STAMP) $(SAFETY_CLI)
