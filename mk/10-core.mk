@@ -1,4 +1,5 @@
-# mk/10-core.mk — the portable controller core (firmware/core/) as a static library.
+# mk/10-core.mk — the portable controller core (firmware/core/) as a static library, its tests,
+# and its objects in every build kind of mk/04-build-kinds.mk (plain, asan, m4f, m0).
 # Link it with: $(CORE_LIB) -lm, compile against it with $(CORE_INC).
 
 CORE_INC := -Ifirmware/core
@@ -6,9 +7,7 @@ CORE_SRC := $(sort $(wildcard firmware/core/*.c))
 CORE_OBJ := $(patsubst firmware/core/%.c,$(OBJ)/core/%.o,$(CORE_SRC))
 CORE_LIB := $(BUILD)/lib/liblatcore.a
 
-$(OBJ)/core/%.o: firmware/core/%.c $(wildcard firmware/core/*.h)
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(CORE_INC) -c $< -o $@
+$(eval $(call objects,core,plain,firmware/core/,$(CORE_INC)))
 
 $(CORE_LIB): $(CORE_OBJ)
 	@mkdir -p $(@D)
@@ -22,35 +21,27 @@ HELP_LINES += $(CORE_LIB):the-controller-core-library
 # The tests compute their oracles in double on purpose, hence -Wno-double-promotion there;
 # the core itself always builds with the full $(CFLAGS).
 CORE_TEST_SRC := $(sort $(wildcard tests/unit/core/*.c))
-CORE_TEST_CFLAGS = $(CFLAGS) -Wno-double-promotion $(CORE_INC)
+CORE_TEST_FLAGS := -Wno-double-promotion $(CORE_INC)
 CORE_TEST_LIBS := -lcmocka -lz -lm
 CORE_TEST_BIN := $(BIN)/test-unit-core
 
-$(OBJ)/tests/core/%.o: tests/unit/core/%.c tests/unit/core/core_test.h $(wildcard firmware/core/*.h)
-	@mkdir -p $(@D)
-	$(CC) $(CORE_TEST_CFLAGS) -c $< -o $@
+$(eval $(call objects,tests/core,plain,tests/unit/core/,$(CORE_TEST_FLAGS)))
 
 $(CORE_TEST_BIN): $(patsubst tests/unit/core/%.c,$(OBJ)/tests/core/%.o,$(CORE_TEST_SRC)) $(CORE_LIB)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -o $@ $^ $(CORE_TEST_LIBS)
 
-# Same sources with ASan + UBSan, no recovery; every object in its own tree.
-SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+# The same sources in the asan kind; every object in its own tree.
 CORE_ASAN_BIN := $(BIN)/test-unit-core-asan
 CORE_ASAN_OBJ := $(patsubst firmware/core/%.c,$(OBJ)/asan/core/%.o,$(CORE_SRC)) \
                  $(patsubst tests/unit/core/%.c,$(OBJ)/asan/tests/core/%.o,$(CORE_TEST_SRC))
 
-$(OBJ)/asan/core/%.o: firmware/core/%.c $(wildcard firmware/core/*.h)
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(SAN_FLAGS) $(CORE_INC) -c $< -o $@
-
-$(OBJ)/asan/tests/core/%.o: tests/unit/core/%.c tests/unit/core/core_test.h $(wildcard firmware/core/*.h)
-	@mkdir -p $(@D)
-	$(CC) $(CORE_TEST_CFLAGS) $(SAN_FLAGS) -c $< -o $@
+$(eval $(call objects,asan/core,asan,firmware/core/,$(CORE_INC)))
+$(eval $(call objects,asan/tests/core,asan,tests/unit/core/,$(CORE_TEST_FLAGS)))
 
 $(CORE_ASAN_BIN): $(CORE_ASAN_OBJ)
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(SAN_FLAGS) -o $@ $^ $(CORE_TEST_LIBS)
+	$(CC) $(KIND_FLAGS_asan) -o $@ $^ $(CORE_TEST_LIBS)
 
 .PHONY: test-unit-core test-unit-core-asan test-unit-core-valgrind
 test-unit-core: $(CORE_TEST_BIN)
@@ -66,20 +57,19 @@ TESTS += test-unit-core test-unit-core-asan test-unit-core-valgrind
 HELP_LINES += test-unit-core:cmocka-tests-of-the-core test-unit-core-asan:the-same-under-ASan+UBSan \
               test-unit-core-valgrind:the-same-under-valgrind
 
-# --- the same core sources for a Cortex-M4F: they must compile with the strict flags, and the
+# --- the core's Cortex-M4F objects: they must compile with the strict flags, and the
 # objects may call nothing but the single-precision libm and mem* functions listed here (no
 # double arithmetic helpers __aeabi_d*, no heap, no OS; __aeabi_l2f is the int64 → float
 # conversion of the mm → local-frame step; no sinf/cosf: lat_trig.h; the listed ones are exact
 # in every libm), and contain no fused multiply-add (vfma/vfms/vfnma/vfnms) ---
-ARM_CC := arm-none-eabi-gcc
-ARM_NM := arm-none-eabi-nm
-CORE_ARM_FLAGS := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
-CORE_ARM_OBJ := $(patsubst firmware/core/%.c,$(OBJ)/arm/core/%.o,$(CORE_SRC))
+# The m4f and m0 kinds' objects are the ones the Cortex-M images link (mk/85-embedded.mk).
+M4F_CORE_OBJ := $(patsubst %.c,$(OBJ)/m4f/%.o,$(CORE_SRC))
+M0_CORE_OBJ := $(patsubst %.c,$(OBJ)/m0/%.o,$(CORE_SRC))
+CORE_ARM_OBJ := $(M4F_CORE_OBJ)
 CORE_ARM_ALLOWED := memcpy memmove memset memcmp sqrtf fabsf roundf fmodf fmaxf fminf __aeabi_l2f
 
-$(OBJ)/arm/core/%.o: firmware/core/%.c $(wildcard firmware/core/*.h)
-	@mkdir -p $(@D)
-	$(ARM_CC) $(filter-out --coverage,$(CFLAGS)) $(CORE_ARM_FLAGS) $(CORE_INC) -c $< -o $@
+$(eval $(call objects,m4f/firmware/core,m4f,firmware/core/,$(CORE_INC)))
+$(eval $(call objects,m0/firmware/core,m0,firmware/core/,$(CORE_INC)))
 
 .PHONY: test-core-arm
 test-core-arm: $(CORE_ARM_OBJ)
@@ -94,9 +84,11 @@ HELP_LINES += test-core-arm:core-compiles-for-Cortex-M4F-single-precision-only
 
 # --- lat_trig (the core's sin/cos) over many arguments, for tests/python/test_lat_trig.py ---
 LAT_TRIG_DUMP := $(BIN)/lat-trig-dump
-$(LAT_TRIG_DUMP): tests/trig/lat_trig_dump.c $(CORE_LIB) $(wildcard firmware/core/*.h)
+$(eval $(call objects,trig,plain,tests/trig/,$(CORE_INC)))
+
+$(LAT_TRIG_DUMP): $(OBJ)/trig/lat_trig_dump.o $(CORE_LIB)
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(CORE_INC) $< $(CORE_LIB) -o $@ $(LDLIBS)
+	$(CC) $(CFLAGS) $^ -o $@ $(LDLIBS)
 
 BINS += $(LAT_TRIG_DUMP)
 HELP_LINES += lat-trig-dump:sin/cos-of-the-core-over-a-file-of-float32-arguments

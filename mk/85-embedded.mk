@@ -6,44 +6,45 @@
 #        test-python runs tests/python/test_fixed_vs_float.py (float vs fixed vs the reference),
 #        test-arm (Cortex-M4F float+fixed and Cortex-M0 fixed test vectors under qemu, after
 #        arm-size, the size report, and test-arm-int-only, the M0 integer-only symbol check).
+# Objects in the kinds of mk/04-build-kinds.mk: plain (the library, the host vector runner),
+# asan (the tests), ubsan (latq-compare), m4f and m0 (the Cortex-M builds).
 
 COREQ_INC := -Ifirmware/core_q
 COREQ_SRC := $(sort $(wildcard firmware/core_q/*.c))
+# the bench programs' header list (mk/90-bench.mk); every object here has its .d file
 COREQ_HDRS := $(wildcard firmware/core_q/*.h) $(wildcard firmware/core/*.h)
 COREQ_OBJ := $(patsubst firmware/core_q/%.c,$(OBJ)/core_q/%.o,$(COREQ_SRC))
 COREQ_LIB := $(BUILD)/lib/liblatcoreq.a
 
-$(OBJ)/core_q/%.o: firmware/core_q/%.c $(COREQ_HDRS)
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(CORE_INC) $(COREQ_INC) -c $< -o $@
+$(eval $(call objects,core_q,plain,firmware/core_q/,$(CORE_INC) $(COREQ_INC)))
 
 $(COREQ_LIB): $(COREQ_OBJ)
 	@mkdir -p $(@D)
 	rm -f $@
 	$(AR) rcs $@ $^
 
-# latq-compare carries the fixed core's sources under UBSan (no recovery), so the pytest run over
+# latq-compare carries the fixed core's sources in the ubsan kind, so the pytest run over
 # thousands of states also proves no signed overflow or bad shift happens in them.
-UBSAN_FLAGS := -fsanitize=undefined -fno-sanitize-recover=all
 LATQ_COMPARE := $(BIN)/latq-compare
 LATQ_COMPARE_SRC := tests/unit/core_q/latq_compare.c host_tools/step/state_csv.c \
                     host_tools/common/traj_csv.c $(COREQ_SRC)
 LATQ_COMPARE_INC = $(CORE_INC) $(COREQ_INC) $(CONFIG_INC) $(FLASH_INC) -Ihost_tools/common \
                    -Ihost_tools/step
 
-$(LATQ_COMPARE): $(LATQ_COMPARE_SRC) $(CONFIG_LIB) $(FLASH_LIB) $(FLASH_BUILTIN_OBJ) $(CORE_LIB) \
-                 $(COREQ_HDRS)
+$(eval $(call objects,ubsan/latq-compare,ubsan,,$(LATQ_COMPARE_INC)))
+
+$(LATQ_COMPARE): $(patsubst %.c,$(OBJ)/ubsan/latq-compare/%.o,$(LATQ_COMPARE_SRC)) $(CONFIG_LIB) \
+                 $(FLASH_LIB) $(FLASH_BUILTIN_OBJ) $(CORE_LIB)
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(UBSAN_FLAGS) $(LATQ_COMPARE_INC) $(LATQ_COMPARE_SRC) $(CONFIG_LIB) \
-	    $(FLASH_LIB) $(FLASH_BUILTIN_OBJ) $(CORE_LIB) -o $@ $(LDLIBS)
+	$(CC) $(KIND_FLAGS_ubsan) $^ -o $@ $(LDLIBS)
 
 BINS += $(COREQ_LIB) $(LATQ_COMPARE)
 HELP_LINES += $(COREQ_LIB):the-fixed-point-core-library \
               latq-compare:float-and-fixed-cores-side-by-side-over-state-CSV
 
-# --- unit tests (cmocka), built with ASan + UBSan (no recovery): integer overflow and shifts are
-# exactly what a fixed-point core gets wrong. The float core's test support (random source,
-# sedan, table builder, paths) is linked in from its own objects.
+# --- unit tests (cmocka), in the asan kind only: integer overflow and shifts are exactly what a
+# fixed-point core gets wrong. The float core's test support (random source, sedan, table
+# builder, paths) is linked in from its own asan objects (mk/10-core.mk).
 COREQ_TEST_SRC := $(filter-out tests/unit/core_q/latq_compare.c, \
                               $(sort $(wildcard tests/unit/core_q/*.c)))
 COREQ_TEST_BIN := $(BIN)/test-unit-core-q
@@ -52,22 +53,16 @@ COREQ_TEST_OBJ := $(patsubst firmware/core_q/%.c,$(OBJ)/asan/core_q/%.o,$(COREQ_
                   $(OBJ)/asan/tests/core/test_support.o $(OBJ)/asan/tests/core/test_paths.o \
                   $(patsubst firmware/core/%.c,$(OBJ)/asan/core/%.o,$(CORE_SRC))
 
-$(OBJ)/asan/core_q/%.o: firmware/core_q/%.c $(COREQ_HDRS)
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(SAN_FLAGS) $(CORE_INC) $(COREQ_INC) -c $< -o $@
-
-$(OBJ)/asan/tests/core_q/%.o: tests/unit/core_q/%.c tests/unit/core_q/coreq_test.h \
-                              tests/unit/core/core_test.h $(COREQ_HDRS)
-	@mkdir -p $(@D)
-	$(CC) $(CORE_TEST_CFLAGS) $(SAN_FLAGS) $(COREQ_INC) -c $< -o $@
+$(eval $(call objects,asan/core_q,asan,firmware/core_q/,$(CORE_INC) $(COREQ_INC)))
+$(eval $(call objects,asan/tests/core_q,asan,tests/unit/core_q/,$(CORE_TEST_FLAGS) $(COREQ_INC)))
 
 $(COREQ_TEST_BIN): $(COREQ_TEST_OBJ)
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(SAN_FLAGS) -o $@ $^ $(CORE_TEST_LIBS)
+	$(CC) $(KIND_FLAGS_asan) -o $@ $^ $(CORE_TEST_LIBS)
 
 .PHONY: test-unit-core-q
 test-unit-core-q: $(COREQ_TEST_BIN)
-	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 $(COREQ_TEST_BIN)
+	$(UNIT_SAN_ENV) $(COREQ_TEST_BIN)
 
 TESTS += test-unit-core-q
 HELP_LINES += test-unit-core-q:cmocka-tests-of-the-fixed-point-core-under-ASan+UBSan
@@ -80,34 +75,23 @@ HELP_LINES += test-unit-core-q:cmocka-tests-of-the-fixed-point-core-under-ASan+U
 ARM_SIZE := arm-none-eabi-size
 QEMU_ARM := qemu-system-arm -nographic -monitor none -serial none -chardev stdio,id=semi \
             -semihosting-config enable=on,target=native,chardev=semi
-M4F_FLAGS := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
-M0_FLAGS := -mcpu=cortex-m0 -mthumb -mfloat-abi=soft
-# --coverage stays on the host: gcov cannot count under qemu, and an ARM .gcno in the coverage
-# tree is one gcovr cannot read (mk/95-verify.mk builds the tree with CFLAGS='... --coverage')
-ARM_CFLAGS := $(filter-out --coverage,$(CFLAGS)) -ffunction-sections -fdata-sections
 ARM_INC := $(CORE_INC) $(COREQ_INC) -Iplatform/cortex-m/rt -Itests/arm
 ARM_LDFLAGS := -nostartfiles --specs=nano.specs -Wl,--gc-sections -Lplatform/cortex-m/rt
 ARM_VECTORS_C := $(GEN)/arm_vectors.c
 ARM_RUNNER_SRC := tests/arm/run_vectors.c $(ARM_VECTORS_C)
 ARM_RT_SRC := $(sort $(wildcard platform/cortex-m/rt/*.c)) tests/arm/report_semihost.c
-ARM_HDRS := $(COREQ_HDRS) $(wildcard platform/cortex-m/rt/*.h) $(wildcard tests/arm/*.h)
 
 $(ARM_VECTORS_C): tests/arm/make_vectors.py host_tools/python/latctl/fixed_vectors.py \
                   $(BUILD)/tables/sedan.bin tables/sedan.toml $(DEPS_STAMP)
 	@mkdir -p $(@D)
 	$(PY) tests/arm/make_vectors.py --vehicle tables/sedan.toml --table $(BUILD)/tables/sedan.bin -o $@
 
-$(OBJ)/m4f/%.o: %.c $(ARM_HDRS)
-	@mkdir -p $(@D)
-	$(ARM_CC) $(ARM_CFLAGS) $(M4F_FLAGS) -DARM_VECTORS_FLOAT $(ARM_INC) -c $< -o $@
+# everything else of the Cortex-M builds (the fixed core, run-time, vectors, benchmarks) in the
+# m4f and m0 kinds; the float core's objects are mk/10-core.mk's
+$(eval $(call objects,m4f,m4f,,-DARM_VECTORS_FLOAT $(ARM_INC)))
+$(eval $(call objects,m0,m0,,$(ARM_INC)))
 
-$(OBJ)/m0/%.o: %.c $(ARM_HDRS)
-	@mkdir -p $(@D)
-	$(ARM_CC) $(ARM_CFLAGS) $(M0_FLAGS) $(ARM_INC) -c $< -o $@
-
-M4F_CORE_OBJ := $(patsubst %.c,$(OBJ)/m4f/%.o,$(CORE_SRC))
 M4F_COREQ_OBJ := $(patsubst %.c,$(OBJ)/m4f/%.o,$(COREQ_SRC))
-M0_CORE_OBJ := $(patsubst %.c,$(OBJ)/m0/%.o,$(CORE_SRC))
 M0_COREQ_OBJ := $(patsubst %.c,$(OBJ)/m0/%.o,$(COREQ_SRC))
 M4F_ELF := $(BUILD)/arm/vectors-m4f.elf
 M0_ELF := $(BUILD)/arm/vectors-m0.elf
@@ -125,10 +109,12 @@ $(M0_ELF): $(patsubst %.c,$(OBJ)/m0/%.o,$(ARM_RUNNER_SRC) $(ARM_RT_SRC)) $(M0_CO
 	@mkdir -p $(@D)
 	$(ARM_CC) $(M0_FLAGS) $(ARM_LDFLAGS) -T platform/cortex-m/rt/microbit.ld $(filter %.o,$^) -o $@ -lm
 
-$(ARM_HOST_RUNNER): $(ARM_RUNNER_SRC) tests/arm/report_host.c $(COREQ_LIB) $(CORE_LIB) $(ARM_HDRS)
+$(eval $(call objects,arm-host,plain,,-DARM_VECTORS_FLOAT $(ARM_INC)))
+
+$(ARM_HOST_RUNNER): $(patsubst %.c,$(OBJ)/arm-host/%.o,$(ARM_RUNNER_SRC) tests/arm/report_host.c) \
+                    $(COREQ_LIB) $(CORE_LIB)
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) -DARM_VECTORS_FLOAT $(ARM_INC) $(ARM_RUNNER_SRC) tests/arm/report_host.c \
-	    $(COREQ_LIB) $(CORE_LIB) -o $@ $(LDLIBS)
+	$(CC) $(CFLAGS) $^ -o $@ $(LDLIBS)
 
 # Integer only: on the M0 (no FPU, so every float operation would be a libgcc call) the fixed
 # core's objects may need nothing but these; latq_vehicle.o alone (start-up conversion) may use
@@ -144,23 +130,23 @@ M0_INT_OBJ := $(filter-out %/latq_vehicle.o,$(M0_COREQ_OBJ))
 SIZE_RT_M4F := $(patsubst %.c,$(OBJ)/m4f/%.o,$(sort $(wildcard platform/cortex-m/rt/*.c)))
 SIZE_RT_M0 := $(patsubst %.c,$(OBJ)/m0/%.o,$(sort $(wildcard platform/cortex-m/rt/*.c)))
 
-$(OBJ)/m4f/size-%.o: tests/arm/size_main.c $(ARM_HDRS)
-	@mkdir -p $(@D)
-	$(ARM_CC) $(ARM_CFLAGS) $(M4F_FLAGS) $(if $(filter fixed,$*),-DLATQ_SIZE_FIXED) $(ARM_INC) -c $< -o $@
+# size_main.c twice per target: the float core's image, and the fixed core's (-DLATQ_SIZE_FIXED)
+$(eval $(call objects,m4f/size-float,m4f,tests/arm/,$(ARM_INC)))
+$(eval $(call objects,m4f/size-fixed,m4f,tests/arm/,-DLATQ_SIZE_FIXED $(ARM_INC)))
+$(eval $(call objects,m0/size-float,m0,tests/arm/,$(ARM_INC)))
+$(eval $(call objects,m0/size-fixed,m0,tests/arm/,-DLATQ_SIZE_FIXED $(ARM_INC)))
 
-$(OBJ)/m0/size-%.o: tests/arm/size_main.c $(ARM_HDRS)
-	@mkdir -p $(@D)
-	$(ARM_CC) $(ARM_CFLAGS) $(M0_FLAGS) $(if $(filter fixed,$*),-DLATQ_SIZE_FIXED) $(ARM_INC) -c $< -o $@
-
-$(BUILD)/arm/size-%-m4f.elf: $(OBJ)/m4f/size-%.o $(SIZE_RT_M4F) $(M4F_COREQ_OBJ) $(M4F_CORE_OBJ)
+$(BUILD)/arm/size-%-m4f.elf: $(OBJ)/m4f/size-%/size_main.o $(SIZE_RT_M4F) $(M4F_COREQ_OBJ) $(M4F_CORE_OBJ)
 	@mkdir -p $(@D)
 	$(ARM_CC) $(M4F_FLAGS) $(ARM_LDFLAGS) -T platform/cortex-m/rt/mps2-an386.ld $^ -o $@ -lm
 
-$(BUILD)/arm/size-%-m0.elf: $(OBJ)/m0/size-%.o $(SIZE_RT_M0) $(M0_COREQ_OBJ) $(M0_CORE_OBJ)
+$(BUILD)/arm/size-%-m0.elf: $(OBJ)/m0/size-%/size_main.o $(SIZE_RT_M0) $(M0_COREQ_OBJ) $(M0_CORE_OBJ)
 	@mkdir -p $(@D)
 	$(ARM_CC) $(M0_FLAGS) $(ARM_LDFLAGS) -T platform/cortex-m/rt/microbit.ld $^ -o $@ -lm
 
 SIZE_ELFS := $(foreach c,float fixed,$(foreach t,m4f m0,$(BUILD)/arm/size-$(c)-$(t).elf))
+# kept like every other object (make would delete them as intermediates of the pattern chain)
+.SECONDARY: $(foreach c,float fixed,$(foreach t,m4f m0,$(OBJ)/$(t)/size-$(c)/size_main.o))
 
 # one row of the size report: label, then objects; sums .text*, .rodata*, .data*, .bss* sections
 define arm_size_row
