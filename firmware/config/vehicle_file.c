@@ -51,14 +51,22 @@ typedef struct {
 } key_spec_t;
 
 #define UNBOUNDED ((double)FLT_MAX)
-#define RANGE(lo, hi, lo_open, hi_open) {lo, hi, lo_open, hi_open}
-#define POSITIVE {0.0, UNBOUNDED, true, false}
-#define NEGATIVE {-UNBOUNDED, 0.0, false, true}
-#define NON_NEGATIVE {0.0, UNBOUNDED, false, false}
-#define SECONDS_10 {0.0, 10.0, false, false}
-#define NUMBER(nm, rng) {nm, KIND_NUMBER, rng, {0}, 0, 0, false, {0}}
-#define OPTIONAL(nm, rng, d) {nm, KIND_NUMBER, rng, {0}, 0, 0, true, {d, 0.0f}}
-#define CHOICE(nm, ...) {nm, KIND_CHOICE, {0}, {__VA_ARGS__}, 0, 0, false, {0}}
+/* The named ranges are the four values of a range_t: lo, hi, lo_open, hi_open. */
+#define POSITIVE 0.0, UNBOUNDED, true, false
+#define NEGATIVE -UNBOUNDED, 0.0, false, true
+#define NON_NEGATIVE 0.0, UNBOUNDED, false, false
+#define SECONDS_10 0.0, 10.0, false, false
+/* A key's range is four macro arguments (a named range or four values), so that each one can be
+ * parenthesised; the outer variadic macro expands a named range into them before the inner one
+ * places them. */
+#define NUMBER(...) NUMBER_KEY(__VA_ARGS__)
+#define NUMBER_KEY(nm, lo, hi, lo_open, hi_open) \
+    {(nm), KIND_NUMBER, {(lo), (hi), (lo_open), (hi_open)}, {0}, 0, 0, false, {0}}
+#define OPTIONAL(...) OPTIONAL_KEY(__VA_ARGS__)
+#define OPTIONAL_KEY(nm, lo, hi, lo_open, hi_open, d) \
+    {(nm), KIND_NUMBER, {(lo), (hi), (lo_open), (hi_open)}, {0}, 0, 0, true, {(d), 0.0f}}
+/* every one of the MAX_CHOICES names given: NULL after the last */
+#define CHOICE(nm, c0, c1, c2) {(nm), KIND_CHOICE, {0}, {(c0), (c1), (c2)}, 0, 0, false, {0}}
 
 static const key_spec_t KEYS[KEY_COUNT] = {
     [KEY_A] = NUMBER("a", POSITIVE),
@@ -69,38 +77,36 @@ static const key_spec_t KEYS[KEY_COUNT] = {
     [KEY_IZ] = NUMBER("iz", POSITIVE),
     [KEY_WEIGHT_SPEEDS] = {"weight_speeds", KIND_LIST, {0.0, 100.0, false, false}, {0}, 1,
                            LAT_TABLE_MAX_WEIGHTS, true, {0}},
-    [KEY_Q] = {"q", KIND_ROWS, NON_NEGATIVE, {0}, 1, LAT_TABLE_MAX_WEIGHTS, false, {0}},
-    [KEY_R] = {"r", KIND_NUMBER_LIST, POSITIVE, {0}, 1, LAT_TABLE_MAX_WEIGHTS, false, {0}},
+    [KEY_Q] = {"q", KIND_ROWS, {NON_NEGATIVE}, {0}, 1, LAT_TABLE_MAX_WEIGHTS, false, {0}},
+    [KEY_R] = {"r", KIND_NUMBER_LIST, {POSITIVE}, {0}, 1, LAT_TABLE_MAX_WEIGHTS, false, {0}},
     [KEY_METHOD] = CHOICE("method", "care", "dare", "dare-actuator"),
-    [KEY_TS] = NUMBER("ts", RANGE(0.0, 1.0, true, false)),
-    [KEY_ACTUATOR_DELAY] = NUMBER("actuator_delay", RANGE(0.0, 0.16, false, false)),
-    [KEY_ACTUATOR_LAG] = NUMBER("actuator_lag", RANGE((double)0.005f, 2.0, false, false)),
-    [KEY_V_MIN] = NUMBER("v_min", RANGE(0.0, 100.0, true, true)),
-    [KEY_V_MAX] = NUMBER("v_max", RANGE(0.0, 100.0, true, false)),
-    [KEY_GRID] = CHOICE("grid", "auto", "uniform"),
+    [KEY_TS] = NUMBER("ts", 0.0, 1.0, true, false),
+    [KEY_ACTUATOR_DELAY] = NUMBER("actuator_delay", 0.0, 0.16, false, false),
+    [KEY_ACTUATOR_LAG] = NUMBER("actuator_lag", (double)0.005f, 2.0, false, false),
+    [KEY_V_MIN] = NUMBER("v_min", 0.0, 100.0, true, true),
+    [KEY_V_MAX] = NUMBER("v_max", 0.0, 100.0, true, false),
+    [KEY_GRID] = CHOICE("grid", "auto", "uniform", NULL),
     [KEY_GRID_STEP] = NUMBER("grid_step", POSITIVE),
-    [KEY_MAX_STEER] = NUMBER("max_steer", RANGE(0.0, 1.5707963267948966, true, true)),
+    [KEY_MAX_STEER] = NUMBER("max_steer", 0.0, 1.5707963267948966, true, true),
     [KEY_MAX_STEER_RATE] = NUMBER("max_steer_rate", POSITIVE),
-    [KEY_PREVIEW_TIME] = NUMBER("preview_time", RANGE(0.0, 5.0, false, false)),
-    [KEY_THETA_REF] = CHOICE("theta_ref", "seed", "apollo"),
+    [KEY_PREVIEW_TIME] = NUMBER("preview_time", 0.0, 5.0, false, false),
+    [KEY_THETA_REF] = CHOICE("theta_ref", "seed", "apollo", NULL),
     [KEY_ENGAGE_SPEED] = NUMBER("engage_speed", POSITIVE),
     [KEY_MAX_FEEDBACK_LAT_ERROR] = OPTIONAL("max_feedback_lat_error", POSITIVE, 0.3f),
-    [KEY_MIN_DELAY_MARGIN] = OPTIONAL("min_delay_margin", RANGE(0.0, 1.0, false, false),
-                                      0.05f),
+    [KEY_MIN_DELAY_MARGIN] = OPTIONAL("min_delay_margin", 0.0, 1.0, false, false, 0.05f),
     [KEY_MIN_STIFFNESS_FACTOR_RANGE] = {"min_stiffness_factor_range", KIND_LIST,
                                         {0.0, 10.0, true, false}, {0}, 2, 2, true,
                                         {0.7f, 1.4f}},
     [KEY_ENGAGE_BLEND_TIME] = OPTIONAL("engage_blend_time", SECONDS_10, 1.0f),
     [KEY_ENGAGE_MAX_LAT_ERROR] = OPTIONAL("engage_max_lat_error", POSITIVE, 1.0f),
-    [KEY_ENGAGE_MAX_HEADING_ERROR] = OPTIONAL("engage_max_heading_error",
-                                              RANGE(0.0, 3.14159265358979, true, false),
-                                              0.2f),
+    [KEY_ENGAGE_MAX_HEADING_ERROR] = OPTIONAL("engage_max_heading_error", 0.0,
+                                              3.14159265358979, true, false, 0.2f),
     [KEY_DRIVER_TORQUE_THRESHOLD] = OPTIONAL("driver_torque_threshold", POSITIVE, 1.5f),
     [KEY_DRIVER_OVERRIDE_TIME] = OPTIONAL("driver_override_time", SECONDS_10, 0.1f),
     [KEY_DRIVER_RELEASE_TIME] = OPTIONAL("driver_release_time", SECONDS_10, 1.0f),
     [KEY_ACTUATOR_MISMATCH_TOLERANCE] = OPTIONAL("actuator_mismatch_tolerance", POSITIVE, 0.05f),
-    [KEY_ACTUATOR_MISMATCH_TIME] = OPTIONAL("actuator_mismatch_time",
-                                            RANGE(0.0, 10.0, true, false), 0.3f),
+    [KEY_ACTUATOR_MISMATCH_TIME] = OPTIONAL("actuator_mismatch_time", 0.0, 10.0, true, false,
+                                            0.3f),
     [KEY_MAX_LAT_ACCEL] = OPTIONAL("max_lat_accel", POSITIVE, 3.5886f),
     [KEY_MAX_LAT_JERK] = OPTIONAL("max_lat_jerk", POSITIVE, 5.0f),
 };
@@ -115,9 +121,11 @@ typedef struct {
     unsigned choice[KEY_COUNT];
 } parsed_t;
 
-/* A cursor over one line. */
+/* A cursor over one line of the file, text[pos .. end). Indices, not pointers, so that a
+ * token's length is a difference of two indices. */
 typedef struct {
-    const char *p, *end;
+    const char *text;
+    size_t pos, end;
 } cursor_t;
 
 static void report(char *err, size_t err_len, const char *fmt, ...)
@@ -131,17 +139,27 @@ static void report(char *err, size_t err_len, const char *fmt, ...)
     va_end(ap);
 }
 
+/* True when character i of the text is ch (false past the line's end). */
+static bool char_at(const cursor_t *c, size_t i, char ch)
+{
+    const char *const text = c->text; /* cppcheck 2.10 misreads c->text[i] as not a char (10.4) */
+    return i < c->end && text[i] == ch;
+}
+
+/* True when the cursor is on ch. */
+static bool at(const cursor_t *c, char ch) { return char_at(c, c->pos, ch); }
+
 static void skip_blanks(cursor_t *c)
 {
-    while (c->p < c->end && (*c->p == ' ' || *c->p == '\t')) {
-        c->p++;
+    while (at(c, ' ') || at(c, '\t')) {
+        c->pos++;
     }
 }
 
 static bool at_line_end(cursor_t *c)
 {
     skip_blanks(c);
-    return c->p == c->end || *c->p == '#';
+    return c->pos == c->end || at(c, '#');
 }
 
 static bool is_digit(char ch) { return ch >= '0' && ch <= '9'; }
@@ -152,10 +170,16 @@ static bool is_key_char(char ch)
            ch == '-';
 }
 
-static size_t skip_digits(const char *s, const char *end)
+static bool sign_at(const cursor_t *c, size_t i)
+{
+    return char_at(c, i, '+') || char_at(c, i, '-');
+}
+
+/* How many digits the line has from index i of the text on. */
+static size_t count_digits(const cursor_t *c, size_t i)
 {
     size_t n = 0;
-    while (s + n < end && is_digit(s[n])) {
+    while (i + n < c->end && is_digit(c->text[i + n])) {
         n++;
     }
     return n;
@@ -164,50 +188,50 @@ static size_t skip_digits(const char *s, const char *end)
 /* [+-]? digits ('.' digits)? ([eE] [+-]? digits)? — no inf, nan, hex or bare '.5'. */
 static bool scan_number(cursor_t *c, double *out)
 {
-    const char *s = c->p;
-    const char *q = s;
-    if (q < c->end && (*q == '+' || *q == '-')) {
+    size_t q = c->pos; /* one past the token so far */
+    if (sign_at(c, q)) {
         q++;
     }
-    size_t n = skip_digits(q, c->end);
+    size_t n = count_digits(c, q);
     if (n == 0u) {
         return false;
     }
-    q = &q[n];
-    if (q < c->end && *q == '.') {
-        n = skip_digits(&q[1], c->end);
+    q += n;
+    if (char_at(c, q, '.')) {
+        n = count_digits(c, q + 1u);
         if (n == 0u) {
             return false;
         }
-        q = &q[1u + n];
+        q += 1u + n;
     }
-    if (q < c->end && (*q == 'e' || *q == 'E')) {
+    if (char_at(c, q, 'e') || char_at(c, q, 'E')) {
         q++;
-        if (q < c->end && (*q == '+' || *q == '-')) {
+        if (sign_at(c, q)) {
             q++;
         }
-        n = skip_digits(q, c->end);
+        n = count_digits(c, q);
         if (n == 0u) {
             return false;
         }
-        q = &q[n];
+        q += n;
     }
-    const ptrdiff_t token_chars = q - s;
-    const size_t len = (size_t)token_chars;
+    const size_t len = q - c->pos;
     if (len >= MAX_NUMBER_CHARS) {
         return false;
     }
     char buf[MAX_NUMBER_CHARS];
-    (void)memcpy(buf, s, len);
+    (void)memcpy(buf, &c->text[c->pos], len);
     buf[len] = '\0';
     errno = 0;
     const double v = strtod(buf, NULL);
-    /* ERANGE on underflow still gives a usable (tiny) value; the range check then decides */
-    if (!isfinite(v)) {
+    /* The token is a decimal number, so the one error strtod can report is ERANGE: an overflow,
+     * ±HUGE_VAL, is refused; an underflow still gives a usable (tiny) value, and the range check
+     * then decides. (A non-finite value reaching store_number is refused there too.) */
+    if (errno == ERANGE && !isfinite(v)) {
         return false;
     }
     *out = v;
-    c->p = q;
+    c->pos = q;
     return true;
 }
 
@@ -251,12 +275,14 @@ static bool store_number(const key_spec_t *k, double v, float *dst, const char *
 static bool parse_list(cursor_t *c, const key_spec_t *k, float *dst, unsigned max, unsigned *n,
                        const char *where, char *err, size_t err_len)
 {
-    if (c->p == c->end || *c->p != '[') {
+    if (!at(c, '[')) {
         report(err, err_len, "%s key '%s': expected [n, ...]", where, k->name);
         return false;
     }
-    c->p++;
-    for (unsigned i = 0;; i++) {
+    c->pos++;
+    unsigned i = 0; /* numbers stored */
+    bool closed = false;
+    while (!closed) {
         skip_blanks(c);
         double v;
         if (!scan_number(c, &v)) {
@@ -271,19 +297,18 @@ static bool parse_list(cursor_t *c, const key_spec_t *k, float *dst, unsigned ma
         if (!store_number(k, v, &dst[i], where, err, err_len)) {
             return false;
         }
+        i++;
         skip_blanks(c);
-        if (c->p < c->end && *c->p == ']') {
-            c->p++;
-            *n = i + 1u;
-            return true;
-        }
-        if (c->p == c->end || *c->p != ',') {
+        closed = at(c, ']');
+        if (!closed && !at(c, ',')) {
             report(err, err_len, "%s key '%s': expected ',' or ']' after element %u", where,
-                   k->name, i + 1u);
+                   k->name, i);
             return false;
         }
-        c->p++;
+        c->pos++;
     }
+    *n = i;
+    return true;
 }
 
 static bool parse_exact_list(cursor_t *c, const key_spec_t *k, float *dst, unsigned len,
@@ -306,41 +331,42 @@ static bool parse_rows(cursor_t *c, const key_spec_t *k, parsed_t *ps, key_id_t 
                        const char *where, char *err, size_t err_len)
 {
     cursor_t peek = *c;
-    if (peek.p < peek.end && *peek.p == '[') {
-        peek.p++;
+    if (at(&peek, '[')) {
+        peek.pos++;
         skip_blanks(&peek);
     }
-    if (peek.p == peek.end || *peek.p != '[') {
+    if (!at(&peek, '[')) {
         ps->rows[id] = 1;
         ps->count[id] = LAT_N_STATES;
         return parse_exact_list(c, k, ps->value[id], LAT_N_STATES, where, err, err_len);
     }
     ps->nested[id] = true;
     *c = peek;
-    for (unsigned row = 0;; row++) {
-        if (row >= k->max_len) {
+    unsigned rows = 0; /* rows stored */
+    bool closed = false;
+    while (!closed) {
+        if (rows >= k->max_len) {
             report(err, err_len, "%s key '%s': more than %u rows", where, k->name, k->max_len);
             return false;
         }
-        float *const dst = &ps->value[id][(size_t)LAT_N_STATES * row];
+        float *const dst = &ps->value[id][(size_t)LAT_N_STATES * rows];
         if (!parse_exact_list(c, k, dst, LAT_N_STATES, where, err, err_len)) {
             return false;
         }
+        rows++;
         skip_blanks(c);
-        if (c->p < c->end && *c->p == ']') {
-            c->p++;
-            ps->rows[id] = row + 1u;
-            ps->count[id] = LAT_N_STATES * (row + 1u);
-            return true;
-        }
-        if (c->p == c->end || *c->p != ',') {
+        closed = at(c, ']');
+        if (!closed && !at(c, ',')) {
             report(err, err_len, "%s key '%s': expected ',' or ']' after row %u", where, k->name,
-                   row + 1u);
+                   rows);
             return false;
         }
-        c->p++;
+        c->pos++;
         skip_blanks(c);
     }
+    ps->rows[id] = rows;
+    ps->count[id] = LAT_N_STATES * rows;
+    return true;
 }
 
 static void describe_choices(const key_spec_t *k, char *buf, size_t len)
@@ -355,24 +381,29 @@ static void describe_choices(const key_spec_t *k, char *buf, size_t len)
     }
 }
 
+/* Printable, and neither the closing quote nor an escape (which the grammar does not have). */
+static bool is_choice_char(char ch)
+{
+    return ch != '"' && ch != '\\' && (unsigned char)ch >= 0x20u;
+}
+
 static bool parse_choice(cursor_t *c, const key_spec_t *k, unsigned *dst, const char *where,
                          char *err, size_t err_len)
 {
     char allowed[80];
     describe_choices(k, allowed, sizeof allowed);
-    const bool opened = c->p < c->end && *c->p == '"';
-    const char *s = opened ? c->p + 1 : c->p;
-    const char *q = s;
-    while (opened && q < c->end && *q != '"' && *q != '\\' && (unsigned char)*q >= 0x20u) {
-        q++;
+    const bool opened = at(c, '"');
+    const size_t start = c->pos + 1u; /* of the text between the quotes */
+    size_t len = 0;
+    while (opened && start + len < c->end && is_choice_char(c->text[start + len])) {
+        len++;
     }
-    if (!opened || q == c->end || *q != '"') {
+    if (!opened || !char_at(c, start + len, '"')) {
         report(err, err_len, "%s key '%s': expected %s", where, k->name, allowed);
         return false;
     }
-    const ptrdiff_t chars = q - s;
-    const size_t len = (size_t)chars;
-    c->p = &q[1];
+    const char *const s = &c->text[start];
+    c->pos = start + len + 1u;
     for (unsigned i = 0; i < MAX_CHOICES && k->choices[i] != NULL; i++) {
         if (strlen(k->choices[i]) == len && memcmp(k->choices[i], s, len) == 0) {
             *dst = i;
@@ -403,12 +434,12 @@ static bool parse_line(cursor_t c, unsigned line_no, const char *name, parsed_t 
     if (at_line_end(&c)) {
         return true;
     }
-    const char *key = c.p;
-    while (c.p < c.end && is_key_char(*c.p)) {
-        c.p++;
+    const size_t key_start = c.pos;
+    while (c.pos < c.end && is_key_char(c.text[c.pos])) {
+        c.pos++;
     }
-    const ptrdiff_t key_chars = c.p - key;
-    const size_t key_len = (size_t)key_chars;
+    const char *const key = &c.text[key_start];
+    const size_t key_len = c.pos - key_start;
     const int shown = (int)(key_len > 32u ? 32u : key_len);
     if (key_len == 0u) {
         report(err, err_len, "%s expected 'key = value' (sections and other TOML are not "
@@ -428,11 +459,11 @@ static bool parse_line(cursor_t c, unsigned line_no, const char *name, parsed_t 
         return false;
     }
     skip_blanks(&c);
-    if (c.p == c.end || *c.p != '=') {
+    if (!at(&c, '=')) {
         report(err, err_len, "%s key '%s': expected '=' after the key", where, k->name);
         return false;
     }
-    c.p++;
+    c.pos++;
     skip_blanks(&c);
     bool ok = false;
     switch (k->kind) {
@@ -447,7 +478,7 @@ static bool parse_line(cursor_t c, unsigned line_no, const char *name, parsed_t 
         break;
     }
     case KIND_NUMBER_LIST:
-        if (c.p < c.end && *c.p == '[') {
+        if (at(&c, '[')) {
             ps->nested[id] = true;
             ok = parse_list(&c, k, ps->value[id], k->max_len, &ps->count[id], where, err,
                             err_len);
@@ -679,7 +710,7 @@ bool vehicle_file_parse(const char *text, size_t len, const char *name, vehicle_
             report(err, err_len, "%s:%u: NUL byte in the text", name, line_no);
             return false;
         }
-        const cursor_t line = {&text[pos], &text[pos + line_len]};
+        const cursor_t line = {text, pos, pos + line_len};
         if (!parse_line(line, line_no, name, &ps, err, err_len)) {
             return false;
         }
@@ -693,6 +724,16 @@ bool vehicle_file_parse(const char *text, size_t len, const char *name, vehicle_
 }
 
 static bool same_float(float x, float y) { return memcmp(&x, &y, sizeof x) == 0; }
+
+/* True when the table's and the file's value are bit-identical; else names the field in why. */
+static bool same_field(const char *name, float table, float file, char *why, size_t why_len)
+{
+    if (same_float(table, file)) {
+        return true;
+    }
+    report(why, why_len, "%s: table %.9g, vehicle file %.9g", name, (double)table, (double)file);
+    return false;
+}
 
 bool vehicle_file_matches_table(const vehicle_file_t *vf, const lat_table_t *t, char *why,
                                 size_t why_len)
@@ -708,11 +749,10 @@ bool vehicle_file_matches_table(const vehicle_file_t *vf, const lat_table_t *t, 
                (unsigned)vf->n_weights);
         return false;
     }
-    enum { N_FIXED = 10, MAX_FIELDS = N_FIXED + LAT_TABLE_MAX_WEIGHTS * (2 + LAT_N_STATES) };
-    struct {
-        char name[48];
+    const struct {
+        const char *name;
         float table, file;
-    } fields[MAX_FIELDS] = {
+    } fixed[] = {
         {"a", p->a_m, vf->vehicle.a_m},          {"b", p->b_m, vf->vehicle.b_m},
         {"cf", p->cf_n_rad, vf->vehicle.cf_n_rad}, {"cr", p->cr_n_rad, vf->vehicle.cr_n_rad},
         {"m", p->m_kg, vf->vehicle.m_kg},        {"iz", p->iz_kg_m2, vf->vehicle.iz_kg_m2},
@@ -721,34 +761,30 @@ bool vehicle_file_matches_table(const vehicle_file_t *vf, const lat_table_t *t, 
         {"actuator_lag", p->actuator_lag_s, vf->actuator_lag_s},
         {"v_min", t->v_min_m_s, vf->v_min_m_s},
     };
-    size_t n = N_FIXED;
-    for (uint32_t w = 0; w < vf->n_weights; w++) {
-        (void)snprintf(fields[n].name, sizeof fields[n].name, "weight_speeds[%u]", (unsigned)w + 1u);
-        fields[n].table = p->weight_speeds_m_s[w];
-        fields[n].file = vf->weight_speeds_m_s[w];
-        n++;
-        for (unsigned i = 0; i < LAT_N_STATES; i++) {
-            (void)snprintf(fields[n].name, sizeof fields[n].name, "q[%u][%u]", (unsigned)w + 1u,
-                           i + 1u);
-            fields[n].table = p->q[w][i];
-            fields[n].file = vf->q[w][i];
-            n++;
-        }
-        (void)snprintf(fields[n].name, sizeof fields[n].name, "r[%u]", (unsigned)w + 1u);
-        fields[n].table = p->r[w];
-        fields[n].file = vf->r[w];
-        n++;
-    }
-    for (size_t i = 0; i < n; i++) {
-        if (!same_float(fields[i].table, fields[i].file)) {
-            report(why, why_len, "%s: table %.9g, vehicle file %.9g", fields[i].name,
-                   (double)fields[i].table, (double)fields[i].file);
+    for (size_t i = 0; i < sizeof fixed / sizeof fixed[0]; i++) {
+        if (!same_field(fixed[i].name, fixed[i].table, fixed[i].file, why, why_len)) {
             return false;
         }
     }
-    if (!same_float(t->v_max_m_s, vf->v_max_m_s)) {
-        report(why, why_len, "v_max: table %.9g, vehicle file %.9g", (double)t->v_max_m_s,
-               (double)vf->v_max_m_s);
+    char name[48];
+    for (uint32_t w = 0; w < vf->n_weights; w++) {
+        const unsigned row = (unsigned)w + 1u;
+        (void)snprintf(name, sizeof name, "weight_speeds[%u]", row);
+        if (!same_field(name, p->weight_speeds_m_s[w], vf->weight_speeds_m_s[w], why, why_len)) {
+            return false;
+        }
+        for (unsigned i = 0; i < LAT_N_STATES; i++) {
+            (void)snprintf(name, sizeof name, "q[%u][%u]", row, i + 1u);
+            if (!same_field(name, p->q[w][i], vf->q[w][i], why, why_len)) {
+                return false;
+            }
+        }
+        (void)snprintf(name, sizeof name, "r[%u]", row);
+        if (!same_field(name, p->r[w], vf->r[w], why, why_len)) {
+            return false;
+        }
+    }
+    if (!same_field("v_max", t->v_max_m_s, vf->v_max_m_s, why, why_len)) {
         return false;
     }
     report(why, why_len, "%s", "");
