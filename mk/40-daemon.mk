@@ -1,7 +1,8 @@
 # mk/40-daemon.mk — latctld, the SocketCAN daemon (platform/linux/daemon/), and its cmocka tests.
 #   $(LATCTLD)                 the daemon: daemon objects + vehicle_file + the app (per-cycle
 #                              logic), CAN, shm, flash (table sources), core libraries
-#   test-unit-daemon           tests/unit/daemon/: trajectory input on real shm
+#   test-unit-daemon           tests/unit/daemon/: trajectory input on real shm, the command line,
+#                              the trace, the socket's host-testable parts, the event loop
 #   test-unit-daemon-asan      the same under ASan+UBSan, no recovery
 # The CLI / start-up error / vcan smoke tests are tests/python/test_latctld_cli.py (test-python).
 #
@@ -28,19 +29,28 @@ $(LATCTLD): $(DAEMON_OBJ) $$(CONFIG_LIB) $(APP_LIB) $(CAN_LIB) $(SHM_LIB) $$(FLA
 	    $(FLASH_BUILTIN_OBJ) $(CORE_LIB) $(TELEMETRY_LIB) $(TELEMETRY_LDLIBS) $(LDLIBS) -o $@
 
 # ---- tests ----------------------------------------------------------------------------------
-# Each test links the daemon modules it needs (no main, loop, sockets) and the sources of the
-# layers under them, so the ASan flavour instruments everything it runs. The per-cycle logic's
-# own tests are test-unit-app (mk/35-app.mk).
-DAEMON_TESTS := tests/unit/daemon/test_traj_input.c
-DAEMON_TEST_SRC = $(addprefix platform/linux/daemon/,traj_input.c cycle_stats.c) $(APP_SRC) \
-                  firmware/config/vehicle_file.c $(CAN_SRC) $(CAN_GEN_SRC) $(SHM_SRC) $(CORE_SRC)
+# Each test links the daemon modules but main.c, and the sources of the layers under them, so the
+# ASan flavour instruments everything it runs (the table sources and the telemetry publisher come
+# as their libraries). The loop runs on a Unix socket pair standing in for CAN_RAW
+# (test_loop.c). The per-cycle logic's own tests are test-unit-app (mk/35-app.mk).
+DAEMON_TESTS := $(addprefix tests/unit/daemon/,test_traj_input.c test_cli.c test_trace.c \
+                  test_can_socket.c test_loop.c)
+DAEMON_TEST_SRC = $(addprefix platform/linux/daemon/,traj_input.c cycle_stats.c cli.c trace.c \
+                  can_socket.c table_load.c loop.c cycle_telemetry.c) $(APP_SRC) \
+                  firmware/config/vehicle_file.c platform/linux/config/vehicle_file_load.c \
+                  $(CAN_SRC) $(CAN_GEN_SRC) $(SHM_SRC) $(CORE_SRC)
 # $$: DAEMON_INC names the include folders of fragments read after this one (flash, telemetry)
-$(eval $(call unit_tests,daemon,$(DAEMON_TESTS),$(DAEMON_TEST_SRC),$$(DAEMON_INC) -Itests/unit/daemon,\
-                         -lcmocka,,$(CAN_GEN_HDRS)))
+$(eval $(call unit_tests,daemon,$(DAEMON_TESTS),$(DAEMON_TEST_SRC),$$(DAEMON_INC) -Itests/unit/daemon \
+                         -Itests/unit/app,-lcmocka -llcm -lpthread,,$(CAN_GEN_HDRS)))
 DAEMON_TEST_BINS := $(daemon_UNIT_BINS)
+# The table sources and the telemetry publisher as their fragments build them (linked after the
+# objects: $$^ lists these prerequisites last), and the LCM headers daemon.h includes.
+$(daemon_UNIT_BINS) $(daemon-asan_UNIT_BINS): $$(FLASH_LIB) $$(FLASH_BUILTIN_OBJ) $$(TELEMETRY_LIB)
+$(daemon_UNIT_OBJ) $(daemon-asan_UNIT_OBJ) $(foreach k,daemon daemon-asan,\
+    $(patsubst %.c,$(OBJ)/unit/$(k)/%.o,$(DAEMON_TESTS))): | $$(LCM_GEN_C)
 
 BINS += $(LATCTLD)
 TESTS += test-unit-daemon test-unit-daemon-asan
 HELP_LINES += $(LATCTLD):the-CAN-daemon-(latctld---help) \
-              test-unit-daemon:cmocka-trajectory-input-on-real-shm \
+              test-unit-daemon:cmocka-shm-input/command-line/trace/socket/event-loop \
               test-unit-daemon-asan:the-same-under-ASan+UBSan
