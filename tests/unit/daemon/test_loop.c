@@ -31,6 +31,7 @@
 #include <unistd.h>
 
 #include <cmocka.h>
+#include <lcm/eventlog.h>
 
 #include "app_test_frames.h"
 #include "cli.h"
@@ -200,7 +201,7 @@ static void collect_rest(void)
 /* ---- the feeder thread: a script of samples and bus events, then SIGTERM ---------------- */
 
 typedef enum { STEP_SAMPLE, STEP_CORRUPT_SAMPLE, STEP_ERROR_FRAME, STEP_SHORT_DATAGRAM,
-               STEP_WAIT_TICKS, STEP_INTERRUPT } step_kind_t;
+               STEP_WAIT_TICKS, STEP_INTERRUPT, STEP_PUBLISH_NAN } step_kind_t;
 
 typedef struct {
     step_kind_t kind;
@@ -255,6 +256,15 @@ static void *feeder(void *arg)
         case STEP_INTERRUPT: /* a handled signal while the loop waits: epoll_wait's EINTR */
             pthread_kill(f->main_thread, SIGUSR1);
             break;
+        case STEP_PUBLISH_NAN: { /* the planner publishes a path with a NaN in it */
+            lat_traj_point_t pts[N_PATH];
+            for (unsigned j = 0; j < N_PATH; j++) {
+                pts[j] = (lat_traj_point_t){0.5f * (float)j, 0.0f, 0.0f, 0.0f};
+            }
+            pts[5].y_m = NAN;
+            f->ok = traj_shm_writer_publish(&fx.w, pts, N_PATH, 0, 0, 0) == TRAJ_SHM_OK;
+            break;
+        }
         }
     }
     pthread_kill(f->main_thread, SIGTERM);
@@ -471,6 +481,75 @@ static void test_frames_that_cannot_be_sent_are_tx_errors(void **state)
     assert_int_equal(faults[1] & FAULT_TX_ERROR, FAULT_TX_ERROR);
 }
 
+static void test_telemetry_has_every_cycle_and_each_trajectory_event(void **state)
+{
+    (void)state;
+    start(TRIGGER_FRAME, 0, false);
+    /* trajectories go stale 25 ms (sample clock) after the cycle that took them */
+    traj_input_close(&fx.d.traj);
+    assert_true(traj_input_init(&fx.d.traj, fx.cfg.traj_name, 25000000ll, false, NULL));
+    char path[96], url[128], err[256];
+    snprintf(path, sizeof path, "/tmp/latctl_loop_test_%ld.lcmlog", (long)getpid());
+    snprintf(url, sizeof url, "file://%s?mode=w", path);
+    fx.d.telemetry = telemetry_open(url, err, sizeof err);
+    if (fx.d.telemetry == NULL) {
+        fail_msg("%s", err);
+    }
+    const step_t steps[] = {{STEP_SAMPLE, 0, 0}, {STEP_PUBLISH_NAN, 0, 0}, {STEP_SAMPLE, 0, 0},
+                            {STEP_SAMPLE, 0, 0}, {STEP_SAMPLE, 0, 0}, {STEP_SAMPLE, 0, 0}};
+    assert_int_equal(run_script(steps, 6, 0), 0);
+    telemetry_close(fx.d.telemetry); /* drains the ring into the log */
+    fx.d.telemetry = NULL;
+    expect_cycles_then_final(5);
+
+    lcm_eventlog_t *log = lcm_eventlog_create(path, "r");
+    assert_non_null(log);
+    size_t n_cycles = 0, n_traj = 0;
+    latctl_lcm_traj_event_t ev[4];
+    lcm_eventlog_event_t *e;
+    while ((e = lcm_eventlog_read_next_event(log)) != NULL) {
+        if (strcmp(e->channel, TELEMETRY_CHANNEL_CYCLE) == 0) {
+            latctl_lcm_cycle_t c;
+            assert_true(latctl_lcm_cycle_t_decode(e->data, 0, (int)e->datalen, &c) > 0);
+            assert_int_equal(c.cycle, (int64_t)n_cycles);
+            const test_status_t st = status_of(n_cycles);
+            assert_int_equal(c.state, st.state);
+            assert_int_equal(c.faults, st.faults);
+            /* the core ran while the trajectory was fresh (cycles 0..2), not once it was stale */
+            assert_int_equal(c.match_index >= 0, n_cycles < 3);
+            latctl_lcm_cycle_t_decode_cleanup(&c);
+            n_cycles++;
+        } else {
+            assert_string_equal(e->channel, TELEMETRY_CHANNEL_TRAJ);
+            assert_true(n_traj < 4);
+            assert_true(latctl_lcm_traj_event_t_decode(e->data, 0, (int)e->datalen,
+                                                       &ev[n_traj]) > 0);
+            n_traj++;
+        }
+        lcm_eventlog_free_event(e);
+    }
+    lcm_eventlog_destroy(log);
+    (void)unlink(path);
+    assert_int_equal(n_cycles, 5);
+    assert_int_equal(n_traj, 3);
+    /* accepted (cycle 0), the NaN publish rejected (cycle 1, the path kept), stale (cycle 3) */
+    assert_int_equal(ev[0].kind, LATCTL_LCM_TRAJ_EVENT_T_ACCEPTED);
+    assert_int_equal(ev[0].count, (int32_t)N_PATH);
+    assert_string_equal(ev[0].reason, "");
+    assert_int_equal(ev[1].kind, LATCTL_LCM_TRAJ_EVENT_T_REJECTED);
+    assert_int_equal(ev[1].seq, ev[0].seq + 2); /* the writer's seqlock: +2 per publish */
+    assert_int_equal(ev[1].count, 0);
+    assert_string_equal(ev[1].reason, traj_shm_status_name(TRAJ_SHM_NONFINITE));
+    assert_int_equal(ev[2].kind, LATCTL_LCM_TRAJ_EVENT_T_STALE);
+    assert_int_equal(ev[2].seq, ev[0].seq); /* the trajectory that went stale: the good one */
+    assert_int_equal(ev[2].count, (int32_t)N_PATH);
+    for (size_t i = 0; i < n_traj; i++) {
+        latctl_lcm_traj_event_t_decode_cleanup(&ev[i]);
+    }
+    assert_int_equal(status_of(1).faults, FAULT_TRAJ_INVALID);
+    assert_int_equal(status_of(3).faults & FAULT_TRAJ_STALE, FAULT_TRAJ_STALE);
+}
+
 /* ---- timer mode ------------------------------------------------------------------------------ */
 
 static void test_timer_mode_runs_a_cycle_per_tick(void **state)
@@ -622,6 +701,8 @@ int main(void)
         cmocka_unit_test_teardown(test_error_frames_and_odd_datagrams_are_bus_errors, teardown),
         cmocka_unit_test_teardown(test_a_flapping_fault_is_rate_limited_in_the_log, teardown),
         cmocka_unit_test_teardown(test_frames_that_cannot_be_sent_are_tx_errors, teardown),
+        cmocka_unit_test_teardown(test_telemetry_has_every_cycle_and_each_trajectory_event,
+                                  teardown),
         cmocka_unit_test_teardown(test_timer_mode_runs_a_cycle_per_tick, teardown),
         cmocka_unit_test_teardown(test_a_descriptor_epoll_refuses_fails_the_setup, teardown),
         cmocka_unit_test_teardown(test_running_out_of_descriptors_names_the_call, teardown),
