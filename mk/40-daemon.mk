@@ -34,14 +34,16 @@ $(LATCTLD): $(DAEMON_OBJ) $$(CONFIG_LIB) $(APP_LIB) $(CAN_LIB) $(SHM_LIB) $$(FLA
 # as their libraries). The loop runs on a Unix socket pair standing in for CAN_RAW
 # (test_loop.c). The per-cycle logic's own tests are test-unit-app (mk/35-app.mk).
 DAEMON_TESTS := $(addprefix tests/unit/daemon/,test_traj_input.c test_cli.c test_trace.c \
-                  test_can_socket.c test_loop.c test_table_load.c test_rt.c)
+                  test_can_socket.c test_loop.c test_table_load.c test_rt.c \
+                  test_cycle_stats.c)
 DAEMON_TEST_SRC = $(addprefix platform/linux/daemon/,traj_input.c cycle_stats.c cli.c trace.c \
                   can_socket.c table_load.c loop.c cycle_telemetry.c rt.c) $(APP_SRC) \
                   firmware/config/vehicle_file.c platform/linux/config/vehicle_file_load.c \
                   $(CAN_SRC) $(CAN_GEN_SRC) $(SHM_SRC) $(CORE_SRC)
 # $$: DAEMON_INC names the include folders of fragments read after this one (flash, telemetry)
-$(eval $(call unit_tests,daemon,$(DAEMON_TESTS),$(DAEMON_TEST_SRC),$$(DAEMON_INC) -Itests/unit/daemon \
-                         -Itests/unit/app,-lcmocka -llcm -lpthread,,$(CAN_GEN_HDRS)))
+$(eval $(call unit_tests,daemon,$(DAEMON_TESTS),$(DAEMON_TEST_SRC),\
+                         $$(DAEMON_INC) -Itests/unit/daemon -Itests/unit/app,\
+                         -lcmocka -llcm -lpthread,,$(CAN_GEN_HDRS)))
 DAEMON_TEST_BINS := $(daemon_UNIT_BINS)
 # The table sources and the telemetry publisher as their fragments build them (linked after the
 # objects: $$^ lists these prerequisites last), and the LCM headers daemon.h includes.

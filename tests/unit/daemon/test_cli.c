@@ -180,7 +180,8 @@ static void test_bad_trajectory_names(void **state)
 static void test_numbers_out_of_range_or_malformed(void **state)
 {
     (void)state;
-    expect_usage_error(PARSE("--rate", "1001"), "latctld: --rate: '1001' is not an integer 1..1000 Hz");
+    expect_usage_error(PARSE("--rate", "1001"),
+                       "latctld: --rate: '1001' is not an integer 1..1000 Hz");
     expect_usage_error(PARSE("--rate", "-5"), "latctld: --rate: '-5' is not an integer 1..1000 Hz");
     expect_usage_error(PARSE("--rate", " 5"), "latctld: --rate: ' 5' is not an integer 1..1000 Hz");
     expect_usage_error(PARSE("--rate", ""), "latctld: --rate: '' is not an integer 1..1000 Hz");

@@ -201,7 +201,7 @@ static void collect_rest(void)
 /* ---- the feeder thread: a script of samples and bus events, then SIGTERM ---------------- */
 
 typedef enum { STEP_SAMPLE, STEP_CORRUPT_SAMPLE, STEP_ERROR_FRAME, STEP_SHORT_DATAGRAM,
-               STEP_WAIT_TICKS, STEP_INTERRUPT, STEP_PUBLISH_NAN } step_kind_t;
+               STEP_WAIT_TICKS, STEP_INTERRUPT, STEP_PUBLISH_NAN, STEP_SIGHUP } step_kind_t;
 
 typedef struct {
     step_kind_t kind;
@@ -255,6 +255,9 @@ static void *feeder(void *arg)
             break;
         case STEP_INTERRUPT: /* a handled signal while the loop waits: epoll_wait's EINTR */
             pthread_kill(f->main_thread, SIGUSR1);
+            break;
+        case STEP_SIGHUP: /* reload the gain table */
+            pthread_kill(f->main_thread, SIGHUP);
             break;
         case STEP_PUBLISH_NAN: { /* the planner publishes a path with a NaN in it */
             lat_traj_point_t pts[N_PATH];
@@ -550,6 +553,48 @@ static void test_telemetry_has_every_cycle_and_each_trajectory_event(void **stat
     assert_int_equal(status_of(3).faults & FAULT_TRAJ_STALE, FAULT_TRAJ_STALE);
 }
 
+static const step_t RELOAD_STEPS[] = {{STEP_SAMPLE, 0, 0}, {STEP_SIGHUP, 0, 0},
+                                       {STEP_SAMPLE, 0, 0}, {STEP_SAMPLE, 0, 0}};
+
+static void test_sighup_swaps_in_a_table_that_loads(void **state)
+{
+    (void)state;
+    start(TRIGGER_FRAME, 0, false);
+    const void *first = fx.d.tables[0].map;
+    assert_int_equal(run_script(RELOAD_STEPS, 4, 0), 0);
+    expect_cycles_then_final(3);
+    char line[160];
+    snprintf(line, sizeof line,
+             "latctld: SIGHUP: table 'tables/sedan.bin' reloaded (file, %u rows)\n",
+             (unsigned)fx.d.tables[1].table.n_rows);
+    expect_in_log(line);
+    assert_int_equal(fx.d.table_active, 1);
+    assert_non_null(fx.d.tables[1].map);
+    assert_ptr_not_equal(fx.d.tables[1].map, first);
+    assert_null(fx.d.tables[0].map); /* the old image released */
+    for (size_t k = 0; k < 3; k++) {
+        assert_int_equal(status_of(k).faults, 0); /* steering never lost its table */
+    }
+}
+
+static void test_sighup_keeps_the_table_when_the_new_one_does_not_load(void **state)
+{
+    (void)state;
+    start(TRIGGER_FRAME, 0, false);
+    fx.cfg.table_path = "/nonexistent/sedan.bin"; /* the file went away since start */
+    const void *in_use = fx.d.tables[0].map;
+    assert_int_equal(run_script(RELOAD_STEPS, 4, 0), 0);
+    expect_cycles_then_final(3);
+    expect_in_log("latctld: SIGHUP: table reload failed, keeping the table in use: table: "
+                  "/nonexistent/sedan.bin");
+    assert_int_equal(fx.d.table_active, 0);
+    assert_ptr_equal(fx.d.tables[0].map, in_use);
+    assert_null(fx.d.tables[1].map);
+    for (size_t k = 0; k < 3; k++) {
+        assert_int_equal(status_of(k).faults, 0);
+    }
+}
+
 /* ---- timer mode ------------------------------------------------------------------------------ */
 
 static void test_timer_mode_runs_a_cycle_per_tick(void **state)
@@ -702,6 +747,9 @@ int main(void)
         cmocka_unit_test_teardown(test_a_flapping_fault_is_rate_limited_in_the_log, teardown),
         cmocka_unit_test_teardown(test_frames_that_cannot_be_sent_are_tx_errors, teardown),
         cmocka_unit_test_teardown(test_telemetry_has_every_cycle_and_each_trajectory_event,
+                                  teardown),
+        cmocka_unit_test_teardown(test_sighup_swaps_in_a_table_that_loads, teardown),
+        cmocka_unit_test_teardown(test_sighup_keeps_the_table_when_the_new_one_does_not_load,
                                   teardown),
         cmocka_unit_test_teardown(test_timer_mode_runs_a_cycle_per_tick, teardown),
         cmocka_unit_test_teardown(test_a_descriptor_epoll_refuses_fails_the_setup, teardown),

@@ -9,6 +9,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -179,6 +180,63 @@ static void test_a_replaced_object_is_found_once_stale(void **state)
     assert_float_equal(traj_input_view(&f->ti, 2 * S)->points[0].y_m, 7.0f, 0.0f);
 }
 
+/** A reader that logs into memory, as latctld's does into stderr. */
+static char *log_text;
+static size_t log_len;
+
+static FILE *reopen_with_log(fixture_t *f)
+{
+    traj_input_close(&f->ti);
+    FILE *log = open_memstream(&log_text, &log_len);
+    assert_non_null(log);
+    assert_true(traj_input_init(&f->ti, f->name, 1 * S, false, log));
+    return log;
+}
+
+static void test_each_publish_is_logged_accepted_or_rejected(void **state)
+{
+    fixture_t *f = *state;
+    FILE *log = reopen_with_log(f);
+    /* an object that was never published: nothing to judge, nothing logged */
+    assert_int_equal(traj_shm_writer_open(&f->w, f->name, N), TRAJ_SHM_OK);
+    traj_input_poll(&f->ti, 0);
+    assert_int_equal(traj_input_faults(&f->ti, 0), FAULT_NO_TRAJ);
+    make_points(f, 0.0f);
+    f->pts[3].x_m = f->pts[2].x_m; /* a zero-length segment at point 3, before any good one */
+    f->pts[3].y_m = f->pts[2].y_m;
+    assert_int_equal(traj_shm_writer_publish(&f->w, f->pts, N, 0, 0, 0), TRAJ_SHM_OK);
+    traj_input_poll(&f->ti, S / 100);
+    publish(f, 0.0f, -2500, 0);
+    traj_input_poll(&f->ti, S / 50);
+    assert_int_equal(traj_shm_writer_publish(&f->w, f->pts, 1, 0, 0, 0), TRAJ_SHM_OK);
+    traj_input_poll(&f->ti, S / 25);
+    assert_int_equal(fclose(log), 0);
+    f->ti.log = NULL;
+    char want[512];
+    snprintf(want, sizeof want,
+             "latctld: trajectory %s seq 2 rejected: ZERO_SEGMENT at point 3\n"
+             "latctld: trajectory %s seq 4: 50 points, origin (-2500, 0) mm\n"
+             "latctld: trajectory %s seq 6 rejected: %s (keeping the last good one)\n",
+             f->name, f->name, f->name, traj_shm_status_name(TRAJ_SHM_BAD_COUNT));
+    assert_string_equal(log_text, want);
+    free(log_text);
+}
+
+static void test_a_name_gone_while_stale_keeps_the_mapping(void **state)
+{
+    fixture_t *f = *state;
+    publish(f, 1.0f, 0, 0);
+    traj_input_poll(&f->ti, 0);
+    assert_int_equal(traj_shm_unlink(f->name), TRAJ_SHM_OK); /* the planner went away */
+    traj_input_poll(&f->ti, 2 * S); /* stale, and the name no longer opens: keep the old one */
+    assert_int_equal(traj_input_faults(&f->ti, 2 * S), FAULT_TRAJ_STALE);
+    /* the planner publishes again into the object it still has mapped: fresh again */
+    publish(f, 2.0f, 0, 0);
+    traj_input_poll(&f->ti, 3 * S);
+    assert_int_equal(traj_input_faults(&f->ti, 3 * S), 0);
+    assert_float_equal(traj_input_view(&f->ti, 3 * S)->points[0].y_m, 2.0f, 0.0f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -195,6 +253,10 @@ int main(void)
                                         teardown),
         cmocka_unit_test_setup_teardown(test_never_stale_when_disabled, setup, teardown),
         cmocka_unit_test_setup_teardown(test_a_replaced_object_is_found_once_stale, setup,
+                                        teardown),
+        cmocka_unit_test_setup_teardown(test_each_publish_is_logged_accepted_or_rejected, setup,
+                                        teardown),
+        cmocka_unit_test_setup_teardown(test_a_name_gone_while_stale_keeps_the_mapping, setup,
                                         teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
