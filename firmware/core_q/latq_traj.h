@@ -20,8 +20,9 @@ typedef enum {
 
 /**
  * Convert `in` into `buf` (capacity `cap`, caller-owned, must outlive `out`) and point `out` at
- * it with the same origin and id. On error out->count = 0 and *bad_index (if not NULL) names
- * the first point that failed. θ is taken modulo one turn exactly. Integer-only; cost O(count).
+ * it with the same origin and id. On error *out is all zero (points NULL, count 0) and
+ * *bad_index (if not NULL) names the first point that failed. θ is taken modulo one turn
+ * exactly. Integer-only; cost O(count).
  */
 latq_traj_status_t latq_traj_init(const lat_traj_t *in, latq_traj_point_t *buf, uint32_t cap,
                                   latq_traj_t *out, uint32_t *bad_index);

@@ -311,6 +311,82 @@ static void traj_init_refuses_a_bad_heading_and_a_path_too_long(void **state)
     assert_int_equal(latq_traj_init(NULL, q, 4, &t, &bad), LATQ_TRAJ_ERR_EMPTY);
 }
 
+/* a 2-point trajectory from (x0, y0) to (x1, y1) in Q16 lsbs, each an exact float; returns the
+ * converted s of point 1, the one chord */
+static uint32_t chord_lsb(int64_t x0, int64_t y0, int64_t x1, int64_t y1)
+{
+    const lat_traj_point_t p[2] = { { ldexpf((float)x0, -16), ldexpf((float)y0, -16), 0, 0 },
+                                    { ldexpf((float)x1, -16), ldexpf((float)y1, -16), 0, 0 } };
+    latq_traj_point_t q[2];
+    latq_traj_t t;
+    const lat_traj_t ft = { p, 2, 0, 0, 1 };
+    assert_int_equal(latq_traj_init(&ft, q, 2, &t, NULL), LATQ_TRAJ_OK); /* two points suffice */
+    assert_int_equal(t.count, 2);
+    assert_int_equal(q[0].s_q16, 0);
+    return q[1].s_q16;
+}
+
+static void traj_init_s_is_each_chord_rounded_to_the_nearest_lsb(void **state)
+{
+    (void)state;
+    /* hand-derived: a repeated point, √2 = 1.41, √20 = 4.47 (20 = 4² + 4: the largest n that
+     * rounds down to 4), √8 = 2.83, √13 = 3.61, 3-4-5, powers of 4, and the longest chord:
+     * √2 · (2^31 − 128) = 3 037 000 318.96 */
+    assert_int_equal(chord_lsb(5, 7, 5, 7), 0);
+    assert_int_equal(chord_lsb(0, 0, 1, 1), 1);
+    assert_int_equal(chord_lsb(0, 0, 4, 2), 4);
+    assert_int_equal(chord_lsb(0, 0, 2, 2), 3);
+    assert_int_equal(chord_lsb(1, 1, -1, 4), 4);
+    assert_int_equal(chord_lsb(0, 0, 3, -4), 5);
+    assert_int_equal(chord_lsb(0, 0, 2, 0), 2);
+    assert_int_equal(chord_lsb(0, 0, 0, 1), 1);
+    assert_int_equal(chord_lsb(-(1 << 29), 0, 1 << 29, 0), 1u << 30);
+    const int64_t edge = ((int64_t)1 << 30) - 64; /* inside the limit, 24 significant bits */
+    assert_int_equal(chord_lsb(-edge, -edge, edge, edge), 3037000319u);
+    /* the double oracle: within ½ lsb of √(dx² + dy²) (double's own error here is below 1e-6
+     * lsb), for random points of every magnitude up to the position limit */
+    test_rng_t rng = { 61 };
+    for (int k = 0; k < 3000; k++) {
+        const int bits = 1 + k % 30;
+        const double step = ldexp(1.0, bits > 24 ? bits - 24 : 0); /* keeps each float exact */
+        const double span = ldexp(1.0, bits) - step;
+        int64_t c[4];
+        for (int i = 0; i < 4; i++) {
+            c[i] = (int64_t)(round(test_rng_uniform(&rng, -span, span) / step) * step);
+        }
+        const double dx = (double)(c[2] - c[0]), dy = (double)(c[3] - c[1]);
+        const double exact = sqrt(dx * dx + dy * dy);
+        const uint32_t got = chord_lsb(c[0], c[1], c[2], c[3]);
+        if (!(fabs((double)got - exact) <= 0.5 + 1e-6)) {
+            fail_msg("chord (%lld, %lld) to (%lld, %lld): %u lsb, sqrt %.6f", (long long)c[0],
+                     (long long)c[1], (long long)c[2], (long long)c[3], got, exact);
+        }
+    }
+}
+
+static void traj_init_takes_a_path_one_lsb_short_of_the_s_limit(void **state)
+{
+    (void)state;
+    /* chords X, 2X, X + f along x with X = 2^30 − 2^12 lsb (16 383.9375 m) and f = 2^14 − 1
+     * lsb: s = 2^32 − 1, the largest uint32 Q16; with f one lsb more it is refused at point 3 */
+    lat_traj_point_t p[4] = { { 0, 0, 0, 0 }, { 16383.9375f, 0, 0, 0 }, { -16383.9375f, 0, 0, 0 },
+                              { ldexpf(16383.0f, -16), 0, 0, 0 } };
+    latq_traj_point_t q[4];
+    latq_traj_t t;
+    const lat_traj_t ft = { p, 4, 0, 0, 1 };
+    uint32_t bad = 99;
+    assert_int_equal(latq_traj_init(&ft, q, 4, &t, &bad), LATQ_TRAJ_OK);
+    assert_int_equal(q[3].s_q16, UINT32_MAX);
+    assert_int_equal(t.count, 4);
+    assert_ptr_equal(t.points, q);
+    p[3].x_m = ldexpf(16384.0f, -16);
+    assert_int_equal(latq_traj_init(&ft, q, 4, &t, &bad), LATQ_TRAJ_ERR_RANGE);
+    assert_int_equal(bad, 3);
+    /* a refused trajectory leaves *out all zero, not the view of the buffer */
+    assert_null(t.points);
+    assert_int_equal(t.count, 0);
+}
+
 int run_convert_q_tests(void)
 {
     const struct CMUnitTest tests[] = {
@@ -322,6 +398,8 @@ int run_convert_q_tests(void)
         cmocka_unit_test(table_init_refuses_segments_that_do_not_fit),
         cmocka_unit_test(traj_init_refuses_points_beyond_the_position_limit),
         cmocka_unit_test(traj_init_refuses_a_bad_heading_and_a_path_too_long),
+        cmocka_unit_test(traj_init_s_is_each_chord_rounded_to_the_nearest_lsb),
+        cmocka_unit_test(traj_init_takes_a_path_one_lsb_short_of_the_s_limit),
     };
     return cmocka_run_group_tests_name("convert_q", tests, NULL, NULL);
 }
