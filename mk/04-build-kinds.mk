@@ -5,6 +5,8 @@
 #   asan    plain + ASan+UBSan, no recovery: every report fails (test programs)
 #   ubsan   plain + UBSan alone, no recovery: helper programs a Python oracle drives (no leak
 #           reports to sort from their output)
+#   nocov   plain without --coverage even in the coverage build: a second layout of a file that
+#           build measures (gcovr cannot merge two layouts of one file)
 #   m4f     $(ARM_CC) for a Cortex-M4F (single-precision FPU, hard float)
 #   m0      $(ARM_CC) for a Cortex-M0 (no FPU: soft float)
 # Every compile writes a .d file beside its object (-MMD -MP); the .d files of all objects that
@@ -14,7 +16,7 @@
 #   $(eval $(call objects,TREE,KIND,SRCDIR,FLAGS,GENERATED))
 #     TREE       objects $(OBJ)/TREE/<path>.o, one per source SRCDIR<path>.c; a fragment lists
 #                its objects with $(patsubst SRCDIR%.c,$(OBJ)/TREE/%.o,...)
-#     KIND       plain, asan, ubsan, m4f or m0
+#     KIND       plain, asan, ubsan, nocov, m4f or m0
 #     SRCDIR     the source folder the tree mirrors (with its trailing /), or empty: the whole
 #                source path is mirrored under TREE
 #     FLAGS      include paths and defines for this tree
@@ -46,6 +48,8 @@ KIND_CC_asan = $(CC)
 KIND_FLAGS_asan = $(CFLAGS) $(UNIT_SAN_FLAGS)
 KIND_CC_ubsan = $(CC)
 KIND_FLAGS_ubsan = $(CFLAGS) $(UNIT_UBSAN_FLAGS)
+KIND_CC_nocov = $(CC)
+KIND_FLAGS_nocov = $(filter-out --coverage,$(CFLAGS))
 KIND_CC_m4f = $(ARM_CC)
 KIND_FLAGS_m4f = $(ARM_CFLAGS) $(M4F_FLAGS)
 KIND_CC_m0 = $(ARM_CC)

@@ -11,7 +11,9 @@ APP_SRC := $(sort $(wildcard firmware/app/*.c)) $(SAFETY_SRC)
 APP_HDRS := $(wildcard firmware/app/*.h) $(SAFETY_HDRS) firmware/config/vehicle_file.h
 APP_OBJ := $(patsubst firmware/%.c,$(OBJ)/app/%.o,$(APP_SRC))
 APP_LIB := $(BUILD)/lib/liblatapp.a
-APP_INC := -Ifirmware/app $(SAFETY_INC) -Ifirmware/config -Iplatform/linux/config
+# portable folders only (the MCU image compiles with it); a Linux program that loads the vehicle
+# file adds $(CONFIG_INC)
+APP_INC := -Ifirmware/app $(SAFETY_INC) -Ifirmware/config
 
 $(OBJ)/app/%.o: firmware/%.c $(APP_HDRS) $(wildcard firmware/core/*.h) $(CAN_GEN_HDRS)
 	@mkdir -p $(@D)
@@ -25,7 +27,7 @@ APP_TESTS := $(addprefix tests/unit/app/,test_faults.c test_inputs.c test_frame_
                                          test_engage.c test_actuator_monitor.c)
 APP_TEST_SRC = $(APP_SRC) firmware/config/vehicle_file.c platform/linux/config/vehicle_file_load.c \
                $(CAN_SRC) $(CAN_GEN_SRC) $(CORE_SRC)
-APP_TEST_INC = $(APP_INC) $(CORE_INC) $(CAN_INC) -Itests/unit/app
+APP_TEST_INC = $(APP_INC) $(CONFIG_INC) $(CORE_INC) $(CAN_INC) -Itests/unit/app
 $(eval $(call unit_tests,app,$(APP_TESTS),$(APP_TEST_SRC),$(APP_TEST_INC),-lcmocka,\
                          $(BUILD)/tables/sedan.bin,$(CAN_GEN_HDRS)))
 APP_TEST_BINS := $(app_UNIT_BINS)

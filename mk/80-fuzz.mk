@@ -29,7 +29,7 @@ fuzz_core_cycle_INC := $(CORE_INC) -Ifirmware/flash
 # the whole app cycle (engage, override, EPS, actuator monitor, envelope) on a hostile bus; it
 # reads tables/sedan.toml and build/tables/sedan.bin at start
 fuzz_app_cycle_SRC := $(APP_SRC) $(CAN_SRC) $(CAN_GEN_SRC) $(CORE_SRC) firmware/config/vehicle_file.c platform/linux/config/vehicle_file_load.c
-fuzz_app_cycle_INC := $(APP_INC) $(CAN_INC) $(CORE_INC)
+fuzz_app_cycle_INC := $(APP_INC) $(CONFIG_INC) $(CAN_INC) $(CORE_INC)
 
 .SECONDEXPANSION:
 $(FUZZ_DIR)/bin/%: tests/fuzz/%.c tests/fuzz/fuzz_check.h $$(%_SRC) $(CAN_GEN_HDRS)

@@ -8,6 +8,8 @@
 #   test-mcu-replay            tests/mcu/test_mcu_replay.py: one VM boot records HIL sessions
 #                              through latctld, the M4F image replays them, STEERING_CMD,
 #                              LATCTL_STATUS and LATCTL_ENGAGE_STATUS equal bit for bit
+# The images' objects are in the m4f and m0 kinds of mk/04-build-kinds.mk, with the portable
+# folders' include paths only (no platform/linux folder: nothing there is the MCU's).
 
 MCU_DIR := platform/cortex-m
 MCU_FLASH_IMG := $(BUILD)/mcu/flash.img
@@ -15,9 +17,7 @@ MCU_PORTABLE_SRC := $(APP_SRC) $(CAN_SRC) firmware/config/vehicle_file.c firmwar
                     $(CORE_SRC) $(MCU_DIR)/mcu_app.c $(MCU_DIR)/flash_mem_dev.c
 MCU_ARM_SRC := $(MCU_DIR)/mcu_main.c $(MCU_DIR)/semihost_file.c $(MCU_DIR)/mcu_sbrk.c $(MCU_DIR)/systick_meter.c \
                $(sort $(wildcard platform/cortex-m/rt/*.c))
-MCU_INC := -I$(MCU_DIR) $(APP_INC) $(CORE_INC) $(CAN_INC) $(CONFIG_INC) $(FLASH_INC) -Iplatform/cortex-m/rt
-MCU_HDRS := $(wildcard $(MCU_DIR)/*.h firmware/app/*.h firmware/can/*.h \
-              firmware/core/*.h firmware/flash/*.h firmware/safety/*.h firmware/config/*.h) $(CAN_GEN_HDRS)
+MCU_INC := -I$(MCU_DIR) $(APP_INC) $(CORE_INC) $(CAN_INC) $(FLASH_PORTABLE_INC) -Iplatform/cortex-m/rt
 
 # the slot image: the default table written twice, so slot B (sequence 2) is the active one
 $(MCU_FLASH_IMG): $(BUILD)/tables/sedan.bin tables/sedan.toml $(LATCTL_FLASH)
@@ -26,21 +26,15 @@ $(MCU_FLASH_IMG): $(BUILD)/tables/sedan.bin tables/sedan.toml $(LATCTL_FLASH)
 	$(LATCTL_FLASH) write $@ $(BUILD)/tables/sedan.bin --vehicle tables/sedan.toml --image-kib 32 > /dev/null
 	$(LATCTL_FLASH) write $@ $(BUILD)/tables/sedan.bin --vehicle tables/sedan.toml > /dev/null
 
-$(OBJ)/mcu-m4f/%.o: %.c $(MCU_HDRS)
-	@mkdir -p $(@D)
-	$(ARM_CC) $(ARM_CFLAGS) $(M4F_FLAGS) $(MCU_INC) -c $< -o $@
-
-$(OBJ)/mcu-m4f/gen/latctl.o: $(CAN_GEN_SRC) $(GEN)/latctl.h
-	@mkdir -p $(@D)
-	$(ARM_CC) $(ARM_CFLAGS) $(M4F_FLAGS) -I$(GEN) -c $< -o $@
+$(eval $(call objects,mcu-m4f,m4f,,$(MCU_INC),$(CAN_GEN_HDRS)))
 
 $(OBJ)/mcu-m4f/flash_region.o: $(MCU_DIR)/flash_region.S $(MCU_FLASH_IMG)
 	@mkdir -p $(@D)
 	$(ARM_CC) $(M4F_FLAGS) -DLATCTL_FLASH_IMAGE_PATH='"$(MCU_FLASH_IMG)"' -c $< -o $@
 
 MCU_M4F_ELF := $(BUILD)/mcu/mcu-m4f.elf
-MCU_M4F_OBJ := $(patsubst %.c,$(OBJ)/mcu-m4f/%.o,$(MCU_PORTABLE_SRC) $(MCU_ARM_SRC)) \
-               $(OBJ)/mcu-m4f/gen/latctl.o $(OBJ)/mcu-m4f/flash_region.o
+MCU_M4F_OBJ := $(patsubst %.c,$(OBJ)/mcu-m4f/%.o,$(MCU_PORTABLE_SRC) $(MCU_ARM_SRC) $(CAN_GEN_SRC)) \
+               $(OBJ)/mcu-m4f/flash_region.o
 
 $(MCU_M4F_ELF): $(MCU_M4F_OBJ) platform/cortex-m/rt/mps2-an386.ld platform/cortex-m/rt/sections.ld
 	@mkdir -p $(@D)
@@ -53,21 +47,15 @@ $(MCU_M4F_ELF): $(MCU_M4F_OBJ) platform/cortex-m/rt/mps2-an386.ld platform/corte
 # 16 KiB of RAM, less than the replay's trajectory and its Q copy need.
 MCU_FIXED_DEF := -DAPP_CORE_FIXED=1 $(COREQ_INC)
 
-$(OBJ)/mcu-m0/%.o: %.c $(MCU_HDRS) $(wildcard firmware/core_q/*.h)
-	@mkdir -p $(@D)
-	$(ARM_CC) $(ARM_CFLAGS) $(M0_FLAGS) $(MCU_FIXED_DEF) $(MCU_INC) -c $< -o $@
-
-$(OBJ)/mcu-m0/gen/latctl.o: $(CAN_GEN_SRC) $(GEN)/latctl.h
-	@mkdir -p $(@D)
-	$(ARM_CC) $(ARM_CFLAGS) $(M0_FLAGS) -I$(GEN) -c $< -o $@
+$(eval $(call objects,mcu-m0,m0,,$(MCU_FIXED_DEF) $(MCU_INC),$(CAN_GEN_HDRS)))
 
 $(OBJ)/mcu-m0/flash_region.o: $(MCU_DIR)/flash_region.S $(MCU_FLASH_IMG)
 	@mkdir -p $(@D)
 	$(ARM_CC) $(M0_FLAGS) -DLATCTL_FLASH_IMAGE_PATH='"$(MCU_FLASH_IMG)"' -c $< -o $@
 
 MCU_M0_ELF := $(BUILD)/mcu/mcu-m0.elf
-MCU_M0_OBJ := $(patsubst %.c,$(OBJ)/mcu-m0/%.o,$(MCU_PORTABLE_SRC) $(COREQ_SRC) $(MCU_ARM_SRC)) \
-              $(OBJ)/mcu-m0/gen/latctl.o $(OBJ)/mcu-m0/flash_region.o
+MCU_M0_OBJ := $(patsubst %.c,$(OBJ)/mcu-m0/%.o,$(MCU_PORTABLE_SRC) $(COREQ_SRC) $(MCU_ARM_SRC) \
+                                               $(CAN_GEN_SRC)) $(OBJ)/mcu-m0/flash_region.o
 
 $(MCU_M0_ELF): $(MCU_M0_OBJ) platform/cortex-m/rt/mps2-an386.ld platform/cortex-m/rt/sections.ld
 	@mkdir -p $(@D)
@@ -78,24 +66,29 @@ $(MCU_M0_ELF): $(MCU_M0_OBJ) platform/cortex-m/rt/mps2-an386.ld platform/cortex-
 # cannot merge two layouts of one file; the coverage build measures the float app)
 MCU_APP_HOST_FIXED := $(BIN)/mcu-app-host-fixed
 MCU_HOST_FIXED_SRC := $(MCU_DIR)/host_main.c $(MCU_PORTABLE_SRC) $(COREQ_SRC) $(CAN_GEN_SRC)
-$(MCU_APP_HOST_FIXED): $(MCU_HOST_FIXED_SRC) $(MCU_HDRS) $(wildcard firmware/core_q/*.h)
+$(eval $(call objects,mcu-host-fixed,nocov,,$(MCU_FIXED_DEF) $(MCU_INC),$(CAN_GEN_HDRS)))
+
+$(MCU_APP_HOST_FIXED): $(patsubst %.c,$(OBJ)/mcu-host-fixed/%.o,$(MCU_HOST_FIXED_SRC))
 	@mkdir -p $(@D)
-	$(CC) $(filter-out --coverage,$(CFLAGS)) $(MCU_FIXED_DEF) $(MCU_INC) $(MCU_HOST_FIXED_SRC) \
-	    $(filter-out --coverage,$(LDLIBS)) -o $@
+	$(CC) $(KIND_FLAGS_nocov) $^ $(filter-out --coverage,$(LDLIBS)) -o $@
 
 MCU_APP_HOST := $(BIN)/mcu-app-host
-$(MCU_APP_HOST): $(MCU_DIR)/host_main.c $(MCU_DIR)/mcu_app.c $(MCU_DIR)/flash_mem_dev.c $(MCU_HDRS) \
-                 $(APP_LIB) $(CONFIG_LIB) $(CAN_LIB) $(FLASH_LIB) $(CORE_LIB)
+$(eval $(call objects,mcu-host,plain,,$(MCU_INC),$(CAN_GEN_HDRS)))
+
+$(MCU_APP_HOST): $(patsubst %.c,$(OBJ)/mcu-host/%.o,$(MCU_DIR)/host_main.c $(MCU_DIR)/mcu_app.c \
+                                                    $(MCU_DIR)/flash_mem_dev.c) \
+                 $(APP_LIB) $(CONFIG_LIB) $(FLASH_LIB) $(CAN_LIB) $(CORE_LIB)
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(MCU_INC) $(filter %.c,$^) $(APP_LIB) $(CONFIG_LIB) $(FLASH_LIB) $(CAN_LIB) \
-	    $(CORE_LIB) $(LDLIBS) -o $@
+	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
 
 MCU_STREAM_TOOL := $(BIN)/latctl-mcu-stream
-$(MCU_STREAM_TOOL): host_tools/mcu/latctl_mcu_stream.c host_tools/replay/candump_log.c \
-                    host_tools/common/traj_csv.c $(MCU_HDRS) $(CAN_LIB) $(CORE_LIB)
+$(eval $(call objects,mcu-stream,plain,,-I$(MCU_DIR) -Ihost_tools/replay -Ihost_tools/common \
+                                         $(CORE_INC) $(CAN_INC),$(CAN_GEN_HDRS)))
+
+$(MCU_STREAM_TOOL): $(patsubst %.c,$(OBJ)/mcu-stream/%.o,host_tools/mcu/latctl_mcu_stream.c \
+                        host_tools/replay/candump_log.c host_tools/common/traj_csv.c) $(CAN_LIB) $(CORE_LIB)
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) -I$(MCU_DIR) -Ihost_tools/replay -Ihost_tools/common $(CORE_INC) $(CAN_INC) \
-	    $(filter %.c,$^) $(CAN_LIB) $(CORE_LIB) $(LDLIBS) -o $@
+	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
 
 .PHONY: mcu test-mcu-replay
 mcu: $(MCU_M4F_ELF) $(MCU_M0_ELF) $(MCU_APP_HOST) $(MCU_APP_HOST_FIXED) $(MCU_STREAM_TOOL)
