@@ -7,6 +7,8 @@
 # test-unit-can-asan (the same under ASan+UBSan); tests/python/test_dbc_codec.py and test_crc.py
 # drive $(CAN_CODEC_CLI), test_traj_shm_c_interop.py drives $(SHM_CLI); they run in the shared
 # test-python target.
+# Objects in the plain kind of mk/04-build-kinds.mk (-MMD dependencies); CAN_HDRS and SHM_HDRS
+# stay for the fragments whose programs still list headers by hand.
 
 CAN_DBC := dbc/latctl.dbc
 CAN_GEN_SRC := $(GEN)/latctl.c
@@ -32,22 +34,15 @@ $(GEN)/latctl_limits.h: $(CAN_DBC) firmware/can/dbc_limits_gen.py $(DEPS_STAMP)
 	@mkdir -p $(GEN)
 	$(VENV)/bin/python firmware/can/dbc_limits_gen.py $(CAN_DBC) $@
 
-$(OBJ)/can/gen/latctl.o: $(CAN_GEN_SRC) $(GEN)/latctl.h
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) -I$(GEN) -c $< -o $@
-
-$(OBJ)/can/%.o: firmware/can/%.c $(CAN_HDRS)
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(CAN_INC) -c $< -o $@
+$(eval $(call objects,can/gen,plain,$(GEN)/,-I$(GEN),$(CAN_GEN_HDRS)))
+$(eval $(call objects,can,plain,firmware/can/,$(CAN_INC),$(CAN_GEN_HDRS)))
 
 $(CAN_LIB): $(CAN_OBJ)
 	@mkdir -p $(@D)
 	rm -f $@
 	$(AR) rcs $@ $^
 
-$(OBJ)/shm/%.o: platform/linux/shm/%.c $(SHM_HDRS)
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(SHM_INC) -c $< -o $@
+$(eval $(call objects,shm,plain,platform/linux/shm/,$(SHM_INC)))
 
 $(SHM_LIB): $(SHM_OBJ)
 	@mkdir -p $(@D)
@@ -58,15 +53,19 @@ $(SHM_LIB): $(SHM_OBJ)
 # codec_cli: frames in and out as hex on stdin/stdout, so the Python tests can check the C
 # layer against cantools (see tests/unit/can/codec_cli.c).
 CAN_CODEC_CLI := $(BUILD)/tests/codec_cli
-$(CAN_CODEC_CLI): tests/unit/can/codec_cli.c $(CAN_LIB) $(CAN_HDRS)
+$(eval $(call objects,can-cli,plain,tests/unit/can/,$(CAN_INC),$(CAN_GEN_HDRS)))
+
+$(CAN_CODEC_CLI): $(OBJ)/can-cli/codec_cli.o $(CAN_LIB)
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(CAN_INC) $< $(CAN_LIB) $(LDLIBS) -o $@
+	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
 
 # traj_shm_cli: the C shm reader/writer for tests/python/test_traj_shm_c_interop.py.
 SHM_CLI := $(BUILD)/tests/traj_shm_cli
-$(SHM_CLI): tests/unit/shm/traj_shm_cli.c $(SHM_LIB) $(SHM_HDRS)
+$(eval $(call objects,shm-cli,plain,tests/unit/shm/,$(SHM_INC)))
+
+$(SHM_CLI): $(OBJ)/shm-cli/traj_shm_cli.o $(SHM_LIB)
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(SHM_INC) $< $(SHM_LIB) $(LDLIBS) -o $@
+	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
 
 # The shm tests run in this suite too (the shm library is this fragment's).
 CAN_TEST_NAMES := test_crc8 test_can_counter test_can_frames
