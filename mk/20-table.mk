@@ -70,9 +70,10 @@ tables-update: $(BUILD)/tables/sedan.bin
 	cp $< tables/sedan.bin
 
 # The parser, the file loader and the table lookup, from their sources in both kinds.
-CONFIG_TEST_SRC := firmware/config/vehicle_file.c platform/linux/config/vehicle_file_load.c $(CORE_SRC)
+CONFIG_TEST_SRC := firmware/config/vehicle_file.c platform/linux/config/vehicle_file_load.c $(CORE_SRC) \
+                   $(LIBC_FAULT_SRC)
 $(eval $(call unit_tests,config,tests/unit/config/test_vehicle_file.c,$(CONFIG_TEST_SRC),\
-                         $(CORE_INC) $(CONFIG_INC),-lcmocka))
+                         $(CORE_INC) $(CONFIG_INC) $(LIBC_FAULT_INC),-lcmocka $(LIBC_FAULT_LDFLAGS)))
 CONFIG_TEST := $(config_UNIT_BINS)
 
 # Also part of test-python (which runs all of tests/python), so not in TESTS a second time.

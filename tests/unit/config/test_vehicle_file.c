@@ -5,12 +5,16 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include <cmocka.h>
 
+#include "libc_fault.h"
 #include "vehicle_file.h"
 #include "vehicle_file_load.h"
 
@@ -452,6 +456,72 @@ static void test_load_committed_sedan_and_missing_file(void **state)
     assert_non_null(strstr(err, "tables/no-such-file.toml: cannot open"));
 }
 
+/* A file of `bytes` bytes in a fresh temporary folder: comment lines, no key (the parser says
+ * what is missing; the loader's own errors are about the file). The caller removes both. */
+static const char *comment_file(char *dir, size_t dir_len, size_t bytes)
+{
+    (void)snprintf(dir, dir_len, "/tmp/test_vehicle_file.XXXXXX");
+    assert_non_null(mkdtemp(dir));
+    static char path[128];
+    (void)snprintf(path, sizeof path, "%s/v.toml", dir);
+    FILE *const f = fopen(path, "wb");
+    assert_non_null(f);
+    for (size_t i = 0; i < bytes; i++) {
+        assert_int_equal(fputc(i % 64u == 63u ? '\n' : '#', f), i % 64u == 63u ? '\n' : '#');
+    }
+    assert_int_equal(fclose(f), 0);
+    return path;
+}
+
+static void remove_file_and_dir(const char *path, const char *dir)
+{
+    assert_int_equal(unlink(path), 0);
+    assert_int_equal(rmdir(dir), 0);
+}
+
+static void expect_load_error(const char *path, const char *needle)
+{
+    assert_false(vehicle_file_load(path, &vf, err, sizeof err));
+    if (strstr(err, needle) == NULL || strncmp(err, path, strlen(path)) != 0) {
+        fail_msg("error \"%s\" lacks \"%s: ... %s\"", err, path, needle);
+    }
+    assert_true(f32_is(vf.vehicle.m_kg, 0.0f)); /* nothing half-filled */
+    /* the same failure with no room for a message: refused alike, nothing written */
+    assert_false(vehicle_file_load(path, &vf, NULL, 0));
+}
+
+static void test_load_refuses_what_is_not_a_readable_file_of_the_right_size(void **state)
+{
+    (void)state;
+    char dir[64];
+    const char *path = comment_file(dir, sizeof dir, VEHICLE_FILE_MAX_BYTES + 1u);
+    expect_load_error(path, "larger than 65536 bytes");
+    remove_file_and_dir(path, dir);
+
+    /* exactly the limit is read and parsed: the error is the parser's, about the keys */
+    path = comment_file(dir, sizeof dir, VEHICLE_FILE_MAX_BYTES);
+    expect_load_error(path, "missing key");
+    assert_null(strstr(err, "larger than"));
+
+    /* a folder opens (fopen only opens) but does not read */
+    expect_load_error(dir, strerror(EISDIR));
+    assert_non_null(strstr(err, "cannot read"));
+
+    expect_load_error("tables/no-such-file.toml", strerror(ENOENT));
+
+    /* the read buffer cannot be allocated: refused, the file closed (ASan: nothing leaks) */
+    libc_fault_arm(LIBC_FAULT_ALLOC, 0, ENOMEM);
+    assert_false(vehicle_file_load(path, &vf, err, sizeof err));
+    assert_false(libc_fault_pending(LIBC_FAULT_ALLOC));
+    char want[160];
+    (void)snprintf(want, sizeof want, "%s: out of memory", path);
+    assert_string_equal(err, want);
+    libc_fault_arm(LIBC_FAULT_ALLOC, 0, ENOMEM);
+    assert_false(vehicle_file_load(path, &vf, NULL, 0));
+    assert_false(libc_fault_pending(LIBC_FAULT_ALLOC));
+    remove_file_and_dir(path, dir);
+}
+
 static lat_table_t table_for(const vehicle_file_t *v)
 {
     lat_table_t t;
@@ -554,6 +624,7 @@ int main(void)
         cmocka_unit_test(test_grid_settings),
         cmocka_unit_test(test_error_buffer_is_bounded),
         cmocka_unit_test(test_load_committed_sedan_and_missing_file),
+        cmocka_unit_test(test_load_refuses_what_is_not_a_readable_file_of_the_right_size),
         cmocka_unit_test(test_matches_table),
     };
     return cmocka_run_group_tests_name("vehicle_file", tests, NULL, NULL);
