@@ -46,7 +46,7 @@ $(LATCTL_FLASH): host_tools/flash/latctl_flash.c $(FLASH_LIB) $(FLASH_BUILTIN_OB
 FLASH_TEST_DIR := $(BUILD)/tests/flash
 FLASH_TEST_LIBS := $(CORE_LIB) -lcmocka $(LDLIBS)
 
-$(eval $(call objects,asan/flash,asan,,$(FLASH_INC) $(CORE_INC) -Itests/unit/flash))
+$(eval $(call objects,asan/flash,asan,,$(FLASH_INC) $(CORE_INC) -Itests/unit/flash $(LIBC_FAULT_INC)))
 
 $(FLASH_TEST_DIR)/test_flash_slots: $(patsubst %.c,$(OBJ)/asan/flash/%.o,tests/unit/flash/test_flash_slots.c \
                                     tests/unit/flash/nor_sim.c firmware/flash/flash_slots.c) $(CORE_LIB)
@@ -54,9 +54,9 @@ $(FLASH_TEST_DIR)/test_flash_slots: $(patsubst %.c,$(OBJ)/asan/flash/%.o,tests/u
 	$(CC) $(KIND_FLAGS_asan) $(filter %.o,$^) $(FLASH_TEST_LIBS) -o $@
 
 $(FLASH_TEST_DIR)/test_table_source: $(patsubst %.c,$(OBJ)/asan/flash/%.o,tests/unit/flash/test_table_source.c \
-                                     $(FLASH_SRC)) $(FLASH_BUILTIN_OBJ) $(CORE_LIB)
+                                     $(FLASH_SRC) $(LIBC_FAULT_SRC)) $(FLASH_BUILTIN_OBJ) $(CORE_LIB)
 	@mkdir -p $(@D)
-	$(CC) $(KIND_FLAGS_asan) $(filter %.o,$^) $(FLASH_TEST_LIBS) -o $@
+	$(CC) $(KIND_FLAGS_asan) $(filter %.o,$^) $(FLASH_TEST_LIBS) $(LIBC_FAULT_LDFLAGS) -o $@
 
 # A second valid table (changed gains, CRC resealed with zlib) to swap into the built-in section.
 FLASH_VARIANT_TABLE := $(FLASH_TEST_DIR)/variant.bin
