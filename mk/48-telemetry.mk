@@ -31,8 +31,8 @@ $(OBJ)/telemetry/%.o: platform/linux/telemetry/%.c platform/linux/telemetry/tele
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) $(TELEMETRY_INC) -c $< -o $@
 
-TELEMETRY_OBJS := $(OBJ)/telemetry/telemetry.o \
-                  $(patsubst $(LCM_GEN_DIR)/%.c,$(OBJ)/telemetry/gen/%.o,$(LCM_GEN_C))
+TELEMETRY_GEN_OBJS := $(patsubst $(LCM_GEN_DIR)/%.c,$(OBJ)/telemetry/gen/%.o,$(LCM_GEN_C))
+TELEMETRY_OBJS := $(OBJ)/telemetry/telemetry.o $(TELEMETRY_GEN_OBJS)
 
 $(TELEMETRY_LIB): $(TELEMETRY_OBJS)
 	@mkdir -p $(dir $@)
@@ -46,6 +46,17 @@ $(TELEMETRY_WRITER): tests/unit/telemetry/telemetry_writer.c $(TELEMETRY_LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) $(TELEMETRY_INC) $< $(TELEMETRY_LIB) $(TELEMETRY_LDLIBS) -o $@
 BINS += $(TELEMETRY_WRITER)
+
+# test-unit-telemetry[-asan]: the publisher against LCM's own log reader (every accepted record
+# published in order, a full ring's drops and refused publishes counted, open failures). The
+# generated codec objects join each program's link as extra prerequisites (the link takes $^).
+$(eval $(call unit_tests,telemetry,tests/unit/telemetry/test_telemetry.c,\
+    platform/linux/telemetry/telemetry.c $(LIBC_FAULT_SRC),$(TELEMETRY_INC) $(LIBC_FAULT_INC),\
+    -lcmocka $(TELEMETRY_LDLIBS) $(LIBC_FAULT_LDFLAGS),,$(LCM_GEN_C)))
+$(telemetry_UNIT_BINS) $(telemetry-asan_UNIT_BINS): $(TELEMETRY_GEN_OBJS)
+TESTS += test-unit-telemetry test-unit-telemetry-asan
+HELP_LINES += test-unit-telemetry:cmocka-tests-of-the-LCM-publisher-(order,-full-ring-drops,-publish-errors,-open-failures) \
+              test-unit-telemetry-asan:the-same-under-ASan+UBSan
 
 BENCH_TELEMETRY := $(BUILD)/bench/bench_telemetry
 $(BENCH_TELEMETRY): tests/unit/telemetry/bench_telemetry.c $(TELEMETRY_LIB)

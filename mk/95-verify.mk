@@ -72,7 +72,8 @@ COVERAGE_GATE ?= 1
 # interim per-folder floors below the gate (a ratchet, see host_tools/verify/coverage_gate.py)
 COVERAGE_FLOORS := $(VERIFY_DATA)/coverage-floors.txt
 COVERAGE_SUITES ?= test-unit-core test-unit-core-q test-unit-config test-unit-can test-unit-app \
-                   test-unit-daemon test-unit-flash test-python test-hil test-hil-flash test-replay
+                   test-unit-daemon test-unit-flash test-unit-telemetry test-python test-hil \
+                   test-hil-flash test-replay
 COVERAGE_VM_SUITES := test-python test-hil test-hil-flash test-replay test-vcan test-robustness
 COVERAGE_VM_LOCK := flock /tmp/latctl-vm.lock
 COVERAGE_CFLAGS := $(filter-out -O2,$(CFLAGS)) -O0 --coverage
