@@ -15,9 +15,9 @@ APP_LIB := $(BUILD)/lib/liblatapp.a
 # file adds $(CONFIG_INC)
 APP_INC := -Ifirmware/app $(SAFETY_INC) -Ifirmware/config
 
-$(OBJ)/app/%.o: firmware/%.c $(APP_HDRS) $(wildcard firmware/core/*.h) $(CAN_GEN_HDRS)
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(APP_INC) $(CORE_INC) $(CAN_INC) -c $< -o $@
+# the library's objects in the plain kind of mk/04-build-kinds.mk (-MMD dependencies; APP_HDRS
+# stays for the fragments whose programs still list headers by hand)
+$(eval $(call objects,app,plain,firmware/,$(APP_INC) $(CORE_INC) $(CAN_INC),$(CAN_GEN_HDRS)))
 
 $(APP_LIB): $(APP_OBJ)
 	@mkdir -p $(@D)
