@@ -21,7 +21,7 @@ $(SAFETY_CLI): $(patsubst %.c,$(OBJ)/ubsan/safety/%.o,tests/unit/safety/envelope
 
 .PHONY: test-safety
 test-safety: $(DEPS_STAMP) $(SAFETY_CLI)
-	PYTHONPATH=$(CURDIR)/host_tools/python $(VENV)/bin/pytest -q tests/python/test_safety_envelope.py
+	PYTHONPATH=$(CURDIR)/host_tools/python $(VENV)/bin/pytest -q -p no:cacheprovider tests/python/test_safety_envelope.py
 
 BINS += $(SAFETY_CLI)
 HELP_LINES += test-safety:the-envelope-against-its-Python-oracle-(also-in-test-python)
