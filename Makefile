@@ -7,6 +7,8 @@
 #               instrumented tree (mk/95-verify.mk), instead of a second time in the plain build
 #   BENCHES     phony targets run by `make bench`
 #   HELP_LINES  "target:what-it-does" words for `make help` (dashes in the text print as spaces)
+# The fragments compile through mk/04-build-kinds.mk: the build kinds (plain, ASan+UBSan, UBSan,
+# Cortex-M4F, Cortex-M0) and one object rule with compiler-made header dependencies.
 
 SHELL := /bin/bash
 .DEFAULT_GOAL := all
