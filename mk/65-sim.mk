@@ -8,17 +8,11 @@
 SIM_LIB := $(BUILD)/lib/liblatctl_sim.so
 SIM_SRC := host_tools/sim/latctl_sim.c $(APP_SRC) $(CAN_SRC) $(CORE_SRC) \
            firmware/config/vehicle_file.c platform/linux/config/vehicle_file_load.c platform/linux/shm/traj_shm_check.c
-SIM_PIC_OBJ := $(patsubst %.c,$(OBJ)/pic/%.o,$(SIM_SRC)) $(OBJ)/pic/gen/latctl.o
+SIM_PIC_OBJ := $(patsubst %.c,$(OBJ)/pic/%.o,$(SIM_SRC) $(CAN_GEN_SRC))
 SIM_INC := -Ihost_tools/sim $(APP_INC) $(CORE_INC) $(CAN_INC) $(CONFIG_INC) $(SHM_INC)
-SIM_HDRS := host_tools/sim/latctl_sim.h $(APP_HDRS) $(CAN_HDRS) $(wildcard firmware/core/*.h) \
-            $(CONFIG_HDRS) $(wildcard platform/linux/shm/*.h)
 
-$(OBJ)/pic/%.o: %.c $(SIM_HDRS)
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) -fPIC $(SIM_INC) -c $< -o $@
-$(OBJ)/pic/gen/latctl.o: $(CAN_GEN_SRC) $(GEN)/latctl.h
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) -fPIC -I$(GEN) -c $< -o $@
+# the plain kind of mk/04-build-kinds.mk with -fPIC, in a tree of its own (-MMD dependencies)
+$(eval $(call objects,pic,plain,,-fPIC $(SIM_INC),$(CAN_GEN_HDRS)))
 # the API's four functions are the only exported symbols (a version script, not attributes in
 # the firmware's headers)
 $(SIM_LIB): $(SIM_PIC_OBJ) host_tools/sim/latctl_sim.map
