@@ -11,8 +11,6 @@
 
 COREQ_INC := -Ifirmware/core_q
 COREQ_SRC := $(sort $(wildcard firmware/core_q/*.c))
-# the bench programs' header list (mk/90-bench.mk); every object here has its .d file
-COREQ_HDRS := $(wildcard firmware/core_q/*.h) $(wildcard firmware/core/*.h)
 COREQ_OBJ := $(patsubst firmware/core_q/%.c,$(OBJ)/core_q/%.o,$(COREQ_SRC))
 COREQ_LIB := $(BUILD)/lib/liblatcoreq.a
 

@@ -14,19 +14,23 @@ BENCH_LIBS = $(COREQ_LIB) $(CONFIG_LIB) $(FLASH_LIB) $(FLASH_BUILTIN_OBJ) $(CORE
 BENCH_DARE := $(BIN)/bench-dare
 BENCH_NEAREST := $(BIN)/bench-nearest
 
-BENCH_COMMON := bench/bench_clock.c bench/bench_path.c bench/bench_clock.h bench/bench_path.h
+BENCH_COMMON := bench/bench_clock.c bench/bench_path.c
 
-$(BENCH_DARE): bench/bench_dare.c bench/dare_online.c bench/dare_online.h $(BENCH_COMMON) \
-               $(BENCH_LIBS) $(COREQ_HDRS)
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(BENCH_INC) $(filter %.c,$^) $(BENCH_LIBS) -o $@ $(LDLIBS)
+# the benchmark programs' objects in the plain kind of mk/04-build-kinds.mk (-MMD dependencies)
+$(eval $(call objects,bench,plain,bench/,$(BENCH_INC)))
 
-$(BENCH_NEAREST): bench/bench_nearest.c $(BENCH_COMMON) $(BENCH_LIBS) $(COREQ_HDRS)
+$(BENCH_DARE): $(patsubst bench/%.c,$(OBJ)/bench/%.o,bench/bench_dare.c bench/dare_online.c \
+                                                       $(BENCH_COMMON)) $(BENCH_LIBS)
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(BENCH_INC) $(filter %.c,$^) $(BENCH_LIBS) -o $@ $(LDLIBS)
+	$(CC) $(CFLAGS) $^ -o $@ $(LDLIBS)
+
+$(BENCH_NEAREST): $(patsubst bench/%.c,$(OBJ)/bench/%.o,bench/bench_nearest.c $(BENCH_COMMON)) \
+                  $(BENCH_LIBS)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $^ -o $@ $(LDLIBS)
 
 BENCH_CAN_PROBE := $(BIN)/bench-can-probe
-$(BENCH_CAN_PROBE): bench/can_probe.c
+$(BENCH_CAN_PROBE): $(OBJ)/bench/can_probe.o
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $< -o $@
 
