@@ -42,7 +42,7 @@ typedef struct {
 /**
  * Convert the opened table `t` (lat_table_open succeeded) into `out`, writing its gains into
  * `gains_q24` (capacity `cap_gains` int32 values, caller-owned, must outlive `out`; a table
- * needs n_rows·n_gains). Returns false, with out->n_rows = 0, when `t` is not open, needs more
+ * needs n_rows·n_gains). Returns false, leaving *out all zero, when `t` is not open, needs more
  * than cap_gains values, or a gain or speed does
  * not fit (|k| ≥ 128, |v| ≥ 2048 m/s, a grid step below 1 lsb), or a dare-actuator table's
  * n_delay, n_gains or act_m exceed the ctx's arrays. Integer-only; cost O(n_rows·n_gains).

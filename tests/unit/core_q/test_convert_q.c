@@ -102,6 +102,45 @@ static void vehicle_init_refuses_each_field_beyond_its_format(void **state)
     assert_vehicle_init_as_the_format_says(&softish_rear);
 }
 
+/* a stored Q value against the double value it stands for, within `lsb` of its rounding */
+static void assert_q_of(int32_t got, double want, unsigned frac, double lsb)
+{
+    assert_near(ldexp((double)got, -(int)frac), want, ldexp(0.5 + lsb, -(int)frac));
+}
+
+static void vehicle_init_stores_each_quantity_in_its_format(void **state)
+{
+    (void)state;
+    /* the sedan and a long, heavy, soft-tyred, Apollo-referenced variant, against the same
+     * quantities in double (the understeer terms are float32 products: 1e-6 relative, a few
+     * Q34 lsb) */
+    lat_vehicle_t v[2] = { test_sedan(), test_sedan() };
+    v[1].a_m = 3.1f;
+    v[1].b_m = 2.3f;
+    v[1].m_kg = 4200.0f;
+    v[1].cf_n_rad = -90000.0f;
+    v[1].cr_n_rad = -150000.0f;
+    v[1].preview_time_s = 0.35f;
+    v[1].max_steer_rate_rad_s = 0.9f;
+    v[1].theta_ref = LAT_THETA_REF_APOLLO;
+    for (size_t i = 0; i < 2; i++) {
+        latq_vehicle_t q;
+        assert_true(latq_vehicle_init(&v[i], &q));
+        const double l = (double)v[i].a_m + v[i].b_m, mpl = v[i].m_kg / l;
+        const double us_b = mpl * v[i].b_m / v[i].cf_n_rad, us_a = mpl * v[i].a_m / v[i].cr_n_rad;
+        assert_q_of(q.max_steer_q24, v[i].max_steer_rad, LATQ_DELTA_FRAC, 0.0);
+        assert_q_of(q.max_steer_rate_q24, v[i].max_steer_rate_rad_s, LATQ_RATE_FRAC, 0.0);
+        assert_q_of(q.preview_time_q24, v[i].preview_time_s, LATQ_TIME_FRAC, 0.0);
+        assert_q_of(q.engage_speed_q20, v[i].engage_speed_m_s, LATQ_SPEED_FRAC, 0.0);
+        assert_q_of(q.b_q24, v[i].b_m, LATQ_LENGTH_FRAC, 0.0);
+        /* a + b is a float sum: half an ulp of it is at most 2^-24·l, l Q24 lsb */
+        assert_q_of(q.wheelbase_q24, l, LATQ_LENGTH_FRAC, l);
+        assert_q_of(q.us_b_cf_q34, us_b, LATQ_US_FRAC, 1e-6 * fabs(ldexp(us_b, LATQ_US_FRAC)));
+        assert_q_of(q.us_a_cr_q34, us_a, LATQ_US_FRAC, 1e-6 * fabs(ldexp(us_a, LATQ_US_FRAC)));
+        assert_int_equal(q.theta_ref, v[i].theta_ref);
+    }
+}
+
 static void vehicle_init_bounds_max_steer_by_the_q28_command(void **state)
 {
     (void)state;
@@ -132,6 +171,9 @@ static void vehicle_init_stores_the_feedback_clamp_or_none(void **state)
     v.max_feedback_lat_error_m = 0.3f;
     assert_true(latq_vehicle_init(&v, &q));
     assert_int_equal(q.max_fb_lat_error_q16, (int32_t)llround(ldexp(0.3f, 16)));
+    v.max_feedback_lat_error_m = ldexpf(1.0f, -16); /* the smallest clamp: one lsb */
+    assert_true(latq_vehicle_init(&v, &q));
+    assert_int_equal(q.max_fb_lat_error_q16, 1);
     v.max_feedback_lat_error_m = at_limit(LATQ_POS_FRAC); /* 32 768 m: beyond Q16 */
     assert_false(latq_vehicle_init(&v, &q));
     v.max_feedback_lat_error_m = 1e-6f; /* positive, but 0 in Q16: a clamp of nothing */
@@ -391,6 +433,7 @@ int run_convert_q_tests(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(vehicle_init_refuses_each_field_beyond_its_format),
+        cmocka_unit_test(vehicle_init_stores_each_quantity_in_its_format),
         cmocka_unit_test(vehicle_init_bounds_max_steer_by_the_q28_command),
         cmocka_unit_test(vehicle_init_stores_the_feedback_clamp_or_none),
         cmocka_unit_test(table_init_converts_the_actuator_model),

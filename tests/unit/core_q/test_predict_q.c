@@ -33,6 +33,10 @@ static void a_car_on_a_circle_stays_on_it_q(void **state)
         const double x = q_to_double(q.x_q16, LATQ_POS_FRAC), y = q_to_double(q.y_q16, LATQ_POS_FRAC);
         /* Q16 positions (7.6 µm rounding), a sinc accurate to 4e-8 relative over ≤ 40 m */
         assert_near(hypot(x - cx, y - cy), r_exact, 2e-5 + 2e-6 * hypot(vxd, vyd));
+        /* and at the arc's end, turned w·t around the centre (not merely somewhere on it) */
+        const double end = gamma + w * q_to_double(t_q, LATQ_TIME_FRAC);
+        assert_near(x, cx + copysign(r_exact, w) * sin(end), 2e-5 + 2e-6 * hypot(vxd, vyd));
+        assert_near(y, cy - copysign(r_exact, w) * cos(end), 2e-5 + 2e-6 * hypot(vxd, vyd));
         const double turn = w * q_to_double(t_q, LATQ_TIME_FRAC);
         const double heading = (double)latq_bam_signed(q.phi - phi_bam) * M_PI / 2147483648.0;
         assert_near(heading, remainder(turn, 2.0 * M_PI), 5e-9);
@@ -70,6 +74,59 @@ static void a_prediction_beyond_the_position_limit_saturates(void **state)
         assert_int_equal(sat, 0);
         assert_int_equal(r.x_q16, cases[i].p.x_q16 + dx * five_m);
         assert_int_equal(r.y_q16, cases[i].p.y_q16 + dy * five_m);
+        /* 10 m/s for 1 s ends exactly on the limit, which is outside: one lsb inside, counted */
+        sat = 0;
+        const latq_pose_t on = latq_predict_pose(cases[i].p, v / 2, 0, 0, t, &sat);
+        assert_int_equal(sat, 1);
+        assert_int_equal(on.x_q16, dx * (LATQ_POS_LIMIT - 1));
+        assert_int_equal(on.y_q16, dy * (LATQ_POS_LIMIT - 1));
+    }
+}
+
+/* t ≤ 0 returns the pose as given, even one outside the limit; the shortest t > 0 (one lsb,
+ * 6e-8 s) already moves a fast car: v·t against double */
+static void a_horizon_of_zero_predicts_nothing_and_one_lsb_moves(void **state)
+{
+    (void)state;
+    const latq_pose_t outside = { LATQ_POS_LIMIT + 100, -LATQ_POS_LIMIT - 7, 0x12345678u };
+    const int32_t v = q_of(1000.0, LATQ_SPEED_FRAC), w = q_of(0.5, LATQ_RATE_FRAC);
+    const int32_t ts[] = { 0, -1, INT32_MIN };
+    for (size_t i = 0; i < sizeof ts / sizeof ts[0]; i++) {
+        uint32_t sat = 0;
+        const latq_pose_t q = latq_predict_pose(outside, v, v, w, ts[i], &sat);
+        assert_int_equal(q.x_q16, outside.x_q16);
+        assert_int_equal(q.y_q16, outside.y_q16);
+        assert_int_equal(q.phi, outside.phi);
+        assert_int_equal(sat, 0);
+    }
+    uint32_t sat = 0;
+    const latq_pose_t from = { 0, 0, 0 };
+    const latq_pose_t q = latq_predict_pose(from, v, 0, 0, 1, &sat);
+    assert_near(q_to_double(q.x_q16, LATQ_POS_FRAC), 1000.0 * ldexp(1.0, -LATQ_TIME_FRAC),
+                ldexp(1.0, -LATQ_POS_FRAC));
+    assert_true(q.x_q16 > 0);
+    assert_int_equal(q.y_q16, 0);
+}
+
+/* at 1000 m/s for 1 s a sinc error of 1e-7 (the series' h⁴ term at 0.049 rad) is 96 µm: the
+ * series branch (|h| < 0.05 rad) against the closed form in double, either turn direction */
+static void the_series_branch_is_exact_at_speed(void **state)
+{
+    (void)state;
+    const int32_t t = q_of(1.0, LATQ_TIME_FRAC), v = q_of(1000.0, LATQ_SPEED_FRAC);
+    const double hs[] = { 0.049, -0.049, 0.03, -0.012, 0.0 };
+    for (size_t i = 0; i < sizeof hs / sizeof hs[0]; i++) {
+        const int32_t w_q = q_of(2.0 * hs[i], LATQ_RATE_FRAC);
+        const double h = q_to_double(w_q, LATQ_RATE_FRAC) / 2.0;
+        const double sinc = fabs(h) > 0.0 ? sin(h) / h : 1.0;
+        uint32_t sat = 0;
+        const latq_pose_t p = { 0, 0, 0 };
+        const latq_pose_t q = latq_predict_pose(p, v, 0, w_q, t, &sat);
+        assert_int_equal(sat, 0);
+        /* the chord t·sinc is Q24 s: half its lsb at 1000 m/s is 30 µm; the rest is µm */
+        const double tol = 1000.0 * ldexp(1.0, -LATQ_TIME_FRAC - 1) + 5e-6;
+        assert_near(q_to_double(q.x_q16, LATQ_POS_FRAC), 1000.0 * sinc * cos(h), tol);
+        assert_near(q_to_double(q.y_q16, LATQ_POS_FRAC), 1000.0 * sinc * sin(h), tol);
     }
 }
 
@@ -78,6 +135,8 @@ int run_predict_q_tests(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(a_car_on_a_circle_stays_on_it_q),
         cmocka_unit_test(a_prediction_beyond_the_position_limit_saturates),
+        cmocka_unit_test(a_horizon_of_zero_predicts_nothing_and_one_lsb_moves),
+        cmocka_unit_test(the_series_branch_is_exact_at_speed),
     };
     return cmocka_run_group_tests_name("predict (Q)", tests, NULL, NULL);
 }
