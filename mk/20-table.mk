@@ -16,13 +16,11 @@ CONFIG_INC := -Ifirmware/config -Iplatform/linux/config
 CONFIG_LIB := $(BUILD)/lib/liblatconfig.a
 CONFIG_HDRS := firmware/config/vehicle_file.h platform/linux/config/vehicle_file_load.h firmware/core/lat_table.h firmware/core/lat_types.h
 
-$(OBJ)/config/%.o: firmware/config/%.c $(CONFIG_HDRS)
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(CORE_INC) $(CONFIG_INC) -c $< -o $@
-
-$(OBJ)/config/%.o: platform/linux/config/%.c $(CONFIG_HDRS)
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(CORE_INC) $(CONFIG_INC) -c $< -o $@
+# the config library's objects in the plain kind of mk/04-build-kinds.mk, one tree for both
+# folders (make takes the rule whose source exists); CONFIG_HDRS stays for the C++ table tool
+# and the programs that still list headers by hand
+$(eval $(call objects,config,plain,firmware/config/,$(CORE_INC) $(CONFIG_INC)))
+$(eval $(call objects,config,plain,platform/linux/config/,$(CORE_INC) $(CONFIG_INC)))
 
 $(CONFIG_LIB): $(OBJ)/config/vehicle_file.o $(OBJ)/config/vehicle_file_load.o
 	@mkdir -p $(@D)
