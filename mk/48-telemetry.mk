@@ -27,9 +27,8 @@ $(OBJ)/telemetry/gen/%.o: $(LCM_GEN_DIR)/%.c
 	@mkdir -p $(dir $@)
 	$(CC) -std=c11 -O2 -g -I$(LCM_GEN_DIR) -c $< -o $@
 
-$(OBJ)/telemetry/%.o: platform/linux/telemetry/%.c platform/linux/telemetry/telemetry.h $(LCM_GEN_C)
-	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) $(TELEMETRY_INC) -c $< -o $@
+# ours in the plain kind of mk/04-build-kinds.mk (-MMD dependencies)
+$(eval $(call objects,telemetry,plain,platform/linux/telemetry/,$(TELEMETRY_INC),$(LCM_GEN_C)))
 
 TELEMETRY_GEN_OBJS := $(patsubst $(LCM_GEN_DIR)/%.c,$(OBJ)/telemetry/gen/%.o,$(LCM_GEN_C))
 TELEMETRY_OBJS := $(OBJ)/telemetry/telemetry.o $(TELEMETRY_GEN_OBJS)
@@ -42,9 +41,11 @@ BINS += $(TELEMETRY_LIB) $(LCM_PY_STAMP)
 HELP_LINES += telemetry:LCM-types-and-publisher-(platform/linux/telemetry)
 
 TELEMETRY_WRITER := $(BUILD)/tests/telemetry_writer
-$(TELEMETRY_WRITER): tests/unit/telemetry/telemetry_writer.c $(TELEMETRY_LIB)
+$(eval $(call objects,telemetry-writer,plain,tests/unit/telemetry/,$(TELEMETRY_INC),$(LCM_GEN_C)))
+
+$(TELEMETRY_WRITER): $(OBJ)/telemetry-writer/telemetry_writer.o $(TELEMETRY_LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) $(TELEMETRY_INC) $< $(TELEMETRY_LIB) $(TELEMETRY_LDLIBS) -o $@
+	$(CC) $(CFLAGS) $^ $(TELEMETRY_LDLIBS) -o $@
 BINS += $(TELEMETRY_WRITER)
 
 # test-unit-telemetry[-asan]: the publisher against LCM's own log reader (every accepted record
