@@ -94,7 +94,7 @@ static double run(const drive_t *d, variant_t v, const lat_vehicle_t *veh,
         switch (v) {
         case FLOAT_WINDOW: {
             const lat_nearest_t r = lat_nearest_find(&d->traj, &ctx, x, y);
-            ctx = (lat_ctx_t){ r.index, 1u, true, 0.0f };
+            ctx = (lat_ctx_t){ .match_index = r.index, .traj_id = 1u, .have_match = true };
             *fallbacks += r.full_search;
             sink += r.index;
             break;
@@ -104,7 +104,7 @@ static double run(const drive_t *d, variant_t v, const lat_vehicle_t *veh,
             break;
         case FIXED_WINDOW: {
             const latq_nearest_t r = latq_nearest_find(&d->qtraj, &qctx, d->qx[c], d->qy[c]);
-            qctx = (latq_ctx_t){ r.index, 1u, true, 0 };
+            qctx = (latq_ctx_t){ .match_index = r.index, .traj_id = 1u, .have_match = true };
             *fallbacks += r.full_search;
             sink += r.index;
             break;
