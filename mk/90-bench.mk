@@ -34,6 +34,10 @@ $(BENCH_CAN_PROBE): $(OBJ)/bench/can_probe.o
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $< -o $@
 
+# built by `make` (all) too, so make test compiles them: a bench that no longer builds shows there,
+# not first in `make bench`
+BINS += $(BENCH_DARE) $(BENCH_NEAREST) $(BENCH_CAN_PROBE)
+
 .PHONY: bench-cycle-cost bench-nearest bench-table bench-e2e bench-results
 bench-cycle-cost: $(BENCH_DARE) $(BENCH_TABLE) $(BUILD)/tables/sedan-lecture.bin $(DEPS_STAMP)
 	$(PY) bench/cycle_cost.py $(BENCH_DARE) $(BENCH_VEHICLE) $(BENCH_TABLE) \
