@@ -181,7 +181,7 @@ mutation: $(FLASH_VARIANT_TABLE) $(BUILD)/tables/sedan.bin $(SAFETY_CLI) $(DEPS_
 MUTATION_GATED_SRC ?= firmware/flash/flash_slots.c firmware/can/can_checksum.c firmware/can/can_counter.c firmware/can/can_frames.c firmware/can/crc8_j1850.c \
                       firmware/core/lat_actuator.c firmware/core/lat_angle.c firmware/core/lat_crc32.c firmware/core/lat_cycle.c firmware/core/lat_errors.c firmware/core/lat_feedforward.c firmware/core/lat_finite.c firmware/core/lat_model.c firmware/core/lat_nearest.c firmware/core/lat_output.c firmware/core/lat_predict.c firmware/core/lat_target.c firmware/core/lat_trig.c firmware/core/lat_vehicle.c \
                       firmware/app/actuator_monitor.c firmware/app/cycle.c firmware/app/engage.c firmware/app/fault_bits.c firmware/app/faults.c firmware/app/frame_rx.c firmware/app/inputs.c firmware/app/output.c \
-                      firmware/core_q/latq_actuator.c firmware/core_q/latq_errors.c firmware/core_q/latq_feedforward.c firmware/core_q/latq_fixed.c firmware/core_q/latq_nearest.c firmware/core_q/latq_output.c firmware/core_q/latq_predict.c firmware/core_q/latq_table.c \
+                      firmware/core_q/latq_actuator.c firmware/core_q/latq_cycle.c firmware/core_q/latq_errors.c firmware/core_q/latq_feedforward.c firmware/core_q/latq_fixed.c firmware/core_q/latq_nearest.c firmware/core_q/latq_output.c firmware/core_q/latq_predict.c firmware/core_q/latq_table.c \
                       firmware/core_q/latq_target.c firmware/core_q/latq_traj.c firmware/core_q/latq_trig.c firmware/core_q/latq_vehicle.c \
                       firmware/safety/safety_envelope.c
 test-mutation: $(FLASH_VARIANT_TABLE) $(BUILD)/tables/sedan.bin $(SAFETY_CLI) $(DEPS_STAMP)

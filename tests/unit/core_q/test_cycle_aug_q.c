@@ -120,6 +120,9 @@ static void dare_actuator_cycle_follows_the_float_core(void **state)
         worst = fmax(worst, d);
         assert_true(d <= DELTA_BOUND);
         assert_near(q_to_double(qr.delta_ff_q24, LATQ_DELTA_FRAC), fr.delta_ff_rad, DELTA_BOUND);
+        /* c_0 + Δu before the limits, as the float core's */
+        assert_near(q_to_double(qr.delta_unlimited_q24, LATQ_DELTA_FRAC), fr.delta_unlimited_rad,
+                    DELTA_BOUND);
         assert_near(q_to_double(qr.act_delta_q28, LATQ_ANGLE_FRAC), fr.act_delta_rad, DELTA_BOUND);
         assert_near(q_to_double(qc.act_pred_q28, LATQ_ANGLE_FRAC), fc.act_pred_rad, DELTA_BOUND);
         limited += (qf & (LAT_FLAG_RATE_LIMIT | LAT_FLAG_ANGLE_LIMIT)) != 0u;

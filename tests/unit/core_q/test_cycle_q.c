@@ -227,6 +227,71 @@ static void holds_keep_the_last_output(void **state)
     assert_int_equal(r.delta_q24, -777);
 }
 
+/* each input limit on its accepted side: 16 384 m less 1 mm east (16 384 m exactly is
+ * refused), dt of one Q24 lsb, vx exactly the engage speed (engaged: held only below it), a
+ * 2-point trajectory, max steer of one lsb, a dare-actuator table with a feedback clamp of one
+ * lsb */
+static void each_input_limit_is_accepted_on_its_side(void **state)
+{
+    fixture_t *f = *state;
+    const lat_state_t good = beside_the_line(10.0f);
+    lat_state_t s = good;
+    s.x_mm = f->traj.origin_x_mm + 16384000;
+    assert_refused(f, &f->veh, &f->table, &s);
+    s.x_mm -= 1;
+    latq_result_t r;
+    latq_ctx_t ctx = f->ctx;
+    assert_false(latq_cycle_run(&ctx, &f->veh, &f->table, &f->traj, &s, 0.01f, &r) &
+                 LAT_FLAG_BAD_INPUT);
+    ctx = f->ctx;
+    assert_false(latq_cycle_run(&ctx, &f->veh, &f->table, &f->traj, &good, ldexpf(1.0f, -24),
+                                &r) & LAT_FLAG_BAD_INPUT);
+    s = good;
+    s.vx_m_s = 1.0f; /* the sedan's engage speed, exact in Q20 */
+    assert_int_equal(f->veh.engage_speed_q20, 1 << 20);
+    ctx = f->ctx;
+    assert_false(latq_cycle_run(&ctx, &f->veh, &f->table, &f->traj, &s, 0.01f, &r) &
+                 (LAT_FLAG_BELOW_ENGAGE | LAT_FLAG_BAD_INPUT));
+    latq_traj_t two = f->traj;
+    two.count = 2;
+    ctx = f->ctx;
+    assert_false(latq_cycle_run(&ctx, &f->veh, &f->table, &two, &good, 0.01f, &r) &
+                 LAT_FLAG_BAD_INPUT);
+    latq_vehicle_t tiny = f->veh;
+    tiny.max_steer_q24 = 1;
+    ctx = f->ctx;
+    assert_false(latq_cycle_run(&ctx, &tiny, &f->table, &f->traj, &good, 0.01f, &r) &
+                 LAT_FLAG_BAD_INPUT);
+    assert_true(r.delta_q24 >= -1 && r.delta_q24 <= 1);
+    latq_table_t aug = f->table;
+    aug.method = LAT_METHOD_DARE_ACTUATOR;
+    latq_vehicle_t clamp = f->veh;
+    clamp.max_fb_lat_error_q16 = 1;
+    ctx = f->ctx;
+    assert_false(latq_cycle_run(&ctx, &clamp, &aug, &f->traj, &good, 0.01f, &r) &
+                 LAT_FLAG_BAD_INPUT);
+}
+
+/* the lecture law's actuator estimate follows its output u: δ (Q24) widened to Q28, whether
+ * the cycle steered or held */
+static void lecture_law_estimate_follows_the_output(void **state)
+{
+    fixture_t *f = *state;
+    latq_result_t r;
+    const lat_state_t s = beside_the_line(10.0f);
+    latq_cycle_run(&f->ctx, &f->veh, &f->table, &f->traj, &s, 0.01f, &r);
+    assert_int_equal(r.flags & (LAT_FLAG_BELOW_ENGAGE | LAT_FLAG_BAD_INPUT), 0);
+    assert_true(r.delta_q24 != 0);
+    assert_int_equal(f->ctx.act_pred_q28, r.delta_q24 * 16);
+    assert_int_equal(f->ctx.cmd_hist_q28[0], r.delta_q24 * 16);
+    const int32_t steered = r.delta_q24;
+    const lat_state_t slow = beside_the_line(0.5f);
+    latq_cycle_run(&f->ctx, &f->veh, &f->table, &f->traj, &slow, 0.01f, &r);
+    assert_true(r.flags & LAT_FLAG_BELOW_ENGAGE);
+    assert_int_equal(r.delta_q24, steered);
+    assert_int_equal(f->ctx.act_pred_q28, steered * 16);
+}
+
 static void vehicle_init_refuses_what_the_float_core_refuses_or_does_not_fit(void **state)
 {
     (void)state;
@@ -252,6 +317,8 @@ int run_cycle_q_tests(void)
         cmocka_unit_test_setup(bad_inputs_are_refused_and_held, setup),
         cmocka_unit_test_setup(missing_or_unusable_inputs_are_refused, setup),
         cmocka_unit_test_setup(holds_keep_the_last_output, setup),
+        cmocka_unit_test_setup(each_input_limit_is_accepted_on_its_side, setup),
+        cmocka_unit_test_setup(lecture_law_estimate_follows_the_output, setup),
         cmocka_unit_test(vehicle_init_refuses_what_the_float_core_refuses_or_does_not_fit),
     };
     return cmocka_run_group_tests_name("cycle_q", tests, NULL, NULL);
