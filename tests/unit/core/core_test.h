@@ -19,6 +19,7 @@
 
 /* Each test file exposes one group; test_main.c runs them all. */
 int run_table_tests(void);
+int run_table_bounds_tests(void);
 int run_angle_tests(void);
 int run_trig_tests(void);
 int run_model_tests(void);

@@ -5,6 +5,7 @@ int main(void)
 {
     int failed = 0;
     failed += run_table_tests();
+    failed += run_table_bounds_tests();
     failed += run_angle_tests();
     failed += run_trig_tests();
     failed += run_model_tests();
