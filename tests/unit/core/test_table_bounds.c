@@ -210,6 +210,38 @@ static void header_without_crc_is_too_short(void **state)
     expect_status("404-byte image", HEADER_BYTES, LAT_TABLE_ERR_SIZE);
 }
 
+/* A table of no rows and no segments (every segment block zero, v_min = 0 so the speed checks
+ * would agree with the zeroed segment array) is refused for its segment count. */
+static void empty_table_is_refused(void **state)
+{
+    (void)state;
+    (void)build_fixture();
+    uint8_t *b = (uint8_t *)image;
+    memset(b + HEADER_BYTES, 0, 4);
+    test_put_u32(b + 8, HEADER_BYTES + 4);
+    test_put_u32(b + 12, 0);
+    b[17] = 0;
+    memset(b + 276, 0, 2 * 16);
+    test_put_f32(b + 48, 0.0f);
+    expect_status("no rows, no segments", HEADER_BYTES + 4, LAT_TABLE_ERR_LAYOUT);
+}
+
+/* Padding between the certificate and the CRC (total_bytes and the CRC agree with it, every
+ * count and block is valid for 21 rows) is refused: the size must follow the counts. */
+static void padding_before_the_crc_is_refused(void **state)
+{
+    (void)state;
+    const test_segment_t rows21[] = { { 0.01, 0.25, 9 }, { 2.01, 4.0, 12 } };
+    memset(image, 0, sizeof image);
+    const size_t len = test_table_build(image, sizeof image, rows21, 2, linear_gain);
+    assert_true(len > 0);
+    expect_status("21 rows", len, LAT_TABLE_OK);
+    const size_t padded = len + 32u;
+    memset((uint8_t *)image + len - 4, 0, 36);
+    test_put_u32((uint8_t *)image + 8, (uint32_t)padded);
+    expect_status("32 bytes before the CRC", padded, LAT_TABLE_ERR_LAYOUT);
+}
+
 /* Lookup at the edges: exactly at a segment start it reads that segment's first row (the rows
  * either side of the boundary may differ); at a v_min just below the first grid speed, or a v_max
  * just above the last, it reads the first or last row. */
@@ -263,6 +295,8 @@ int run_table_bounds_tests(void)
         cmocka_unit_test(segment_counts_and_chaining),
         cmocka_unit_test(zero_dv_that_chains),
         cmocka_unit_test(header_without_crc_is_too_short),
+        cmocka_unit_test(empty_table_is_refused),
+        cmocka_unit_test(padding_before_the_crc_is_refused),
         cmocka_unit_test(lookup_at_edges),
     };
     return cmocka_run_group_tests_name("table bounds", tests, NULL, NULL);
