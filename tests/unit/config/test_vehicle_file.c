@@ -319,6 +319,12 @@ static void test_ranges_name_key_and_line(void **state)
                  "v.toml:19: key 'engage_speed': must be in [v_min, v_max]");
     expect_error(edited(19, "engage_speed = 60", NULL), "v.toml:19: key 'engage_speed'");
     expect_error(edited(6, "cf = -1e39", NULL), "v.toml:6: key 'cf'"); /* beyond float32 */
+    /* beyond double: strtod's ERANGE. An overflow is no number at all; an underflow reads as
+     * 0, which the key's own range then judges */
+    expect_error(edited(6, "cf = -1e400", NULL), "v.toml:6: key 'cf'");
+    expect_error(edited(4, "a = 1e-400", NULL), "v.toml:4: key 'a': must be > 0 (got 0)");
+    assert_true(parse(edited(17, "preview_time = 1e-400", NULL)));
+    assert_true(f32_is(vf.vehicle.preview_time_s, 0.0f));
     /* edges that are allowed */
     assert_true(parse(edited(17, "preview_time = 5", NULL)));
     assert_true(parse(edited(11, "ts = 1", NULL)));
