@@ -13,14 +13,13 @@
 
 LATCTLD := $(BIN)/latctld
 DAEMON_SRC := $(sort $(wildcard platform/linux/daemon/*.c))
-DAEMON_HDRS := $(wildcard platform/linux/daemon/*.h) $(wildcard firmware/core/*.h) \
-               firmware/config/vehicle_file.h
 DAEMON_OBJ := $(patsubst platform/linux/daemon/%.c,$(OBJ)/daemon/%.o,$(DAEMON_SRC))
 DAEMON_INC = -Iplatform/linux/daemon $(APP_INC) $(TELEMETRY_INC) $(CORE_INC) -Ifirmware/config -Iplatform/linux/config $(CAN_INC) $(SHM_INC) $(FLASH_INC)
 
-$(OBJ)/daemon/%.o: platform/linux/daemon/%.c $(DAEMON_HDRS) $(APP_HDRS) $(CAN_GEN_HDRS) $$(LCM_GEN_C) $$(FLASH_HDRS) $(SHM_HDRS)
-	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(DAEMON_INC) -c $< -o $@
+# the plain kind's object rule (mk/04-build-kinds.mk: -MMD dependencies); the include folders
+# are expanded when a compile runs, and the generated LCM types (mk/48, read later) are made
+# first through the second expansion ($$$$ reaches the rule as $$)
+$(eval $(call objects,daemon,plain,platform/linux/daemon/,$$(DAEMON_INC),$(CAN_GEN_HDRS) $$$$(LCM_GEN_C)))
 
 $(LATCTLD): $(DAEMON_OBJ) $$(CONFIG_LIB) $(APP_LIB) $(CAN_LIB) $(SHM_LIB) $$(FLASH_LIB) \
             $$(FLASH_BUILTIN_OBJ) $(CORE_LIB) $$(TELEMETRY_LIB)
