@@ -21,11 +21,11 @@ $(VG_DIR)/test_flash_slots: tests/unit/flash/test_flash_slots.c tests/unit/flash
 	$(CC) $(CFLAGS) $(FLASH_INC) $(CORE_INC) -Itests/unit/flash $< tests/unit/flash/nor_sim.c \
 	    firmware/flash/flash_slots.c $(FLASH_TEST_LIBS) -o $@
 
-$(VG_DIR)/test_table_source: tests/unit/flash/test_table_source.c $(FLASH_SRC) \
+$(VG_DIR)/test_table_source: tests/unit/flash/test_table_source.c $(FLASH_SRC) $(LIBC_FAULT_SRC) \
                              $(FLASH_BUILTIN_OBJ) $(FLASH_HDRS) $(CORE_LIB)
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(FLASH_INC) $(CORE_INC) $< $(FLASH_SRC) $(FLASH_BUILTIN_OBJ) \
-	    $(FLASH_TEST_LIBS) -o $@
+	$(CC) $(CFLAGS) $(FLASH_INC) $(CORE_INC) $(LIBC_FAULT_INC) $< $(FLASH_SRC) $(LIBC_FAULT_SRC) \
+	    $(FLASH_BUILTIN_OBJ) $(FLASH_TEST_LIBS) $(LIBC_FAULT_LDFLAGS) -o $@
 
 # The built-in section swapped for the variant table, as test-unit-flash does it.
 $(VG_DIR)/test_table_source_swapped: $(VG_DIR)/test_table_source $(FLASH_VARIANT_TABLE)
