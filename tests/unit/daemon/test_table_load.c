@@ -45,18 +45,22 @@ static int group_setup(void **state)
     return table_len > 0 && table_len < sizeof table_bytes ? 0 : -1;
 }
 
-/** The permissions column of the /proc/self/maps line of the mapping starting at `addr`. */
+/** The permissions column of the /proc/self/maps line whose range holds `addr` (containing, not
+ *  starting at: the kernel may merge neighbouring mappings of equal permissions, and under
+ *  valgrind its own layout decides where a mapping's line starts). */
 static const char *mapping_perms(const void *addr)
 {
     static char perms[8];
-    char want[32], line[512];
-    snprintf(want, sizeof want, "%lx-", (unsigned long)(uintptr_t)addr);
+    const unsigned long at = (unsigned long)(uintptr_t)addr;
+    char line[512];
     FILE *maps = fopen("/proc/self/maps", "r");
     assert_non_null(maps);
     perms[0] = '\0';
     while (fgets(line, sizeof line, maps) != NULL) {
-        if (strncmp(line, want, strlen(want)) == 0) {
-            (void)sscanf(line, "%*s %7s", perms);
+        unsigned long lo = 0, hi = 0;
+        char p[8] = "";
+        if (sscanf(line, "%lx-%lx %7s", &lo, &hi, p) == 3 && lo <= at && at < hi) {
+            memcpy(perms, p, sizeof perms);
             break;
         }
     }
