@@ -299,14 +299,17 @@ def test_cycle_overrun_sigstop(realtime):
     # on the bus: the first status after a silence of the stop's length says so, ACTIVE=0
     silence = [i for i in range(1, len(cycles)) if cycles[i].t_s - cycles[i - 1].t_s > 0.1]
     assert silence, "no silence on the bus during the stop"
-    resumed = cycles[silence[0]]
-    assert resumed.has("CYCLE_OVERRUN") and not resumed.active
-    assert rig.first(cycles, lambda c: c.active, silence[0]) is not None, "never re-engaged"
+    # the stop may land between a cycle's computation and its frames: those come first after
+    # the silence, and the first cycle started after SIGCONT is the one with CYCLE_OVERRUN
+    resumed = rig.first(cycles, lambda c: c.has("CYCLE_OVERRUN"), silence[0])
+    assert resumed is not None and resumed - silence[0] <= 1, "no CYCLE_OVERRUN right after the stop"
+    assert not cycles[resumed].active
+    assert rig.first(cycles, lambda c: c.active, resumed) is not None, "never re-engaged"
 
 
 def test_interface_down_bus_and_tx_error(realtime):
-    """vcan0 taken down for 300 ms: the socket reports ENETDOWN (BUS_ERROR) and the frames cannot
-    be sent (TX_ERROR) — the trace shows both while down; the first status frame after the
+    """vcan0 taken down for 300 ms: the socket reports ENETDOWN (BUS_ERROR, to the receive or
+    to a send, whichever comes first) and the frames cannot be sent (TX_ERROR) — the trace shows both while down; the first status frame after the
     interface is back carries TX_ERROR with ACTIVE=0; then it re-engages."""
     rt = realtime
     rt.wait_active()

@@ -202,6 +202,11 @@ static void send_frame(daemon_t *d, loop_state_t *ls, const app_frame_t *f)
     if (!can_socket_send(&d->can, &c)) {
         ls->pending |= FAULT_TX_ERROR;
         ls->tx_errors++;
+        /* The interface is down: the kernel hands its pending ENETDOWN to whichever call comes
+         * first, and a send that gets it leaves none for the receive to report. */
+        if (errno == ENETDOWN) {
+            ls->pending |= FAULT_BUS_ERROR;
+        }
     }
 }
 
