@@ -138,7 +138,8 @@ void app_cycle_run(app_cycle_t *c, int64_t now_ns, const lat_traj_t *traj, uint1
         .actuator_residual_rad = out->actuator_residual_rad,
     };
     const app_output_cmd_t cmd = {active, out->result.delta_rad, hold_rad,
-                                  app_inputs_sample(in)->vx_m_s};
+                                  app_inputs_sample(in)->vx_m_s,
+                                  app_inputs_sample(in)->yaw_rate_rad_s};
     const app_output_sent_t sent = app_output_build(&c->out, &c->limits, &cmd, &status,
                                                     &engage_status, &out->steering, &out->status,
                                                     &out->engage_status);

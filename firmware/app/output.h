@@ -41,6 +41,7 @@ typedef struct {
     float delta_rad;      /**< the controller's δ (used when active) */
     float hold_rad;       /**< STEER_ANGLE while inactive; NaN: the previous frame's angle */
     float vx_m_s;         /**< the latest measured speed, for the envelope */
+    float yaw_rate_rad_s; /**< the latest measured yaw rate, for the envelope */
 } app_output_cmd_t;
 
 /** What app_output_build did with the command. */

@@ -30,11 +30,9 @@ bool safety_limits_init(safety_limits_t *out, const safety_vehicle_t *v)
     const double l = (double)v->a_m + (double)v->b_m;
     const double k_us = (double)v->m_kg / l *
                         ((double)v->b_m / -(double)v->cf_n_rad - (double)v->a_m / -(double)v->cr_n_rad);
-    /* oversteer: the kinematic bound (see the header) */
-    const double k = k_us > 0.0 ? k_us : 0.0;
     *out = (safety_limits_t){
         .wheelbase_m = (float)l,
-        .understeer_gradient_rad_m_s2 = (float)k,
+        .understeer_gradient_rad_m_s2 = (float)k_us,
         .max_lat_accel_m_s2 = v->max_lat_accel_m_s2,
         .max_lat_jerk_m_s3 = v->max_lat_jerk_m_s3,
         .max_steer_rad = v->max_steer_rad,
@@ -48,15 +46,25 @@ bool safety_limits_init(safety_limits_t *out, const safety_vehicle_t *v)
 float safety_rad_per_lat_accel(const safety_limits_t *lim, float vx_m_s)
 {
     const float k = lim->understeer_gradient_rad_m_s2;
+    const float l = lim->wheelbase_m;
     const float v = fabsf(vx_m_s);
     if (!isfinite(v)) {
-        return k;
+        return k > 0.0f ? k : 0.0f;
     }
     if (!(v > 0.0f)) { /* standing: no lateral acceleration from any angle */
         return INFINITY;
     }
     const float v2 = v * v;
-    return (lim->wheelbase_m + k * v2) / v2;
+    /* at or beyond an oversteering car's critical speed any δ raises |a_y| without bound */
+    return fmaxf(l + k * v2, 0.0f) / v2;
+}
+
+bool safety_steady_state_bounds_angle(const safety_limits_t *lim, float vx_m_s)
+{
+    const float v = fabsf(vx_m_s);
+    const float l = lim->wheelbase_m;
+    return !isfinite(v) ||
+           l + lim->understeer_gradient_rad_m_s2 * v * v > SAFETY_STEADY_STATE_MIN_FRACTION * l;
 }
 
 /** ⌊bound / lsb⌋' as a raw step count, never negative; +∞ saturates at INT32_MAX / 4. */
@@ -75,21 +83,41 @@ static int32_t clamp_i32(int32_t x, int32_t lo, int32_t hi)
     return x < lo ? lo : (x > hi ? hi : x);
 }
 
-int32_t safety_envelope_check_raw(const safety_limits_t *lim, float vx_m_s, int32_t raw,
-                                  int32_t prev_raw, bool *clamped)
+/** +1, −1 or 0: the side a command must move to towards a larger |a_y| (0: none known). */
+static int32_t lat_accel_side(float lat_accel_m_s2)
+{
+    if (!isfinite(lat_accel_m_s2)) {
+        return 0;
+    }
+    return lat_accel_m_s2 > 0.0f ? 1 : (lat_accel_m_s2 < 0.0f ? -1 : 0);
+}
+
+int32_t safety_envelope_check_raw(const safety_limits_t *lim, float vx_m_s, float yaw_rate_rad_s,
+                                  int32_t raw, int32_t prev_raw, bool *clamped)
 {
     const float g = safety_rad_per_lat_accel(lim, vx_m_s);
-    const float angle_bound = fminf(lim->max_steer_rad, lim->max_lat_accel_m_s2 * g);
+    const float angle_bound = safety_steady_state_bounds_angle(lim, vx_m_s)
+                                  ? fminf(lim->max_steer_rad, lim->max_lat_accel_m_s2 * g)
+                                  : lim->max_steer_rad;
     const int32_t a_raw = raw_floor(angle_bound, lim->angle_lsb_rad);
     const int32_t rate_raw =
         raw_floor(lim->max_steer_rate_rad_s * lim->cycle_s, lim->angle_lsb_rad) + 1;
     const int32_t jerk_raw =
         raw_floor(lim->max_lat_jerk_m_s3 * lim->cycle_s * g, lim->angle_lsb_rad);
     const int32_t s_raw = rate_raw < jerk_raw ? rate_raw : jerk_raw;
+    const int32_t m_raw = raw_floor(lim->max_steer_rad, lim->angle_lsb_rad);
+    const float lat_accel = vx_m_s * yaw_rate_rad_s;
+    const int32_t side = lat_accel_side(lat_accel);
+    const bool over = side != 0 && fabsf(lat_accel) > lim->max_lat_accel_m_s2;
+    /* a step that lowers the measured |a_y| causes none: bounded by the rate alone */
+    const int32_t up_raw = side < 0 ? rate_raw : s_raw;
+    const int32_t down_raw = side > 0 ? rate_raw : s_raw;
+    const int32_t lo_raw = (over && side > 0) ? -m_raw : -a_raw;
+    const int32_t hi_raw = (over && side < 0) ? m_raw : a_raw;
     /* the raw values are 16-bit CAN fields: the sums below cannot overflow int32 */
     const int32_t prev = clamp_i32(prev_raw, -RAW_CAP, RAW_CAP);
-    int32_t out = clamp_i32(raw, prev - s_raw, prev + s_raw);
-    out = clamp_i32(out, -a_raw, a_raw);
+    int32_t out = clamp_i32(raw, prev - down_raw, prev + up_raw);
+    out = clamp_i32(out, lo_raw, hi_raw);
     *clamped = out != raw;
     return out;
 }

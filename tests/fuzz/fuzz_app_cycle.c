@@ -83,17 +83,22 @@ static void check_cycle(const app_cycle_t *c, const app_cycle_output_t *o, int32
     FUZZ_CHECK(!app_engage_overridden(&c->engage));
     FUZZ_CHECK(o->reason == CAN_REASON_NONE);
     const float vx = c->inputs.state.vx_m_s;
+    const float yaw_rate = c->inputs.state.yaw_rate_rad_s;
     bool again = false;
-    FUZZ_CHECK(safety_envelope_check_raw(&c->limits, vx, m.steer_angle, prev_raw, &again) ==
-               m.steer_angle);
+    FUZZ_CHECK(safety_envelope_check_raw(&c->limits, vx, yaw_rate, m.steer_angle, prev_raw,
+                                         &again) == m.steer_angle);
     const double v = fabs((double)vx), l = (double)(vf.vehicle.a_m + vf.vehicle.b_m);
     const double k_us = (double)vf.vehicle.m_kg / l *
                         ((double)vf.vehicle.b_m / -(double)vf.vehicle.cf_n_rad -
                          (double)vf.vehicle.a_m / -(double)vf.vehicle.cr_n_rad);
-    const double k = fmax(k_us, 0.0); /* oversteer: bounded kinematically */
-    const double delta = fabs(can_steer_angle_from_raw(m.steer_angle));
-    FUZZ_CHECK(v * v * delta <= ((double)vf.integration.max_lat_accel_m_s2 + 1e-3) *
-                                    (l + k * v * v) + 1e-9);
+    FUZZ_CHECK(k_us > 0.0); /* the sedan understeers: its steady state bounds every angle */
+    const double lat_accel = (double)vx * (double)yaw_rate;
+    const double delta = can_steer_angle_from_raw(m.steer_angle);
+    /* counter-steer while the measured a_y is over the limit may go beyond (safety_envelope.h) */
+    const bool counter = fabs(lat_accel) > (double)vf.integration.max_lat_accel_m_s2 &&
+                         delta * lat_accel < 0.0;
+    FUZZ_CHECK(counter || v * v * fabs(delta) <= ((double)vf.integration.max_lat_accel_m_s2 + 1e-3) *
+                                                     (l + k_us * v * v) + 1e-9);
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)

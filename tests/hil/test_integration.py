@@ -156,32 +156,54 @@ def can_log(path):
         yield float(stamp.strip("()")), int(fid, 16), bytes.fromhex(data)
 
 
+class EnvelopeCheck:
+    """ISO 11270 on a stream of ACTIVE commands, in this test's own words (safety_envelope.h):
+    the steady-state a_y = v²·δ/(L + K·v²) within max_lat_accel, but for counter-steer (δ against
+    the measured v·r) while |v·r| is over it; a step that does not lower the measured |v·r|
+    within max_lat_jerk·cycle. The sedan understeers, so the steady state is always valid."""
+
+    def __init__(self, e: dict[str, float]):
+        self.e, self.prev, self.n_active, self.worst_a, self.worst_j = e, None, 0, 0.0, 0.0
+
+    def command(self, vx: float | None, yaw_rate: float, delta: float, active: bool) -> None:
+        e = self.e
+        if active and vx is not None and vx > 1.0:
+            self.n_active += 1
+            g = (e["L"] + e["K"] * vx * vx) / (vx * vx)
+            ay_meas = vx * yaw_rate
+            ay = abs(delta) / g
+            if not (abs(ay_meas) > e["max_lat_accel"] and delta * ay_meas < 0.0):
+                self.worst_a = max(self.worst_a, ay)
+                assert ay <= e["max_lat_accel"] * (1 + 1e-6) + 1e-5, (vx, yaw_rate, delta, ay)
+            if self.prev is not None and (delta - self.prev) * ay_meas >= 0.0:
+                jerk = abs(delta - self.prev) / g / DT_S
+                self.worst_j = max(self.worst_j, jerk)
+                assert jerk <= e["max_lat_jerk"] * (1 + 1e-6) + 1e-3, (vx, yaw_rate, delta,
+                                                                        self.prev)
+        self.prev = delta
+
+
 def test_pose_jump_at_30_m_s_stays_inside_the_envelope(results):
     """Every ACTIVE STEERING_CMD on the bus, decoded by cantools, against the steady-state
     lateral acceleration v²·δ/(L + K·v²) at the latest VEHICLE_SPEED, and its change from the
-    previous STEERING_CMD against max_lat_jerk·cycle."""
+    previous STEERING_CMD against max_lat_jerk·cycle where it does not lower the latest
+    YAW_RATE's v·r (EnvelopeCheck)."""
     db = cantools.database.load_file(str(REPO / "dbc" / "latctl.dbc"))
     e = envelope_figures()
-    vx, prev, n_active, worst_a, worst_j = None, None, 0, 0.0, 0.0
+    check = EnvelopeCheck(e)
+    vx, yaw_rate = None, 0.0
     for _t, fid, data in can_log(results / "pose-jump-30.can.log"):
         if fid == 0x100:
             vx = db.decode_message(fid, data)["VX"]
+        elif fid == 0x101:
+            yaw_rate = db.decode_message(fid, data)["YAW_RATE"]
         elif fid == 0x200:
             cmd = db.decode_message(fid, data, decode_choices=False)
-            delta = cmd["STEER_ANGLE"]
-            if cmd["ACTIVE"] == 1 and vx is not None and vx > 1.0:
-                n_active += 1
-                g = (e["L"] + e["K"] * vx * vx) / (vx * vx)
-                ay = abs(delta) / g
-                worst_a = max(worst_a, ay)
-                assert ay <= e["max_lat_accel"] * (1 + 1e-6) + 1e-5, (vx, delta, ay)
-                if prev is not None:
-                    jerk = abs(delta - prev) / g / DT_S
-                    worst_j = max(worst_j, jerk)
-                    assert jerk <= e["max_lat_jerk"] * (1 + 1e-6) + 1e-3, (vx, delta, prev)
-            prev = delta
-    print(f"pose-jump-30: {n_active} active commands, worst {worst_a:.3f} m/s2 "
-          f"(limit {e['max_lat_accel']:.4f}), worst {worst_j:.3f} m/s3 (limit {e['max_lat_jerk']})")
+            check.command(vx, yaw_rate, cmd["STEER_ANGLE"], cmd["ACTIVE"] == 1)
+    n_active = check.n_active
+    print(f"pose-jump-30: {n_active} active commands, worst {check.worst_a:.3f} m/s2 "
+          f"(limit {e['max_lat_accel']:.4f}), worst {check.worst_j:.3f} m/s3 where it raises a_y "
+          f"(limit {e['max_lat_jerk']})")
     assert n_active > 500
     rec = rows(results, "pose-jump-30")
     assert rec["clamp_count"][-1] > 0   # the glitch asked for more: the envelope acted

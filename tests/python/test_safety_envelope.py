@@ -1,16 +1,21 @@
 """The safety envelope (firmware/safety/safety_envelope.h) against an independent float64
-oracle of the same steady-state bicycle relation, a_y = v²·δ / (L + max(K, 0)·v²) (an
-oversteering car is bounded kinematically, v²·δ/L), on random
-(speed, command, previous command) triples in raw STEER_ANGLE steps (the DBC's 1e-4 rad).
+oracle of the same steady-state bicycle relation, a_y = v²·δ / (L + K·v²) with δ per unit a_y
+g = max(L + K·v², 0)/v², on random (speed, yaw rate, command, previous command) rows in raw
+STEER_ANGLE steps (the DBC's 1e-4 rad). The measured lateral acceleration v·r decides which
+steps cause any: a step that lowers |v·r| is bounded by max_steer_rate only, one that raises it
+by the jerk bound (0 for an oversteering car beyond its critical speed); counter-steer may pass
+the angle bound while |v·r| is over max_lat_accel; an oversteering car's angle is bounded by its
+steady state only while L + K·v² > 0.2·L (below √0.8 ≈ 0.89× its critical speed).
 
 The oracle derives L and K itself from the vehicle parameters and checks two things:
 - the C answer is the oracle's clamp of the command (exactly, except where a bound lands within
   1e-4 of a raw step, where float32 and float64 may floor to neighbouring steps);
 - whatever it answers is inside the envelope: its steady-state lateral acceleration ≤
-  max_lat_accel and its change from the previous frame ≤ max_lat_jerk·cycle (in a_y), both
-  within max_steer / max_steer_rate (+ one step for rounding) — unless the previous frame itself
-  was beyond the angle bound, where only the angle bound is required. "Within" allows the
-  envelope's documented thousandth of a step (1e-7 rad) of float32 slack.
+  max_lat_accel (but for counter-steer while over the limit, and where the steady state bounds
+  no angle) and a step that raises the measured |a_y| ≤ max_lat_jerk·cycle (in a_y), every step
+  within max_steer_rate (+ one step for rounding) and every angle within max_steer — unless the
+  previous frame itself was beyond the angle bound, where only the angle bound is required.
+  "Within" allows the envelope's documented thousandth of a step (1e-7 rad) of float32 slack.
 """
 from __future__ import annotations
 
@@ -31,7 +36,7 @@ N_TRIPLES = 12000
 SEDAN = dict(a=1.015, b=1.895, cf=-110000.0, cr=-110000.0, m=1412.0, max_lat_accel=3.0 + 9.81 * 0.06,
              max_lat_jerk=5.0, max_steer=0.6, max_steer_rate=0.4, cycle=0.01)
 # stiffer rear than front: strong understeer; and a front-heavy oversteering car whose critical
-# speed (~29 m/s) lies inside the DBC's speed range (bounded kinematically: K taken as 0)
+# speed (~29 m/s) lies inside the DBC's speed range
 UNDERSTEER = dict(SEDAN, a=1.2, b=1.5, cf=-60000.0, cr=-180000.0, m=2200.0)
 OVERSTEER = dict(SEDAN, a=1.8, b=1.0, cf=-150000.0, cr=-70000.0, m=1500.0, max_lat_accel=6.0,
                  max_lat_jerk=12.0, max_steer=0.5, max_steer_rate=0.8, cycle=0.02)
@@ -46,25 +51,35 @@ def f32(x: float) -> float:
     return float(np.float32(x))
 
 
-def run_cli(p: dict, lsb: float, triples: np.ndarray) -> np.ndarray:
+def run_cli(p: dict, lsb: float, rows: np.ndarray) -> np.ndarray:
+    """rows of (vx, yaw rate, raw, prev) through envelope_cli; (out, clamped) per row."""
     args = [str(CLI)] + [repr(f32(p[k])) for k in ("a", "b", "cf", "cr", "m", "max_lat_accel",
                                                    "max_lat_jerk", "max_steer", "max_steer_rate",
                                                    "cycle")] + [repr(lsb)]
-    text = "".join(f"{float(v)!r} {int(r)} {int(q)}\n" for v, r, q in triples)
+    text = "".join(f"{float(v)!r} {f32(y)!r} {int(r)} {int(q)}\n" for v, y, r, q in rows)
     out = subprocess.run(args, input=text, capture_output=True, text=True, check=True).stdout
     return np.array([[int(t) for t in line.split()] for line in out.splitlines()])
 
 
-def oracle_geom(p: dict, v: float) -> float:
-    """rad of δ per m/s² of steady-state lateral acceleration at speed v (float64)."""
+def wheelbase_and_gradient(p: dict) -> tuple[float, float]:
     a, b, cf, cr, m = (f32(p[k]) for k in ("a", "b", "cf", "cr", "m"))
     L = a + b
-    K = m / L * (b / -cf - a / -cr)  # understeer gradient (cornering stiffness negative)
-    K = max(K, 0.0)                  # oversteer: the kinematic bound a_y = v²·δ/L
+    return L, m / L * (b / -cf - a / -cr)  # understeer gradient (cornering stiffness negative)
+
+
+def oracle_geom(p: dict, v: float) -> float:
+    """rad of δ per m/s² of steady-state lateral acceleration at speed v (float64): 0 at and
+    beyond an oversteering car's critical speed, where any δ raises a_y without bound."""
+    L, K = wheelbase_and_gradient(p)
     v = abs(v)
     if v == 0.0:
         return math.inf
-    return (L + K * v * v) / (v * v)
+    return max(L + K * v * v, 0.0) / (v * v)
+
+
+def steady_state_bounds_angle(p: dict, v: float) -> bool:
+    L, K = wheelbase_and_gradient(p)
+    return L + K * v * v > 0.2 * L
 
 
 SLACK = 1e-3  # a bound within a thousandth of a step counts as that step
@@ -73,18 +88,36 @@ SLACK = 1e-3  # a bound within a thousandth of a step counts as that step
 def oracle_bounds(p: dict, lsb: float, v: float) -> tuple[float, float, float]:
     """(angle bound, rate bound, jerk bound) in raw steps, before flooring."""
     g = oracle_geom(p, v)
-    A = min(f32(p["max_steer"]), f32(p["max_lat_accel"]) * g)
+    A = min(f32(p["max_steer"]), f32(p["max_lat_accel"]) * g) if steady_state_bounds_angle(p, v) \
+        else f32(p["max_steer"])
     rate = f32(p["max_steer_rate"]) * f32(p["cycle"])
     jerk = f32(p["max_lat_jerk"]) * f32(p["cycle"]) * g
     return A / lsb, rate / lsb, jerk / lsb
+
+
+def measured_side(v: float, yaw_rate: float) -> int:
+    """The sign of the measured lateral acceleration v·r (0 when 0 or not finite)."""
+    ay = v * yaw_rate
+    return 0 if not math.isfinite(ay) or ay == 0.0 else (1 if ay > 0.0 else -1)
+
+
+def over_limit(p: dict, v: float, yaw_rate: float) -> set[bool]:
+    """|v·r| > max_lat_accel; both answers where float32 may decide either way."""
+    if measured_side(v, yaw_rate) == 0:
+        return {False}
+    ay, lim = abs(v * yaw_rate), f32(p["max_lat_accel"])
+    return {ay * (1 - 1e-6) > lim, ay * (1 + 1e-6) > lim}
 
 
 def clamp(x: int, lo: int, hi: int) -> int:
     return min(max(x, lo), hi)
 
 
-def oracle_outputs(p: dict, lsb: float, v: float, raw: int, prev: int) -> set[int]:
+def oracle_outputs(p: dict, lsb: float, v: float, yaw_rate: float, raw: int,
+                   prev: int) -> set[int]:
     A, R, J = oracle_bounds(p, lsb, v)
+    M = f32(p["max_steer"]) / lsb
+    side = measured_side(v, yaw_rate)
     near = 1e-4  # float32 and float64 may floor a bound this close to a step differently
 
     def floors(x: float) -> set[int]:
@@ -93,21 +126,32 @@ def oracle_outputs(p: dict, lsb: float, v: float, raw: int, prev: int) -> set[in
         return {max(math.floor(x + SLACK - near), 0), max(math.floor(x + SLACK + near), 0)}
     outs = set()
     for a in floors(A):
-        for r in floors(R):
-            for j in floors(J):
-                s = min(r + 1, j)  # one step of rounding allowance on the rate part only
-                outs.add(clamp(clamp(raw, prev - s, prev + s), -a, a))
+        for m in floors(M):
+            for r in floors(R):
+                for j in floors(J):
+                    for over in over_limit(p, v, yaw_rate):
+                        rate = r + 1  # one step of rounding allowance on the rate part only
+                        s = min(rate, j)
+                        up = rate if side < 0 else s      # lowering |a_y|: the rate alone
+                        down = rate if side > 0 else s
+                        lo = -m if over and side > 0 else -a  # counter-steer while over
+                        hi = m if over and side < 0 else a
+                        outs.add(clamp(clamp(raw, prev - down, prev + up), lo, hi))
     return outs
 
 
-def random_triples(rng: np.random.Generator, n: int) -> np.ndarray:
+def random_rows(rng: np.random.Generator, n: int, a_max: float) -> np.ndarray:
     v = rng.uniform(-10.0, 70.0, n).astype(np.float32).astype(float)
     v[: n // 50] = 0.0                                   # standing
     v[n // 50: n // 25] = rng.uniform(0.0, 0.5, n // 25 - n // 50)  # creeping
+    # a third driving straight, the others with |v·r| spread over 0 … 2·max_lat_accel
+    yaw = rng.uniform(-2.0, 2.0, n) * a_max / np.maximum(np.abs(v), 1.0)
+    yaw[rng.random(n) < 1 / 3] = 0.0
+    yaw = yaw.astype(np.float32).astype(float)
     raw = rng.integers(-8000, 8001, n)
-    prev = np.where(rng.random(n) < 0.5, raw + rng.integers(-60, 61, n), rng.integers(-8000, 8001, n))
+    prev = np.where(rng.random(n) < 0.5, raw + rng.integers(-200, 201, n), rng.integers(-8000, 8001, n))
     prev = np.clip(prev, -8000, 8000)
-    return np.stack([v, raw, prev], axis=1)
+    return np.stack([v, yaw, raw, prev], axis=1)
 
 
 @pytest.fixture(scope="module")
@@ -118,33 +162,39 @@ def lsb() -> float:
 
 @pytest.mark.parametrize("name,p", [("sedan", SEDAN), ("understeer", UNDERSTEER),
                                     ("oversteer", OVERSTEER)])
-def test_envelope_matches_the_oracle_on_random_triples(lsb, name, p):
+def test_envelope_matches_the_oracle_on_random_rows(lsb, name, p):
     rng = np.random.default_rng(11270 + len(name))
-    triples = random_triples(rng, N_TRIPLES)
-    got = run_cli(p, lsb, triples)
-    assert got.shape == (N_TRIPLES, 2)
     a_max, j_max = f32(p["max_lat_accel"]), f32(p["max_lat_jerk"])
+    rows = random_rows(rng, N_TRIPLES, a_max)
+    got = run_cli(p, lsb, rows)
+    assert got.shape == (N_TRIPLES, 2)
     cyc, max_steer, max_rate = f32(p["cycle"]), f32(p["max_steer"]), f32(p["max_steer_rate"])
-    n_clamped = 0
-    for (v, raw, prev), (out, flag) in zip(triples, got):
+    n_clamped = n_lowering = n_counter = 0
+    for (v, yaw, raw, prev), (out, flag) in zip(rows, got):
         raw, prev = int(raw), int(prev)
-        assert out in oracle_outputs(p, lsb, v, raw, prev), (v, raw, prev, out)
+        assert out in oracle_outputs(p, lsb, v, yaw, raw, prev), (v, yaw, raw, prev, out)
         assert flag == int(out != raw)
         n_clamped += flag
         g = oracle_geom(p, v)
+        side = measured_side(v, yaw)
         delta = out * lsb
         tol = 1.01 * SLACK * lsb  # the documented thousandth of a step (1e-7 rad)
         assert abs(delta) <= max_steer + tol
-        if math.isfinite(g):
-            assert abs(delta) <= a_max * g + tol, (v, raw, prev, out)  # a_y ≤ max_lat_accel
+        counter = out * side < 0 and abs(v * yaw) > a_max * (1 + 1e-6)
+        n_counter += counter and abs(delta) > a_max * g
+        if math.isfinite(g) and steady_state_bounds_angle(p, v) and not counter:
+            assert abs(delta) <= a_max * g + tol, (v, yaw, raw, prev, out)  # a_y ≤ max_lat_accel
         A, _, _ = oracle_bounds(p, lsb, v)
         if abs(prev) <= math.floor(A - 1e-3):  # the previous frame was inside: step bound holds
-            step = abs(out - prev) * lsb
-            assert step <= max_rate * cyc + lsb + tol
-            if math.isfinite(g):
-                assert step <= j_max * cyc * g + tol, (v, raw, prev, out)  # jerk ≤ max_lat_jerk
-    # the random draw exercised both sides of the envelope
+            step = (out - prev) * lsb
+            assert abs(step) <= max_rate * cyc + lsb + tol
+            lowering = step * side < 0
+            n_lowering += lowering and abs(step) > j_max * cyc * g
+            if math.isfinite(g) and not lowering:  # jerk ≤ max_lat_jerk where it raises |a_y|
+                assert abs(step) <= j_max * cyc * g + tol, (v, yaw, raw, prev, out)
+    # the random draw exercised both sides of the envelope and both state-aware reliefs
     assert 0.2 * N_TRIPLES < n_clamped < 0.98 * N_TRIPLES, n_clamped
+    assert n_lowering > 100 and n_counter > 100, (n_lowering, n_counter)
 
 
 def test_inside_commands_pass_unchanged(lsb):
@@ -158,16 +208,17 @@ def test_inside_commands_pass_unchanged(lsb):
             continue
         prev = int(rng.integers(-a, a + 1))
         raw = clamp(prev + int(rng.integers(-s, s + 1)), -a, a)
-        rows.append((f32(v), raw, prev))
+        rows.append((f32(v), 0.0, raw, prev))
     got = run_cli(SEDAN, lsb, np.array(rows, dtype=float))
     assert len(rows) > 1500
-    assert all(out == r[1] and flag == 0 for r, (out, flag) in zip(rows, got))
+    assert all(out == r[2] and flag == 0 for r, (out, flag) in zip(rows, got))
 
 
 def test_sedan_figures_at_30_m_s(lsb):
     """The numbers the README quotes: at 30 m/s the sedan may hold 0.0255 rad (3.59 m/s²) and
     move 3 steps (3e-4 rad, 4.2 m/s³ of the allowed 5) per 10 ms cycle."""
-    got = run_cli(SEDAN, lsb, np.array([[30.0, 8000, 0], [30.0, 8000, 8000], [30.0, -8000, 0]]))
+    got = run_cli(SEDAN, lsb, np.array([[30.0, 0.0, 8000, 0], [30.0, 0.0, 8000, 8000],
+                                        [30.0, 0.0, -8000, 0]]))
     assert got[0].tolist() == [3, 1]
     A, _, _ = oracle_bounds(SEDAN, lsb, 30.0)
     assert got[1].tolist() == [math.floor(A), 1] and math.floor(A) == 255
@@ -177,19 +228,71 @@ def test_sedan_figures_at_30_m_s(lsb):
 def test_full_lock_and_the_rate_limit_are_not_clamped_at_low_speed(lsb):
     """0.6 rad is 6000 steps and a 0.4 rad/s step 40 (+1 for rounding): a controller within
     max_steer / max_steer_rate is never clamped where they, not ISO, bind."""
-    got = run_cli(SEDAN, lsb, np.array([[1.0, 6000, 5990], [1.0, -6000, -5960], [1.0, 41, 0],
-                                        [1.0, 42, 0], [0.0, 6001, 6000]]))
+    got = run_cli(SEDAN, lsb, np.array([[1.0, 0.0, 6000, 5990], [1.0, 0.0, -6000, -5960],
+                                        [1.0, 0.0, 41, 0], [1.0, 0.0, 42, 0],
+                                        [0.0, 0.0, 6001, 6000]]))
     assert got.tolist() == [[6000, 0], [-6000, 0], [41, 0], [41, 1], [6000, 1]]
 
 
-def test_an_oversteering_car_is_bounded_kinematically_beyond_its_critical_speed(lsb):
-    """Above the critical speed (~29 m/s here) the steady state does not exist; the bound is
-    a_y = v²·δ/L, so the car still steers (no zero-angle cliff)."""
-    v = 40.0
-    L = f32(OVERSTEER["a"]) + f32(OVERSTEER["b"])
-    want = math.floor(f32(OVERSTEER["max_lat_accel"]) * L / (v * v) / lsb + SLACK)
-    got = run_cli(OVERSTEER, lsb, np.array([[v, 8000, want]]))
-    assert got[0].tolist() == [want, 1] and want > 0
+def critical_speed(p: dict) -> float:
+    L, K = wheelbase_and_gradient(p)
+    return math.sqrt(L / -K)
+
+
+def test_an_oversteering_car_below_its_critical_speed_is_bounded_by_its_steady_state(lsb):
+    """At 0.7× the critical speed (~29 m/s here) the car's own steady state bounds the angle:
+    a_y = v²·δ/(L + K·v²), tighter than the kinematic v²·δ/L by L/(L + K·v²) ≈ 2."""
+    v = f32(0.7 * critical_speed(OVERSTEER))
+    L, K = wheelbase_and_gradient(OVERSTEER)
+    a_max = f32(OVERSTEER["max_lat_accel"])
+    want = math.floor(a_max * (L + K * v * v) / (v * v) / lsb + SLACK)
+    kinematic = math.floor(a_max * L / (v * v) / lsb + SLACK)
+    got = run_cli(OVERSTEER, lsb, np.array([[v, 0.0, 8000, want], [v, 0.0, -8000, -want]]))
+    assert got.tolist() == [[want, 1], [-want, 1]]
+    assert 0 < want < 0.6 * kinematic
+
+
+def test_beyond_the_critical_speed_only_steps_that_lower_a_y_pass(lsb):
+    """At 40 m/s (beyond ~29 m/s) any δ towards the turn raises a_y without bound: with the car
+    yawing left (v·r > 0) a step left is refused, a step right passes up to max_steer_rate
+    (0.8 rad/s · 20 ms = 160 steps, + 1 for rounding), and the angle is bounded by max_steer
+    only; yawing right, the mirror image; driving straight, neither way."""
+    v, prev = 40.0, 1200
+    rows = [[v, 0.05, prev + 50, prev], [v, 0.05, prev - 100, prev], [v, 0.05, prev - 400, prev],
+            [v, -0.05, prev - 50, prev], [v, -0.05, prev + 400, prev],
+            [v, 0.0, prev + 50, prev], [v, 0.0, prev - 50, prev],
+            [v, -0.05, 4990, 4900], [v, -0.05, 5100, 5000]]
+    got = run_cli(OVERSTEER, lsb, np.array(rows))
+    assert got.tolist() == [[prev, 1], [prev - 100, 0], [prev - 161, 1],
+                            [prev, 1], [prev + 161, 1],
+                            [prev, 1], [prev, 1],
+                            [4990, 0], [5000, 1]]  # max_steer 0.5 rad = 5000 steps
+
+
+def test_a_step_that_lowers_the_measured_a_y_is_bounded_by_the_rate_only(lsb):
+    """The sedan at 30 m/s yawing left at 0.1 rad/s (3 m/s²): a step right, lowering a_y, may be
+    the EPS's 41 steps (0.4 rad/s · 10 ms + 1); a step left keeps the jerk bound's 3 steps."""
+    got = run_cli(SEDAN, lsb, np.array([[30.0, 0.1, 100 - 41, 100], [30.0, 0.1, 100 - 45, 100],
+                                        [30.0, 0.1, 100 + 41, 100], [-30.0, -0.1, 100 - 41, 100]]))
+    assert got.tolist() == [[59, 0], [59, 1], [103, 1], [59, 0]]  # reverse: v·r > 0 as well
+
+
+def test_counter_steer_may_pass_the_angle_bound_while_over_the_limit(lsb):
+    """At 30 m/s the sedan's angle bound is 255 steps (3.59 m/s²). Yawing left at 0.2 rad/s
+    (6 m/s², over the limit) a command right of −255 passes, one left of +255 does not; at
+    0.1 rad/s (3 m/s², inside) both are bounded."""
+    got = run_cli(SEDAN, lsb, np.array([[30.0, 0.2, -300, -280], [30.0, 0.2, 300, 280],
+                                        [30.0, 0.1, -300, -280], [30.0, -0.2, 300, 280]]))
+    assert got.tolist() == [[-300, 0], [255, 1], [-255, 1], [300, 0]]
+
+
+def test_a_non_finite_yaw_rate_relieves_nothing(lsb):
+    """v·r NaN or infinite counts as no measured lateral acceleration: both step directions keep
+    the jerk bound (3 steps at 30 m/s) and the angle bound stays."""
+    for yaw in (math.nan, math.inf, -math.inf):
+        got = run_cli(SEDAN, lsb, np.array([[30.0, yaw, 100 - 41, 100], [30.0, yaw, 100 + 41, 100],
+                                            [30.0, yaw, -300, -255]]))
+        assert got.tolist() == [[97, 1], [103, 1], [-255, 1]], yaw
 
 
 PARAMS = ("a", "b", "cf", "cr", "m", "max_lat_accel", "max_lat_jerk", "max_steer",
@@ -235,33 +338,32 @@ def test_a_gentle_car_is_bounded_at_creeping_speed(lsb):
     v = rng.uniform(1e-3, 2.0, n).astype(np.float32).astype(float)
     raw = rng.integers(-6000, 6001, n)
     prev = np.clip(raw + rng.integers(-60, 61, n), -6000, 6000)
-    got = run_cli(GENTLE, lsb, np.stack([v, raw, prev], axis=1))
+    got = run_cli(GENTLE, lsb, np.stack([v, np.zeros(n), raw, prev], axis=1))
     n_jerk = 0
     for (vv, r, q), (out, flag) in zip(zip(v, raw, prev), got):
-        assert out in oracle_outputs(GENTLE, lsb, vv, int(r), int(q)), (vv, r, q, out)
+        assert out in oracle_outputs(GENTLE, lsb, vv, 0.0, int(r), int(q)), (vv, r, q, out)
         _, rate, jerk = oracle_bounds(GENTLE, lsb, vv)
         n_jerk += jerk < rate
     assert n_jerk > n // 4  # the jerk bound was the tighter one for many of them
 
 
 def understeer_gradient(p: dict) -> float:
-    a, b, cf, cr, m = (f32(p[k]) for k in ("a", "b", "cf", "cr", "m"))
-    return max(m / (a + b) * (b / -cf - a / -cr), 0.0)
+    return max(wheelbase_and_gradient(p)[1], 0.0)
 
 
 @pytest.mark.parametrize("name,p", [("sedan", SEDAN), ("oversteer", OVERSTEER)])
 def test_a_non_finite_speed_counts_as_infinitely_fast(lsb, name, p):
-    """vx = ±inf or NaN is taken as v = +inf (safety_envelope.h): g = K⁺, so the angle bound is
-    max_lat_accel·K⁺ and the step bound max_lat_jerk·cycle·K⁺; an oversteering car (K⁺ = 0)
-    may then hold no angle at all."""
+    """vx = ±inf or NaN is taken as v = +inf (safety_envelope.h): g = K⁺ = max(K, 0), so the angle
+    bound is max_lat_accel·K⁺ and the step bound max_lat_jerk·cycle·K⁺; an oversteering car
+    (K⁺ = 0) may then hold no angle at all. v·r is then not finite: no step is relieved."""
     k = understeer_gradient(p)
     a_raw = math.floor(min(f32(p["max_steer"]), f32(p["max_lat_accel"]) * k) / lsb + SLACK)
     s_raw = min(math.floor(f32(p["max_steer_rate"]) * f32(p["cycle"]) / lsb + SLACK) + 1,
                 math.floor(f32(p["max_lat_jerk"]) * f32(p["cycle"]) * k / lsb + SLACK))
     assert (a_raw > 0) == (name == "sedan")
-    for v in (math.inf, -math.inf, math.nan):
+    for v, yaw in ((math.inf, 0.0), (-math.inf, 0.1), (math.nan, -0.1)):
         for raw, prev in ((0, 0), (5000, 0), (-5000, 0), (3, 2), (a_raw + 50, a_raw)):
-            got = run_cli(p, lsb, np.array([[v, raw, prev]]))
+            got = run_cli(p, lsb, np.array([[v, yaw, raw, prev]]))
             want = clamp(clamp(raw, prev - s_raw, prev + s_raw), -a_raw, a_raw)
             assert got[0].tolist() == [want, int(want != raw)], (v, raw, prev)
 

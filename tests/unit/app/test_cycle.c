@@ -387,7 +387,7 @@ static void test_output_keeps_the_last_angle_for_one_it_cannot_carry(void **stat
     app_output_init(&o);
     can_latctl_engage_status_t es = {.reason = CAN_REASON_ENGAGE_HOLD};
     frames_t f;
-    app_output_cmd_t cmd = {false, 0.0f, 0.25f, 10.0f};
+    app_output_cmd_t cmd = {false, 0.0f, 0.25f, 10.0f, 0.0f};
     app_output_sent_t sent = build(&o, d, &cmd, &es, &f);
     assert_float_equal(test_unpack_steering(f.cmd.data).angle_rad, 0.25, 0.6e-4);
     const float held = sent.sent_rad;
@@ -405,13 +405,36 @@ static void test_output_keeps_the_last_angle_for_one_it_cannot_carry(void **stat
     /* an active δ that cannot be encoded: ACTIVE = 0 at the previous angle, reported */
     static const float bad_delta[] = {NAN, 0.81f, -INFINITY};
     for (size_t i = 0; i < 3; i++) {
-        const app_output_cmd_t active = {true, bad_delta[i], 0.0f, 10.0f};
+        const app_output_cmd_t active = {true, bad_delta[i], 0.0f, 10.0f, 0.0f};
         sent = build(&o, d, &active, &es, &f);
         assert_true(sent.refused);
         assert_false(sent.clamped);
         assert_float_equal(sent.sent_rad, held, 0.0f);
         assert_int_equal(test_unpack_steering(f.cmd.data).active, 0);
         assert_int_equal(o.clamp_count, 0);
+    }
+}
+
+/* the measured yaw rate reaches the envelope: a step that lowers v·r is bounded by the rate
+ * only (safety_envelope.h), the same step with the car driving straight by the jerk bound */
+static void test_output_hands_the_yaw_rate_to_the_envelope(void **state)
+{
+    drive_t *d = *state;
+    can_latctl_engage_status_t es = {.reason = CAN_REASON_NONE};
+    frames_t f;
+    static const float yaw_rad_s[] = {0.0f, 0.1f};
+    for (size_t i = 0; i < 2; i++) {
+        app_output_t o;
+        app_output_init(&o);
+        o.last_raw = 100;                       /* 0.01 rad left */
+        const app_output_cmd_t cmd = {true, 0.007f, 0.0f, 30.0f, yaw_rad_s[i]}; /* 30 steps right */
+        const app_output_sent_t sent = build(&o, d, &cmd, &es, &f);
+        assert_int_equal(sent.clamped, i == 0);
+        if (i == 0) {
+            assert_true(o.last_raw > 70 && o.last_raw < 100); /* a few steps at 5 m/s³ */
+        } else {
+            assert_int_equal(o.last_raw, 70);
+        }
     }
 }
 
@@ -423,7 +446,7 @@ static void test_output_clamp_count_saturates_and_the_final_frame_holds(void **s
     can_latctl_engage_status_t es = {.reason = CAN_REASON_NONE};
     frames_t f;
     /* 0.3 rad at 30 m/s from 0 is far beyond the envelope's step: clamped every time */
-    const app_output_cmd_t cmd = {true, 0.3f, 0.0f, 30.0f};
+    const app_output_cmd_t cmd = {true, 0.3f, 0.0f, 30.0f, 0.0f};
     o.clamp_count = UINT32_MAX - 1u;
     for (int k = 0; k < 3; k++) {
         const app_output_sent_t sent = build(&o, d, &cmd, &es, &f);
@@ -464,6 +487,7 @@ int main(void)
         DRIVE_TEST(test_a_command_the_dbc_cannot_carry_goes_out_inactive_and_faults_the_next_cycle),
         DRIVE_TEST(test_figures_that_make_no_envelope_or_no_monitor_are_refused),
         DRIVE_TEST(test_output_keeps_the_last_angle_for_one_it_cannot_carry),
+        DRIVE_TEST(test_output_hands_the_yaw_rate_to_the_envelope),
         DRIVE_TEST(test_output_clamp_count_saturates_and_the_final_frame_holds),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

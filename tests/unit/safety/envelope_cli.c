@@ -3,7 +3,8 @@
  * (tests/python/test_safety_envelope.py).
  *
  * argv: a b cf cr m max_lat_accel max_lat_jerk max_steer max_steer_rate cycle_s lsb
- * stdin: lines "vx raw prev_raw"; stdout: lines "out clamped" (clamped 0/1), one per input.
+ * stdin: lines "vx yaw_rate raw prev_raw"; stdout: lines "out clamped" (clamped 0/1), one per
+ * input.
  * Exit 2 when the limits are refused (prints "refused" and the limits struct, which must then be
  * zeroed: its eight fields).
  */
@@ -16,7 +17,7 @@ int main(int argc, char **argv)
 {
     if (argc != 12) {
         fputs("usage: envelope_cli a b cf cr m max_lat_accel max_lat_jerk max_steer "
-              "max_steer_rate cycle_s lsb < 'vx raw prev' lines\n",
+              "max_steer_rate cycle_s lsb < 'vx yaw_rate raw prev' lines\n",
               stderr);
         return 1;
     }
@@ -33,12 +34,12 @@ int main(int argc, char **argv)
                (double)lim.max_steer_rate_rad_s, (double)lim.cycle_s, (double)lim.angle_lsb_rad);
         return 2;
     }
-    float vx;
+    float vx, yaw_rate;
     long raw, prev;
-    while (scanf("%f %ld %ld", &vx, &raw, &prev) == 3) {
+    while (scanf("%f %f %ld %ld", &vx, &yaw_rate, &raw, &prev) == 4) {
         bool clamped = false;
-        const int32_t out = safety_envelope_check_raw(&lim, vx, (int32_t)raw, (int32_t)prev,
-                                                      &clamped);
+        const int32_t out = safety_envelope_check_raw(&lim, vx, yaw_rate, (int32_t)raw,
+                                                      (int32_t)prev, &clamped);
         printf("%ld %d\n", (long)out, clamped ? 1 : 0);
     }
     return 0;
