@@ -55,8 +55,9 @@ float safety_rad_per_lat_accel(const safety_limits_t *lim, float vx_m_s)
         return INFINITY;
     }
     const float v2 = v * v;
-    /* at or beyond an oversteering car's critical speed any δ raises |a_y| without bound */
-    return fmaxf(l + k * v2, 0.0f) / v2;
+    /* an oversteering car's own gain grows without bound towards its critical speed: its
+     * steps are bounded kinematically (see the header) */
+    return (k > 0.0f ? l + k * v2 : l) / v2;
 }
 
 bool safety_steady_state_bounds_angle(const safety_limits_t *lim, float vx_m_s)
@@ -65,6 +66,17 @@ bool safety_steady_state_bounds_angle(const safety_limits_t *lim, float vx_m_s)
     const float l = lim->wheelbase_m;
     return !isfinite(v) ||
            l + lim->understeer_gradient_rad_m_s2 * v * v > SAFETY_STEADY_STATE_MIN_FRACTION * l;
+}
+
+/** δ per unit a_y of the angle bound: the car's own steady state, (L + K·v²)/v². */
+static float angle_rad_per_lat_accel(const safety_limits_t *lim, float vx_m_s)
+{
+    const float k = lim->understeer_gradient_rad_m_s2;
+    const float v = fabsf(vx_m_s);
+    if (k >= 0.0f || !isfinite(v) || !(v > 0.0f)) {
+        return safety_rad_per_lat_accel(lim, vx_m_s);
+    }
+    return (lim->wheelbase_m + k * v * v) / (v * v);
 }
 
 /** ⌊bound / lsb⌋' as a raw step count, never negative; +∞ saturates at INT32_MAX / 4. */
@@ -96,9 +108,11 @@ int32_t safety_envelope_check_raw(const safety_limits_t *lim, float vx_m_s, floa
                                   int32_t raw, int32_t prev_raw, bool *clamped)
 {
     const float g = safety_rad_per_lat_accel(lim, vx_m_s);
-    const float angle_bound = safety_steady_state_bounds_angle(lim, vx_m_s)
-                                  ? fminf(lim->max_steer_rad, lim->max_lat_accel_m_s2 * g)
-                                  : lim->max_steer_rad;
+    const bool steady = safety_steady_state_bounds_angle(lim, vx_m_s);
+    const float angle_bound =
+        steady ? fminf(lim->max_steer_rad,
+                       lim->max_lat_accel_m_s2 * angle_rad_per_lat_accel(lim, vx_m_s))
+               : lim->max_steer_rad;
     const int32_t a_raw = raw_floor(angle_bound, lim->angle_lsb_rad);
     const int32_t rate_raw =
         raw_floor(lim->max_steer_rate_rad_s * lim->cycle_s, lim->angle_lsb_rad) + 1;
@@ -109,9 +123,12 @@ int32_t safety_envelope_check_raw(const safety_limits_t *lim, float vx_m_s, floa
     const float lat_accel = vx_m_s * yaw_rate_rad_s;
     const int32_t side = lat_accel_side(lat_accel);
     const bool over = side != 0 && fabsf(lat_accel) > lim->max_lat_accel_m_s2;
+    /* without a steady-state angle bound the measured a_y is the bound: over the limit, no step
+     * may raise it */
+    const int32_t raise_raw = (over && !steady) ? 0 : s_raw;
     /* a step that lowers the measured |a_y| causes none: bounded by the rate alone */
-    const int32_t up_raw = side < 0 ? rate_raw : s_raw;
-    const int32_t down_raw = side > 0 ? rate_raw : s_raw;
+    const int32_t up_raw = side < 0 ? rate_raw : raise_raw;
+    const int32_t down_raw = side > 0 ? rate_raw : raise_raw;
     const int32_t lo_raw = (over && side > 0) ? -m_raw : -a_raw;
     const int32_t hi_raw = (over && side < 0) ? m_raw : a_raw;
     /* the raw values are 16-bit CAN fields: the sums below cannot overflow int32 */

@@ -9,38 +9,40 @@
  * bus.
  *
  * The relation (steady state at constant speed v, understeer gradient K, wheelbase L):
- *     a_y = v²·δ / (L + K·v²)    so  δ per unit a_y is g(v) = max(L + K·v², 0) / v²
- * An oversteering vehicle (K < 0) has a critical speed √(L/−K): as v nears it L + K·v² → 0, the
- * yaw gain grows without bound (g → 0), and beyond it the car's yaw mode is open-loop unstable:
- * any δ towards the turn raises a_y without bound (g = 0).
- *   step bound    S(v) = min(max_steer_rate · cycle, max_lat_jerk · cycle · g(v))
- *   angle bound   A(v) = min(max_steer, max_lat_accel · g(v))  while L + K·v² > f·L,
- *                 A(v) = max_steer                              above (f = SAFETY_STEADY_STATE_MIN_FRACTION)
- * with g = +∞ at v = 0 (only max_steer / max_steer_rate bound a standing car). Negative v
- * (reverse) counts as |v|; a non-finite v as v = +∞ (g → max(K, 0): an oversteering or neutral
- * car is then held at 0 rad).
+ *     a_y = v²·δ / (L + K·v²)    so  δ per unit a_y is (L + K·v²) / v²
+ * An oversteering vehicle (K < 0) has a critical speed √(L/−K): as v nears it L + K·v² → 0 (the
+ * yaw gain grows without bound) and beyond it the car's yaw mode is open-loop unstable and the
+ * steady state meaningless. So the two bounds use two gains:
+ *   angle bound   A(v) = min(max_steer, max_lat_accel · (L + K·v²)/v²)  while L + K·v² > f·L,
+ *                 A(v) = max_steer                                        above,
+ *   step bound    S(v) = min(max_steer_rate · cycle, max_lat_jerk · cycle · g(v)),
+ *                 g(v) = (L + max(K, 0)·v²)/v²  (an oversteering car's steps: kinematic)
+ * with f = SAFETY_STEADY_STATE_MIN_FRACTION (0.36: 0.8× the critical speed), both gains +∞ at
+ * v = 0 (only max_steer / max_steer_rate bound a standing car). Negative v (reverse) counts as
+ * |v|; a non-finite v as v = +∞ (both gains max(K, 0): an oversteering car is held at 0 rad).
  * Both bound what ISO 11270 is about, the lateral acceleration and jerk the system causes, so the
  * measured a_y,meas = v·r (r the yaw rate) decides which steps cause any. δ and a_y have the same
- * sign in steady state (forwards and in reverse); with s = sign(v·r) (0 when 0 or non-finite):
+ * sign in steady state (forwards and in reverse); with s = sign(v·r) (0 when 0 or non-finite)
+ * and "over" meaning |v·r| > max_lat_accel:
  *   - a step towards −s lowers |a_y|: bounded by max_steer_rate only (+ the rounding step), so the
  *     envelope never slows the way back from a lateral acceleration;
- *   - a step towards s (either way when s = 0) is bounded by S(v): for an oversteering car at or
- *     beyond its critical speed that is 0, every step that would raise |a_y| is refused;
- *   - the angle is within [−A, A], except that while |v·r| > max_lat_accel a command on the −s
- *     side (counter-steer) may go to max_steer.
- * Why the angle bound ends at f·L for K < 0 (measured on the robustness sweep, README): a
- * steady-state bound max_lat_accel·g goes to 0 at the critical speed and holds the command
- * where the unstable yaw mode needs room, and the kinematic bound v²·δ/L used before was both
- * too tight above the critical speed (~0.03 rad at 100 km/h: most of the sweep's divergences)
- * and, below it, looser than the car (it let the car reach L/(L + K·v²) times max_lat_accel).
- * Above f·L the step rule bounds the lateral acceleration through the car's own yaw rate. With
- * f = 0.2 the sweep's known failing oversteering draws diverge least (f = 0.36: one run more,
- * on iso-dlc-60 at 0.89×; f = 0.1: the same as 0.2).
+ *   - a step towards s (either way when s = 0) is bounded by S(v); where no steady state bounds
+ *     the angle (L + K·v² <= f·L) and over, it is refused: the measured limit is the bound;
+ *   - the angle is within [−A, A], except that while over a command on the −s side
+ *     (counter-steer) may go to max_steer.
+ * Why so for K < 0, measured on the robustness sweep (README): the kinematic angle bound used
+ * before, v²·δ/L, held the command at ~0.03 rad at 100 km/h above the critical speed, too tight
+ * to catch the unstable yaw mode (most of the sweep's divergences), and below it let the car
+ * reach L/(L + K·v²) times max_lat_accel; the true steady state towards the critical speed, or
+ * a jerk bound from the car's own gain (0 beyond it), hold the command so still that the car
+ * no longer follows a lane change (3.5 m off, no divergence counted). Above f·L the angle is
+ * bounded through the car's own yaw rate instead; f = 0.2 and 0.05 measured the same.
  * In raw steps, with ⌊x⌋' = floor(x + 1e-3) (a bound within a thousandth of a step counts as
  * that step, so 0.6 rad / 1e-4 rad is 6000 steps whatever float32 makes of the division):
  *     A_raw = ⌊A / lsb⌋',  M_raw = ⌊max_steer / lsb⌋',  R_raw = ⌊max_steer_rate · cycle / lsb⌋' + 1
  *     S_raw = min(R_raw, ⌊max_lat_jerk · cycle · g(v) / lsb⌋')
- *     up = R_raw if s < 0 else S_raw,   down = R_raw if s > 0 else S_raw
+ *     U = 0 if (over and L + K·v² <= f·L) else S_raw
+ *     up = R_raw if s < 0 else U,   down = R_raw if s > 0 else U
  *     lo = −M_raw if (over and s > 0) else −A_raw,   hi = M_raw if (over and s < 0) else A_raw
  *     out = clamp(clamp(raw, prev − down, prev + up), lo, hi),   over: |v·r| > max_lat_accel
  * The one step on the rate part allows for rounding: the controller limits its unrounded angle
@@ -91,20 +93,20 @@ bool safety_limits_init(safety_limits_t *out, const safety_vehicle_t *v);
 #define SAFETY_RAW_SLACK 1e-3f
 
 /**
- * Below this fraction of L, L + K·v² (an oversteering car at or above √0.8 ≈ 0.89 of its
- * critical speed, where its steady-state yaw gain is 5 times the kinematic one) bounds no angle.
+ * Below this fraction of L, L + K·v² (an oversteering car at or above 0.8× its critical speed,
+ * where its steady-state yaw gain is 2.8 times the kinematic one) bounds no angle.
  */
-#define SAFETY_STEADY_STATE_MIN_FRACTION 0.2f
+#define SAFETY_STEADY_STATE_MIN_FRACTION 0.36f
 
 /**
- * g(v) = max(L + K·v², 0)/v², rad of δ per m/s² of steady-state lateral acceleration (+∞ at
- * v = 0, max(K, 0) for a non-finite v). O(1).
+ * g(v) = (L + max(K, 0)·v²)/v², rad of δ per m/s² of lateral acceleration that bounds the steps
+ * (+∞ at v = 0, max(K, 0) for a non-finite v). O(1).
  */
 float safety_rad_per_lat_accel(const safety_limits_t *lim, float vx_m_s);
 
 /**
  * Whether the steady state bounds the angle at vx_m_s: L + K·v² > SAFETY_STEADY_STATE_MIN_FRACTION·L
- * (always for K >= 0; for K < 0 below 0.89× the critical speed); true for a non-finite v. O(1).
+ * (always for K >= 0; for K < 0 below 0.8× the critical speed); true for a non-finite v. O(1).
  */
 bool safety_steady_state_bounds_angle(const safety_limits_t *lim, float vx_m_s);
 

@@ -1,11 +1,12 @@
 """The safety envelope (firmware/safety/safety_envelope.h) against an independent float64
-oracle of the same steady-state bicycle relation, a_y = v²·δ / (L + K·v²) with δ per unit a_y
-g = max(L + K·v², 0)/v², on random (speed, yaw rate, command, previous command) rows in raw
-STEER_ANGLE steps (the DBC's 1e-4 rad). The measured lateral acceleration v·r decides which
-steps cause any: a step that lowers |v·r| is bounded by max_steer_rate only, one that raises it
-by the jerk bound (0 for an oversteering car beyond its critical speed); counter-steer may pass
-the angle bound while |v·r| is over max_lat_accel; an oversteering car's angle is bounded by its
-steady state only while L + K·v² > 0.2·L (below √0.8 ≈ 0.89× its critical speed).
+oracle of the same steady-state bicycle relation, a_y = v²·δ / (L + K·v²), on random (speed,
+yaw rate, command, previous command) rows in raw STEER_ANGLE steps (the DBC's 1e-4 rad). The
+measured lateral acceleration v·r decides which steps cause any: a step that lowers |v·r| is
+bounded by max_steer_rate only, one that raises it by the jerk bound (an oversteering car's
+kinematically, v²·δ/L); counter-steer may pass the angle bound while |v·r| is over
+max_lat_accel; an oversteering car's angle is bounded by its own steady state while
+L + K·v² > 0.36·L (below 0.8× its critical speed), above only by max_steer, and there no step
+may raise |v·r| while it is over max_lat_accel.
 
 The oracle derives L and K itself from the vehicle parameters and checks two things:
 - the C answer is the oracle's clamp of the command (exactly, except where a bound lands within
@@ -68,18 +69,31 @@ def wheelbase_and_gradient(p: dict) -> tuple[float, float]:
 
 
 def oracle_geom(p: dict, v: float) -> float:
-    """rad of δ per m/s² of steady-state lateral acceleration at speed v (float64): 0 at and
-    beyond an oversteering car's critical speed, where any δ raises a_y without bound."""
+    """rad of δ per m/s² of lateral acceleration that bounds the steps at speed v (float64): the
+    steady state for an understeering car, the kinematic v²·δ/L for an oversteering one (its own
+    gain grows without bound towards its critical speed)."""
     L, K = wheelbase_and_gradient(p)
     v = abs(v)
     if v == 0.0:
         return math.inf
-    return max(L + K * v * v, 0.0) / (v * v)
+    return (L + max(K, 0.0) * v * v) / (v * v)
+
+
+def oracle_angle_geom(p: dict, v: float) -> float:
+    """The same for the angle bound: the car's own steady state (L + K·v²)/v²."""
+    L, K = wheelbase_and_gradient(p)
+    v = abs(v)
+    if v == 0.0:
+        return math.inf
+    return (L + K * v * v) / (v * v)
+
+
+FRACTION = 0.36  # L + K·v² below this share of L (0.8× the critical speed): no angle bound
 
 
 def steady_state_bounds_angle(p: dict, v: float) -> bool:
     L, K = wheelbase_and_gradient(p)
-    return L + K * v * v > 0.2 * L
+    return L + K * v * v > FRACTION * L
 
 
 SLACK = 1e-3  # a bound within a thousandth of a step counts as that step
@@ -88,8 +102,8 @@ SLACK = 1e-3  # a bound within a thousandth of a step counts as that step
 def oracle_bounds(p: dict, lsb: float, v: float) -> tuple[float, float, float]:
     """(angle bound, rate bound, jerk bound) in raw steps, before flooring."""
     g = oracle_geom(p, v)
-    A = min(f32(p["max_steer"]), f32(p["max_lat_accel"]) * g) if steady_state_bounds_angle(p, v) \
-        else f32(p["max_steer"])
+    A = min(f32(p["max_steer"]), f32(p["max_lat_accel"]) * oracle_angle_geom(p, v)) \
+        if steady_state_bounds_angle(p, v) else f32(p["max_steer"])
     rate = f32(p["max_steer_rate"]) * f32(p["cycle"])
     jerk = f32(p["max_lat_jerk"]) * f32(p["cycle"]) * g
     return A / lsb, rate / lsb, jerk / lsb
@@ -132,6 +146,8 @@ def oracle_outputs(p: dict, lsb: float, v: float, yaw_rate: float, raw: int,
                     for over in over_limit(p, v, yaw_rate):
                         rate = r + 1  # one step of rounding allowance on the rate part only
                         s = min(rate, j)
+                        if over and not steady_state_bounds_angle(p, v):
+                            s = 0  # no model: over the limit, nothing may raise |a_y|
                         up = rate if side < 0 else s      # lowering |a_y|: the rate alone
                         down = rate if side > 0 else s
                         lo = -m if over and side > 0 else -a  # counter-steer while over
@@ -181,9 +197,11 @@ def test_envelope_matches_the_oracle_on_random_rows(lsb, name, p):
         tol = 1.01 * SLACK * lsb  # the documented thousandth of a step (1e-7 rad)
         assert abs(delta) <= max_steer + tol
         counter = out * side < 0 and abs(v * yaw) > a_max * (1 + 1e-6)
-        n_counter += counter and abs(delta) > a_max * g
-        if math.isfinite(g) and steady_state_bounds_angle(p, v) and not counter:
-            assert abs(delta) <= a_max * g + tol, (v, yaw, raw, prev, out)  # a_y ≤ max_lat_accel
+        g_angle = oracle_angle_geom(p, v)
+        steady = steady_state_bounds_angle(p, v)
+        n_counter += counter and steady and abs(delta) > a_max * g_angle
+        if math.isfinite(g_angle) and steady and not counter:
+            assert abs(delta) <= a_max * g_angle + tol, (v, yaw, raw, prev, out)  # a_y ≤ max
         A, _, _ = oracle_bounds(p, lsb, v)
         if abs(prev) <= math.floor(A - 1e-3):  # the previous frame was inside: step bound holds
             step = (out - prev) * lsb
@@ -192,6 +210,8 @@ def test_envelope_matches_the_oracle_on_random_rows(lsb, name, p):
             n_lowering += lowering and abs(step) > j_max * cyc * g
             if math.isfinite(g) and not lowering:  # jerk ≤ max_lat_jerk where it raises |a_y|
                 assert abs(step) <= j_max * cyc * g + tol, (v, yaw, raw, prev, out)
+                if not steady and abs(v * yaw) > a_max * (1 + 1e-6):
+                    assert step * side <= 0, (v, yaw, raw, prev, out)  # over, no model: none
     # the random draw exercised both sides of the envelope and both state-aware reliefs
     assert 0.2 * N_TRIPLES < n_clamped < 0.98 * N_TRIPLES, n_clamped
     assert n_lowering > 100 and n_counter > 100, (n_lowering, n_counter)
@@ -252,21 +272,19 @@ def test_an_oversteering_car_below_its_critical_speed_is_bounded_by_its_steady_s
     assert 0 < want < 0.6 * kinematic
 
 
-def test_beyond_the_critical_speed_only_steps_that_lower_a_y_pass(lsb):
-    """At 40 m/s (beyond ~29 m/s) any δ towards the turn raises a_y without bound: with the car
-    yawing left (v·r > 0) a step left is refused, a step right passes up to max_steer_rate
-    (0.8 rad/s · 20 ms = 160 steps, + 1 for rounding), and the angle is bounded by max_steer
-    only; yawing right, the mirror image; driving straight, neither way."""
+def test_beyond_its_critical_speed_the_measured_a_y_bounds_an_oversteering_car(lsb):
+    """At 40 m/s (beyond ~29 m/s) no steady state bounds the angle: only max_steer (0.5 rad =
+    5000 steps). Inside the limit (v·r = 2 m/s²) a step left keeps the kinematic jerk bound
+    (12 m/s³ · 20 ms · L/v² = 4 steps); over it (8 m/s² > 6) a step that would raise |v·r| is
+    refused and one that lowers it passes up to max_steer_rate (0.8 rad/s · 20 ms + 1 = 161)."""
     v, prev = 40.0, 1200
-    rows = [[v, 0.05, prev + 50, prev], [v, 0.05, prev - 100, prev], [v, 0.05, prev - 400, prev],
-            [v, -0.05, prev - 50, prev], [v, -0.05, prev + 400, prev],
-            [v, 0.0, prev + 50, prev], [v, 0.0, prev - 50, prev],
-            [v, -0.05, 4990, 4900], [v, -0.05, 5100, 5000]]
+    rows = [[v, 0.05, prev + 50, prev], [v, 0.05, 4990, 4990], [v, 0.05, 5100, 4998],
+            [v, 0.2, prev + 50, prev], [v, 0.2, prev - 400, prev],
+            [v, -0.2, prev - 50, prev], [v, -0.2, prev + 400, prev]]
     got = run_cli(OVERSTEER, lsb, np.array(rows))
-    assert got.tolist() == [[prev, 1], [prev - 100, 0], [prev - 161, 1],
-                            [prev, 1], [prev + 161, 1],
-                            [prev, 1], [prev, 1],
-                            [4990, 0], [5000, 1]]  # max_steer 0.5 rad = 5000 steps
+    assert got.tolist() == [[prev + 4, 1], [4990, 0], [5000, 1],
+                            [prev, 1], [prev - 161, 1],
+                            [prev, 1], [prev + 161, 1]]
 
 
 def test_a_step_that_lowers_the_measured_a_y_is_bounded_by_the_rate_only(lsb):
