@@ -346,23 +346,32 @@ def test_refuses_each_parameter_outside_its_range(lsb, name):
 
 
 GENTLE = dict(SEDAN, max_lat_accel=0.05, max_lat_jerk=0.05)
+GENTLE_OVERSTEER = dict(OVERSTEER, max_lat_accel=0.05, max_lat_jerk=0.05)
 
 
-def test_a_gentle_car_is_bounded_at_creeping_speed(lsb):
+@pytest.mark.parametrize("name,p", [("sedan", GENTLE), ("oversteer", GENTLE_OVERSTEER)])
+def test_a_gentle_car_is_bounded_at_creeping_speed(lsb, name, p):
     """With small lateral limits the acceleration and jerk bounds bind even below 1 m/s (only
-    v = 0 is "standing", g = +inf): the oracle on speeds in (0, 2] m/s."""
+    v = 0 is "standing", g = +inf): the oracle on speeds in (0, 2] m/s. The oversteering car's
+    angle bound there is its own steady state (L + K·v²)/v², K·v²/v² = K below the kinematic
+    L/v² at every speed (a few raw steps at these limits)."""
     rng = np.random.default_rng(5)
     n = 3000
     v = rng.uniform(1e-3, 2.0, n).astype(np.float32).astype(float)
     raw = rng.integers(-6000, 6001, n)
     prev = np.clip(raw + rng.integers(-60, 61, n), -6000, 6000)
-    got = run_cli(GENTLE, lsb, np.stack([v, np.zeros(n), raw, prev], axis=1))
-    n_jerk = 0
+    got = run_cli(p, lsb, np.stack([v, np.zeros(n), raw, prev], axis=1))
+    n_jerk = n_below_kinematic = 0
+    L, _ = wheelbase_and_gradient(p)
     for (vv, r, q), (out, flag) in zip(zip(v, raw, prev), got):
-        assert out in oracle_outputs(GENTLE, lsb, vv, 0.0, int(r), int(q)), (vv, r, q, out)
-        _, rate, jerk = oracle_bounds(GENTLE, lsb, vv)
+        assert out in oracle_outputs(p, lsb, vv, 0.0, int(r), int(q)), (vv, r, q, out)
+        _, rate, jerk = oracle_bounds(p, lsb, vv)
         n_jerk += jerk < rate
+        kinematic = f32(p["max_lat_accel"]) * L / (vv * vv) / lsb
+        n_below_kinematic += abs(out) < math.floor(kinematic) and abs(r) >= kinematic
     assert n_jerk > n // 4  # the jerk bound was the tighter one for many of them
+    if name == "oversteer":  # and the steady-state angle bound, not the kinematic one, held
+        assert n_below_kinematic > 100, n_below_kinematic
 
 
 def understeer_gradient(p: dict) -> float:
