@@ -39,8 +39,8 @@ app_output_sent_t app_output_build(app_output_t *o, const safety_limits_t *limit
     if (active) {
         int32_t asked = 0;
         if (can_steer_angle_to_raw(cmd->delta_rad, &asked) == CAN_FRAME_OK) {
-            raw = safety_envelope_check_raw(limits, cmd->vx_m_s, cmd->yaw_rate_rad_s, asked, o->last_raw,
-                                            &sent.clamped);
+            raw = safety_envelope_check_raw(limits, cmd->vx_m_s, cmd->yaw_rate_rad_s, asked,
+                                            o->last_raw, &sent.clamped);
             if (sent.clamped) {
                 o->clamp_count = o->clamp_count == UINT32_MAX ? UINT32_MAX : o->clamp_count + 1u;
             }
