@@ -3,6 +3,7 @@ and candump recording the bus into a log file."""
 
 from __future__ import annotations
 
+import os
 import subprocess
 import time
 from collections.abc import Iterable
@@ -40,21 +41,46 @@ def drain(bus: can.BusABC) -> None:
 class CanDump:
     """candump -L of the standard frames `ids` on `iface` into `out` (candump's log format:
     canplayer, cantools and latctl-replay read it). Started before latctld, it sees its first
-    frame; stop() waits as long again, so the last frames reach the file."""
+    frame. Its output is line-buffered (stdbuf), so the file grows with every frame it has read;
+    stop() waits until the file has not grown for SETTLE_S: on a loaded machine candump can be
+    behind by more than any fixed wait, and SIGTERM drops what is still queued on its socket
+    (a log short of latctld's last replies made the MCU replay's frame counts differ)."""
 
-    SETTLE_S = 0.2  # candump binds its socket; at the end, it drains
+    SETTLE_S = 0.2   # candump binds its socket; at the end, the file must be still this long
+    DRAIN_MAX_S = 10.0
 
     def __init__(self, iface: str, ids: Iterable[int], out: Path) -> None:
         self.out = out
         self._file = out.open("w")
         spec = ",".join(f"{i:03X}:7FF" for i in sorted(ids))
-        self.proc = subprocess.Popen(["candump", "-L", f"{iface},{spec}"], stdout=self._file,
-                                     stderr=subprocess.DEVNULL)
+        self.proc = subprocess.Popen(["stdbuf", "-oL", "candump", "-L", f"{iface},{spec}"],
+                                     stdout=self._file, stderr=subprocess.DEVNULL)
+        self._wait_for_socket()
         time.sleep(self.SETTLE_S)
+
+    def _wait_for_socket(self) -> None:
+        """Until candump holds its CAN socket (binding follows at once): a fixed sleep alone
+        let a loaded machine start the run before candump listened."""
+        fds = Path(f"/proc/{self.proc.pid}/fd")
+        deadline = time.monotonic() + self.DRAIN_MAX_S
+        while time.monotonic() < deadline and self.proc.poll() is None:
+            try:
+                if any(os.readlink(f).startswith("socket:") for f in fds.iterdir()):
+                    return
+            except OSError:  # an fd closed while listed, or the process gone
+                pass
+            time.sleep(0.01)
 
     def stop(self) -> None:
         if self.proc.poll() is None:
-            time.sleep(self.SETTLE_S)
+            deadline = time.monotonic() + self.DRAIN_MAX_S
+            size = -1
+            while time.monotonic() < deadline:
+                now = self.out.stat().st_size
+                if now == size:
+                    break
+                size = now
+                time.sleep(self.SETTLE_S)
             self.proc.terminate()
         self.proc.wait()
         self._file.close()
