@@ -43,10 +43,10 @@ bool safety_limits_init(safety_limits_t *out, const safety_vehicle_t *v)
     return true;
 }
 
-float safety_rad_per_lat_accel(const safety_limits_t *lim, float vx_m_s)
+/** (L + k·v²)/v² of the bicycle model with gradient k: +∞ standing, max(k, 0) for a
+ * non-finite v (its limit as v → ∞, never negative). */
+static float rad_per_lat_accel(const safety_limits_t *lim, float k, float vx_m_s)
 {
-    const float k = lim->understeer_gradient_rad_m_s2;
-    const float l = lim->wheelbase_m;
     const float v = fabsf(vx_m_s);
     if (!isfinite(v)) {
         return k > 0.0f ? k : 0.0f;
@@ -55,9 +55,15 @@ float safety_rad_per_lat_accel(const safety_limits_t *lim, float vx_m_s)
         return INFINITY;
     }
     const float v2 = v * v;
+    return (lim->wheelbase_m + k * v2) / v2;
+}
+
+float safety_rad_per_lat_accel(const safety_limits_t *lim, float vx_m_s)
+{
     /* an oversteering car's own gain grows without bound towards its critical speed: its
      * steps are bounded kinematically (see the header) */
-    return (k > 0.0f ? l + k * v2 : l) / v2;
+    const float k = lim->understeer_gradient_rad_m_s2;
+    return rad_per_lat_accel(lim, k > 0.0f ? k : 0.0f, vx_m_s);
 }
 
 bool safety_steady_state_bounds_angle(const safety_limits_t *lim, float vx_m_s)
@@ -66,17 +72,6 @@ bool safety_steady_state_bounds_angle(const safety_limits_t *lim, float vx_m_s)
     const float l = lim->wheelbase_m;
     return !isfinite(v) ||
            l + lim->understeer_gradient_rad_m_s2 * v * v > SAFETY_STEADY_STATE_MIN_FRACTION * l;
-}
-
-/** δ per unit a_y of the angle bound: the car's own steady state, (L + K·v²)/v². */
-static float angle_rad_per_lat_accel(const safety_limits_t *lim, float vx_m_s)
-{
-    const float k = lim->understeer_gradient_rad_m_s2;
-    const float v = fabsf(vx_m_s);
-    if (k >= 0.0f || !isfinite(v) || !(v > 0.0f)) {
-        return safety_rad_per_lat_accel(lim, vx_m_s);
-    }
-    return (lim->wheelbase_m + k * v * v) / (v * v);
 }
 
 /** ⌊bound / lsb⌋' as a raw step count, never negative; +∞ saturates at INT32_MAX / 4. */
@@ -108,11 +103,11 @@ int32_t safety_envelope_check_raw(const safety_limits_t *lim, float vx_m_s, floa
                                   int32_t raw, int32_t prev_raw, bool *clamped)
 {
     const float g = safety_rad_per_lat_accel(lim, vx_m_s);
+    /* the angle: the car's own steady state, its gradient whatever its sign */
+    const float g_angle = rad_per_lat_accel(lim, lim->understeer_gradient_rad_m_s2, vx_m_s);
     const bool steady = safety_steady_state_bounds_angle(lim, vx_m_s);
     const float angle_bound =
-        steady ? fminf(lim->max_steer_rad,
-                       lim->max_lat_accel_m_s2 * angle_rad_per_lat_accel(lim, vx_m_s))
-               : lim->max_steer_rad;
+        steady ? fminf(lim->max_steer_rad, lim->max_lat_accel_m_s2 * g_angle) : lim->max_steer_rad;
     const int32_t a_raw = raw_floor(angle_bound, lim->angle_lsb_rad);
     const int32_t rate_raw =
         raw_floor(lim->max_steer_rate_rad_s * lim->cycle_s, lim->angle_lsb_rad) + 1;
