@@ -67,11 +67,13 @@
 #define LATQ_LENGTH_FRAC 24
 #define LATQ_US_FRAC 34
 #define LATQ_VX2_FRAC 16
+#define LATQ_LEAD_FRAC 32  /**< the car's lag per vx², s²/m (lat_target.h's A) */
+#define LATQ_RATIO_FRAC 24 /**< a ratio such as 1 + K·vx²/L */
 #define LATQ_ANGLE_FRAC 28
 
 /** 1.0 in the formats used as constants (written out: MISRA C 10.1 wants no shift of a signed
  *  value; test_fixed.c checks each against 2^FRAC) */
-#define LATQ_ONE_Q24 16777216   /**< LATQ_GAIN_FRAC, LATQ_DELTA_FRAC, LATQ_RATE_FRAC */
+#define LATQ_ONE_Q24 16777216   /**< GAIN, DELTA, RATE and RATIO_FRAC */
 #define LATQ_ONE_Q29 536870912  /**< LATQ_RAD_FRAC */
 #define LATQ_ONE_Q30 1073741824 /**< LATQ_UNIT_FRAC */
 
@@ -91,6 +93,8 @@ typedef struct {
     int32_t b_q24;                /**< CoG to rear axle, m */
     int32_t us_b_cf_q34;          /**< (m/(a+b))·(b/cf), s²/m */
     int32_t us_a_cr_q34;          /**< (m/(a+b))·(a/cr), s²/m */
+    int32_t lead_lag_q32;         /**< the car's lag per vx², A of lat_target.h, s²/m */
+    int32_t k_per_length_q34;     /**< K/(a+b), the understeer gradient per length, s²/m² */
     int32_t max_fb_lat_error_q16; /**< |e_d| fed back by the dare-actuator law, m (0: none
                                        given, a dare-actuator table is then refused) */
     lat_theta_ref_t theta_ref;

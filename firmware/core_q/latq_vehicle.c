@@ -25,6 +25,13 @@ bool latq_vehicle_init(const lat_vehicle_t *veh, latq_vehicle_t *out)
     }
     const float wheelbase = veh->a_m + veh->b_m;
     const float mass_per_length = veh->m_kg / wheelbase;
+    /* lat_target.h: A = −(m·(a²cf + b²cr) + Iz·(cf + cr))/(cf·cr·L²), K/L = (m/L²)(a/cr − b/cf) */
+    const float lead_lag = -(veh->m_kg * (veh->a_m * veh->a_m * veh->cf_n_rad +
+                                          veh->b_m * veh->b_m * veh->cr_n_rad) +
+                             veh->iz_kg_m2 * (veh->cf_n_rad + veh->cr_n_rad)) /
+                           (veh->cf_n_rad * veh->cr_n_rad * wheelbase * wheelbase);
+    const float k_per_length =
+        (mass_per_length / wheelbase) * (veh->a_m / veh->cr_n_rad - veh->b_m / veh->cf_n_rad);
     latq_vehicle_t q = { .theta_ref = veh->theta_ref };
     /* b before a + b: b < a + b, so in the other order b's own check could never fail */
     const bool fits =
@@ -38,6 +45,8 @@ bool latq_vehicle_init(const lat_vehicle_t *veh, latq_vehicle_t *out)
                           &q.us_b_cf_q34) &&
         latq_from_f32_i32(mass_per_length * (veh->a_m / veh->cr_n_rad), LATQ_US_FRAC,
                           &q.us_a_cr_q34) &&
+        latq_from_f32_i32(lead_lag, LATQ_LEAD_FRAC, &q.lead_lag_q32) &&
+        latq_from_f32_i32(k_per_length, LATQ_US_FRAC, &q.k_per_length_q34) &&
         q.max_steer_q24 < 8 * LATQ_ONE_Q24 && /* |δ| < 8 rad: the Q28 command history */
         fb_lat_error_q16(veh->max_feedback_lat_error_m, &q.max_fb_lat_error_q16);
     if (!fits) {

@@ -535,7 +535,8 @@ def compare_augmented(cols: dict, rows: list[tuple], vf, table: at.Table, traj: 
             d2 = ref.squared_distances(traj.points, *r.pred[:2])
             assert abs(d2[int(c["index"])] - d2[r.match_index]) <= \
                 1e-5 * (1.0 + d2[r.match_index]), where
-            j, target = int(c["preview_index"]), st.vx * (vf.actuator_delay + vf.actuator_lag)
+            j = int(c["preview_index"])
+            target = st.vx * (vf.actuator_delay + vf.actuator_lag) + ref.response_lead(vf, st.vx)
             walk = np.concatenate([[0.0], np.cumsum(np.hypot(
                 np.diff(traj.points[int(c["index"]):, 0]), np.diff(traj.points[int(c["index"]):, 1])))])
             k = j - int(c["index"])

@@ -1,6 +1,7 @@
 """The reference's modules on cases whose answer is known by geometry, and its hold/limit/flag
 semantics (those of firmware/core/lat_types.h)."""
 
+import dataclasses
 import math
 from pathlib import Path
 
@@ -179,3 +180,43 @@ def test_vehicle_file_values_and_errors(tmp_path):
     bad.write_text(text.replace('theta_ref      = "seed"', 'theta_ref = "north"'))
     with pytest.raises(vehicle.VehicleFileError, match="theta_ref"):
         vehicle.load(bad)
+
+
+def _lead_by_frequency_response(ch, vx, w=1e-3):
+    """vx × the group delay of e_d'' (the lateral acceleration on a straight) behind δ, from the
+    error model's own A, B (lqr.error_model, not the closed form): −arg(H(jω))/ω at small ω."""
+    A, B = lqr.error_model(ch, vx)
+    A, B = np.asarray(A, dtype=float), np.asarray(B, dtype=float).ravel()
+    H = A[1] @ np.linalg.solve(1j * w * np.eye(4) - A, B) + B[1]
+    return -np.angle(H) / w * vx
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_response_lead_is_the_lateral_acceleration_group_delay(seed):
+    """lat_target.h's lead: the oracle's frequency response, floored at 0, and 0 for an
+    oversteering car at and above 0.8× its critical speed."""
+    rng = np.random.default_rng(seed)
+    seen = {"positive": 0, "floor": 0, "cut": 0}
+    for _ in range(200):
+        ch = lqr.Chassis(rng.uniform(1.0, 1.8), rng.uniform(1.0, 1.8), -rng.uniform(6e4, 2e5),
+                         -rng.uniform(6e4, 2e5), rng.uniform(1000, 2500), rng.uniform(1200, 4500))
+        vf = dataclasses.replace(VF, chassis=ch)
+        vx = rng.uniform(0.5, 50.0)
+        L = ch.a + ch.b
+        K = ch.m / L * (ch.a / ch.cr - ch.b / ch.cf)
+        got = ref.response_lead(vf, vx)
+        if 1.0 + K * vx * vx / L <= ref.LEAD_MIN_FRACTION:
+            assert got == 0.0
+            seen["cut"] += 1
+            continue
+        want = _lead_by_frequency_response(ch, vx)
+        assert got == pytest.approx(max(want, 0.0), rel=1e-5, abs=1e-6)
+        seen["positive" if want > 0 else "floor"] += 1
+    assert min(seen.values()) > 0, seen
+
+
+def test_response_lead_of_the_sedan():
+    """By hand (lat_target.h): A = 0.010304 s²/m, 1 + K·v²/L = 2.031 at 27.8 m/s."""
+    vf = vehicle.load(ROOT / "tables" / "sedan.toml")
+    assert ref.response_lead(vf, 27.8) == pytest.approx(2.026, abs=2e-3)
+    assert ref.response_lead(vf, 10.0) == 0.0

@@ -231,6 +231,26 @@ def steady_state(vf: VehicleFile, vx: float, kappa: float) -> tuple[float, float
     return (vy + ch.a * w) / vx - (ch.m * vx * w * ch.b / L) / ch.cf, -vy / vx
 
 
+LEAD_MIN_FRACTION = 0.36  # lat_target.h: 1 + K·vx²/L at or below which there is no lead
+
+
+def response_lead(vf: VehicleFile, vx: float) -> float:
+    """The car's own lead, m (lat_target.h): vx times the low-frequency group delay d1/d0 − b/vx
+    of its lateral acceleration behind δ, a_y/δ = Cf·(Iz s² + b·Cr·L/vx s + Cr·L)/(m·Iz s² +
+    d1 s + d0); 0 where that is negative and for an oversteering car once d0 has fallen to
+    LEAD_MIN_FRACTION of its neutral value Cf·Cr·L²/vx² (0.8× its critical speed)."""
+    ch = vf.chassis
+    if vx == 0.0:
+        return 0.0
+    cf, cr, L = -ch.cf, -ch.cr, ch.a + ch.b
+    neutral = cf * cr * L * L / (vx * vx)
+    d0 = neutral - ch.m * (ch.a * cf - ch.b * cr)
+    d1 = (ch.m * (ch.a ** 2 * cf + ch.b ** 2 * cr) + ch.iz * (cf + cr)) / vx
+    if d0 <= LEAD_MIN_FRACTION * neutral:
+        return 0.0
+    return max(vx * d1 / d0 - ch.b, 0.0)
+
+
 def walk_ahead(points: np.ndarray, start: int, distance: float) -> int:
     """The first point at a path (chord) distance ≥ `distance` ahead of `start`, or the last."""
     j, walked = start, 0.0
@@ -307,7 +327,7 @@ def cycle(ctx: Context, vf: VehicleFile, gain_fn: GainFn, traj: Trajectory, st: 
     res.act_delta = dhat
     du = 0.0
     if act is not None:
-        j = (walk_ahead(traj.points, i, st.vx * (act.delay + act.lag))
+        j = (walk_ahead(traj.points, i, st.vx * (act.delay + act.lag) + response_lead(vf, st.vx))
              if force_preview is None else force_preview)
         res.preview_index = j
         res.delta_ff, _ = steady_state(vf, st.vx, float(traj.points[j, 3]))

@@ -55,6 +55,18 @@ double test_rng_gauss(test_rng_t *rng, double sigma);
 /** The default vehicle of tables/sedan.toml with the limits the tests assume. */
 lat_vehicle_t test_sedan(void);
 
+/** A random valid chassis over the sweep's ranges (m 1000–2500 kg, Iz 1200–4500 kg·m², a, b
+ *  1.0–1.8 m, |cf|, |cr| 60 000–200 000 N/rad), every other field the sedan's. */
+lat_vehicle_t test_random_chassis(test_rng_t *rng);
+
+/**
+ * Oracle of lat_target_response_lead_m without its closed form: the single-track model's
+ * [vy, r] equations solved in complex double at s = jω for ω = 1e-3 rad/s, a_y = s·vy + vx·r,
+ * the group delay as −arg(a_y/δ)/ω (the phase is linear in ω there), times vx. Unclamped: the
+ * caller applies the lead's zero floor and its oversteer cut (lat_target.h).
+ */
+double test_lateral_lead_m(const lat_vehicle_t *v, double vx);
+
 /** One grid segment of a test table. */
 typedef struct {
     double v0, dv;

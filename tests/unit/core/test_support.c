@@ -1,6 +1,7 @@
 /* test_support.c — shared helpers of the core tests (see core_test.h). */
 #include "core_test.h"
 
+#include <complex.h>
 #include <string.h>
 #include <zlib.h>
 
@@ -29,6 +30,36 @@ lat_vehicle_t test_sedan(void)
         .theta_ref = LAT_THETA_REF_SEED,
     };
     return v;
+}
+
+lat_vehicle_t test_random_chassis(test_rng_t *rng)
+{
+    lat_vehicle_t v = test_sedan();
+    v.m_kg = (float)test_rng_uniform(rng, 1000.0, 2500.0);
+    v.iz_kg_m2 = (float)test_rng_uniform(rng, 1200.0, 4500.0);
+    v.a_m = (float)test_rng_uniform(rng, 1.0, 1.8);
+    v.b_m = (float)test_rng_uniform(rng, 1.0, 1.8);
+    v.cf_n_rad = (float)-test_rng_uniform(rng, 60000.0, 200000.0);
+    v.cr_n_rad = (float)-test_rng_uniform(rng, 60000.0, 200000.0);
+    return v;
+}
+
+double test_lateral_lead_m(const lat_vehicle_t *v, double vx)
+{
+    /* m(v̇y + vx·r) = Ff + Fr, Iz·ṙ = a·Ff − b·Fr, Ff = cf·((vy + a·r)/vx − δ),
+     * Fr = cr·(vy − b·r)/vx (slip angles with the project's negative stiffness) */
+    const double a = v->a_m, b = v->b_m, cf = v->cf_n_rad, cr = v->cr_n_rad;
+    const double m = v->m_kg, iz = v->iz_kg_m2, w = 1e-3;
+    const double complex s = I * w;
+    /* [m·s − (cf+cr)/vx, m·vx − (a·cf − b·cr)/vx; −(a·cf − b·cr)/vx, Iz·s − (a²cf + b²cr)/vx]
+     * · [vy; r] = [−cf; −a·cf]·δ */
+    const double complex m11 = m * s - (cf + cr) / vx, m12 = m * vx - (a * cf - b * cr) / vx;
+    const double complex m21 = -(a * cf - b * cr) / vx, m22 = iz * s - (a * a * cf + b * b * cr) / vx;
+    const double complex r1 = -cf, r2 = -a * cf;
+    const double complex det = m11 * m22 - m12 * m21;
+    const double complex vy = (r1 * m22 - m12 * r2) / det, r = (m11 * r2 - m21 * r1) / det;
+    const double complex ay = s * vy + vx * r;
+    return -carg(ay) / w * vx;
 }
 
 void test_put_u16(uint8_t *p, uint32_t v)

@@ -6,6 +6,7 @@
 
 #include "coreq_test.h"
 #include "lat_cycle.h"
+#include "lat_target.h"
 #include "latq_actuator.h"
 #include "latq_cycle.h"
 #include "latq_fixed.h"
@@ -339,6 +340,45 @@ static void preview_walks_the_path_length(void **state)
     }
 }
 
+static void lead_matches_the_group_delay_and_the_float_core(void **state)
+{
+    (void)state;
+    test_rng_t rng = { 41 };
+    unsigned positive = 0, cut = 0;
+    for (int n = 0; n < 4000; n++) {
+        const lat_vehicle_t fv = test_random_chassis(&rng);
+        latq_vehicle_t qv;
+        assert_true(latq_vehicle_init(&fv, &qv));
+        const double vx = test_rng_uniform(&rng, 0.5, 50.0);
+        const int32_t vx_q20 = q_of(vx, LATQ_SPEED_FRAC);
+        uint32_t sat = 0;
+        const int32_t vx2_q16 = latq_mul(vx_q20, vx_q20, 2 * LATQ_SPEED_FRAC - LATQ_VX2_FRAC, &sat);
+        const double got = q_to_double(latq_target_response_lead_q16(&qv, vx2_q16, &sat), 16);
+        assert_int_equal(sat, 0);
+        const double L = (double)fv.a_m + fv.b_m;
+        const double ys = 1.0 + fv.m_kg / (L * L) *
+                                    ((double)fv.a_m / fv.cr_n_rad - (double)fv.b_m / fv.cf_n_rad) *
+                                    vx * vx;
+        if (fabs(ys - 0.36) < 1e-5) {
+            continue; /* the Q24 and double sides of the cut */
+        }
+        const double lead = ys <= 0.36 ? 0.0 : test_lateral_lead_m(&fv, vx);
+        const double want = lead > 0.0 ? lead : 0.0;
+        cut += ys <= 0.36;
+        positive += want > 0.0;
+        /* the float conversions of A and K/L, vx² to Q16, the truncating division, b to Q16 */
+        const double tol = 2e-6 * (want + fv.b_m) / (ys < 0.36 ? 1.0 : ys < 1.0 ? ys : 1.0) +
+                           ldexp(3.0, -16);
+        if (!(fabs(got - want) <= tol) ||
+            !(fabs(got - lat_target_response_lead_m(&fv, (float)vx)) <= tol)) {
+            fail_msg("draw %d at %.2f m/s: lead %.6f m, oracle %.6f m, float core %.6f m", n, vx,
+                     got, want, (double)lat_target_response_lead_m(&fv, (float)vx));
+        }
+    }
+    assert_true(positive > 1000u);
+    assert_true(cut > 100u);
+}
+
 static void actuator_model_predicts_and_pushes(void **state)
 {
     (void)state;
@@ -389,6 +429,7 @@ int run_cycle_aug_q_tests(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup(dare_actuator_cycle_follows_the_float_core, setup_aug),
         cmocka_unit_test(increment_matches_the_law),
+        cmocka_unit_test(lead_matches_the_group_delay_and_the_float_core),
         cmocka_unit_test(increment_limits_rate_then_angle),
         cmocka_unit_test(lecture_limit_clamps_angle_then_rate_both_ways),
         cmocka_unit_test(a_command_exactly_at_a_limit_is_not_limited),
