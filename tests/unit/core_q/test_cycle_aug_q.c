@@ -364,6 +364,10 @@ static void lead_matches_the_group_delay_and_the_float_core(void **state)
         }
         const double lead = ys <= 0.36 ? 0.0 : test_lateral_lead_m(&fv, vx);
         const double want = lead > 0.0 ? lead : 0.0;
+        if ((ys <= 0.36 || lead < -1e-3) && fabs(got) > 0.0) {
+            fail_msg("draw %d at %.2f m/s: lead %.3g m where it is cut or floored to exactly 0",
+                     n, vx, got); /* not even one lsb */
+        }
         cut += ys <= 0.36;
         positive += want > 0.0;
         /* the float conversions of A and K/L, vx² to Q16, the truncating division, b to Q16 */
