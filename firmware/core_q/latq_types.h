@@ -28,6 +28,9 @@
  *     max steer
  *   lengths in the feedforward        m        24    ±128 m            6.0e-8 m
  *   understeer coefficients           s²/m     34    ±0.125 s²/m       5.8e-11 s²/m
+ *   understeer gradient per length    s²/m²    34    ±0.125 s²/m²      5.8e-11 s²/m²
+ *   the car's lag per vx², A          s²/m     32    ±0.5 s²/m         2.3e-10 s²/m
+ *   1 + K·vx²/L                       —        24    ±128              6.0e-8
  *   vx² in the feedforward            m²/s²    16    ±32 768 (|vx| < 181 m/s)
  *   headings φ, θ, θ_r, e_φ           BAM      —     uint32, 2^32 = one turn (lsb 1.46e-9 rad);
  *                                                    wrapping is the integer overflow itself
@@ -37,7 +40,7 @@
  *     (finer than δ's Q24: u sums Δu every cycle, so its rounding must stay below float32's)
  *   blend α, actuator φ, g0, g1        —       30    [0, 1]            9.3e-10
  *   path length s of a point,          m       16    uint32, < 65 536 m
- *     preview distance vx·(D + τ)
+ *     preview distance vx·(D + τ) + the car's lead
  *   actuator latency D + τ            s        24    < 128 s
  *
  * Overflow: every operation whose result can leave its format saturates to the format's end

@@ -18,8 +18,8 @@ lat_cycle.h so that outputs are comparable:
 
 The dare-actuator law (vehicle file method "dare-actuator") is written from the v2 design spec's
 run-time equations (not from firmware/core): steady-state targets of the linear model on a
-circle (e_φ_ss from κ at the matched point, δ_ss from κ walked ahead vx·(delay + lag) along the
-path), the augmented state x̃ = [clamp(e_d)·α, ė_d·α, (e_φ − e_φ_ss)·α, ė_φ·α, δ̂ − δ_ss,
+circle (e_φ_ss from κ at the matched point, δ_ss from κ walked ahead vx·(delay + lag) plus the
+car's own lead, response_lead, along the path), the augmented state x̃ = [clamp(e_d)·α, ė_d·α, (e_φ − e_φ_ss)·α, ė_φ·α, δ̂ − δ_ss,
 c − δ_ss], Δu = −K·x̃ limited to ±max_steer_rate·dt, u = clamp(c_0 + Δu, ±max_steer), and the
 exact ZOH road-wheel model δ̂' = φ·δ̂ + g0·u[k−m] + g1·u[k−m−1], whose coefficients this module
 computes itself from the delay and lag (the C core reads them from the table header).
