@@ -1,4 +1,4 @@
-/* latq_target.c — steady-state targets and the latency preview (actuator and car) in Q (see latq_target.h). */
+/* latq_target.c — steady-state targets and the latency preview in Q (see latq_target.h). */
 #include "latq_target.h"
 
 #include "latq_feedforward.h"
